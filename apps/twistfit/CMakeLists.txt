@@ -1,0 +1,12 @@
+# The CLI: main.cc wires one file per subcommand (cmd_*.cc); all logic lives in the libraries.
+file(GLOB TWISTFIT_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+add_executable(twistfit main.cc cli_common.cc ${TWISTFIT_CMD_SOURCES})
+target_link_libraries(twistfit PRIVATE twistfit::model CLI11::CLI11 nlohmann_json::nlohmann_json twistfit_warnings)
+foreach(lib io fit)
+  if(TARGET twistfit::${lib})
+    target_link_libraries(twistfit PRIVATE twistfit::${lib})
+    string(TOUPPER ${lib} LIB)
+    target_compile_definitions(twistfit PRIVATE TWISTFIT_HAVE_${LIB})
+  endif()
+endforeach()
+target_compile_definitions(twistfit PRIVATE TWISTFIT_VERSION="${PROJECT_VERSION}")

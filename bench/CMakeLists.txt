@@ -1,0 +1,13 @@
+# Google Benchmark targets; run with scripts/bench.sh (writes JSON under out/).
+file(GLOB TWISTFIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cc)
+foreach(src ${TWISTFIT_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE twistfit::model benchmark::benchmark twistfit_warnings)
+  if(TARGET twistfit::fit)
+    target_link_libraries(${name} PRIVATE twistfit::fit)
+  endif()
+  if(TARGET twistfit::io)
+    target_link_libraries(${name} PRIVATE twistfit::io)
+  endif()
+endforeach()

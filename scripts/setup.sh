@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages twistfit needs (when missing), configures and builds.
+# Non-interactive and idempotent. Usage: scripts/setup.sh [BUILD_DIR] [extra cmake args...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${1:-build}
+shift || true
+
+PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
+          nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath)
+have_mpmath=0
+python3 -c 'import mpmath' 2>/dev/null && have_mpmath=1
+missing=()
+for p in "${PACKAGES[@]}"; do
+  # python3 with mpmath may come from elsewhere (pyenv): then the Debian ones are not needed.
+  if ((have_mpmath)) && [[ $p == python3* ]]; then continue; fi
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >&2
+cmake --build "$BUILD_DIR" -j"$(nproc)" >&2

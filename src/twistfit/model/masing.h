@@ -1,0 +1,31 @@
+// twistfit/model/masing.h — unloading and reloading after turning points (Masing rule).
+//
+// After a turning point (beta*, M_e*) the elastic moment follows
+//   M_e(beta) = M_e* - 2 M_load((beta* - beta)/2)
+// (docs/model.md: the change of traction solves the loading problem with 2 mu, and
+// M_load(beta; 2 mu) = 2 M_load(beta/2; mu)). With several reversals the memory rule of
+// Masing/Iwan applies: a branch that reaches the moment of an earlier, still open turning point
+// continues on the branch that was interrupted there (the loop closes). The stick radius of a
+// branch is the loading stick radius at (beta* - beta)/2 and 2 mu, i.e. c = a kp(|x - x*|/2);
+// the viscous moment keeps the seed's form M_v = (eta omega/G) dM_e/dbeta on every branch.
+// Units and domain as in torsion.h.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "twistfit/model/torsion.h"
+
+namespace twistfit::model {
+
+// Moment along a twist history beta[i] (with twist rate omega[i], normal force P constant),
+// starting from the unloaded state at beta = 0. out.size() == beta.size() == omega.size().
+void PredictHistory(const Params& p, double P, std::span<const double> beta,
+                    std::span<const double> omega, Evaluator e, std::span<Moment> out);
+
+// Elastic energy dissipated per closed cycle between -beta_amp and +beta_amp [J]:
+//   W = mu P a beta0 (4 x_A f(x_A) - 8 int_0^{x_A} f(u) du),   beta0 = mu P/(G a^2).
+// Small-amplitude check: W ~ x_A^3 (the cube law of Mindlin/Deresiewicz).
+double LoopDissipation(const Params& p, double P, double beta_amp, Evaluator e = kDefaultEvaluator);
+
+}  // namespace twistfit::model

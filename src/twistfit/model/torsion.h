@@ -1,0 +1,64 @@
+// twistfit/model/torsion.h — twisting moment of two viscoelastic spheres in Hertzian contact.
+//
+// Model (seed Eqs. 12, 29, 33; docs/model.md), SI units:
+//   x    = G a^2 beta / (mu P)
+//   M_e  = mu P a f(x)                               elastic moment           [N.m]
+//   S_e  = dM_e/dbeta = G a^3 f'(x) = (16/3) G c^3   elastic stiffness        [N.m/rad]
+//   M_v  = (eta omega / G) S_e = eta omega a^3 f'(x) viscous moment (Eq. 33) [N.m]
+//   M    = M_e + M_v
+// mu [-] friction coefficient, G [Pa] effective shear modulus of the pair, eta [Pa.s] effective
+// viscosity, a [m] contact radius, P [N] normal force, beta [rad] twist, omega [rad/s] twist rate.
+// Domain: mu, G, a, P > 0 and finite; eta >= 0; beta, omega any finite. P = 0 means no
+// contact: every moment is 0. The model is scale-free: any positive finite values work.
+// Thread-safety: all functions are pure.
+#pragma once
+
+#include "twistfit/model/master_curve.h"
+
+namespace twistfit::model {
+
+struct Params {
+  double mu = 0;   // friction coefficient
+  double G = 0;    // Pa
+  double eta = 0;  // Pa.s
+  double a = 0;    // m
+};
+
+struct Moment {
+  double total = 0;        // M = M_e + M_v            [N.m]
+  double elastic = 0;      // M_e                      [N.m]
+  double viscous = 0;      // M_v                      [N.m]
+  double stiffness = 0;    // dM_e/dbeta               [N.m/rad]
+  double stick_ratio = 1;  // c/a
+  bool valid = true;       // the evaluator's own validity flag
+};
+
+// Partial derivatives of the total moment M with respect to the parameters (analytic):
+//   dM_e/dmu  = P a (f - x f')          dM_e/dG = mu P a f' x / G
+//   dM_e/da   = mu P (f + 2 x f')       dM_e/deta = 0
+//   dM_v/deta = omega a^3 f'            dM_v/dG = eta omega a^3 f'' x / G
+//   dM_v/dmu  = -eta omega a^3 f'' x/mu dM_v/da = eta omega a^2 (3 f' + 2 x f'')
+struct MomentGradient {
+  double d_mu = 0, d_G = 0, d_eta = 0, d_a = 0;
+};
+
+// Dimensionless twist x = G a^2 beta / (mu P).
+double DimensionlessTwist(const Params& p, double P, double beta);
+
+Moment TwistMoment(const Params& p, double P, double beta, double omega,
+                   Evaluator e = kDefaultEvaluator);
+Moment TwistMoment(const Params& p, double P, double beta, double omega, Evaluator e,
+                   MomentGradient* grad);
+
+// Full-slip (sliding) torque M_max = 3 pi mu P a / 16 (seed Eq. 13), and its inverse
+// mu = 16 M_max / (3 pi P a).
+double FullSlipTorque(double mu, double P, double a);
+double MuFromSlipTorque(double torque, double P, double a);
+
+// Initial (full-stick) elastic stiffness S0 = 16 G a^3 / 3 [N.m/rad].
+double InitialStiffness(double G, double a);
+
+// Stick radius c = a kp(x) for the loading branch [m].
+double StickRadius(const Params& p, double P, double beta, Evaluator e = kDefaultEvaluator);
+
+}  // namespace twistfit::model

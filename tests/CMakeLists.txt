@@ -1,0 +1,22 @@
+include(GoogleTest)
+# ../shared beside the checkout holds the vendor samples and NIST files; tests that need it skip
+# with a message when it is absent.
+set(TWISTFIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder")
+
+# twistfit_add_test(NAME SOURCES... LIBS lib...)
+function(twistfit_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings)
+  target_compile_definitions(${name} PRIVATE
+    TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
+    TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TWISTFIT_BINARY="$<TARGET_FILE:twistfit>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+foreach(d common model io fit cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
