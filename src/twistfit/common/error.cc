@@ -8,7 +8,10 @@ std::string FormatLocation(const Location& loc) {
   if (loc.line > 0) {
     if (!out.empty()) out += ':';
     out += std::to_string(loc.line);
-    if (loc.col > 0) out += ':' + std::to_string(loc.col);
+    if (loc.col > 0) {
+      out += ':';
+      out += std::to_string(loc.col);
+    }
   }
   if (!out.empty()) out += ": ";
   return out;

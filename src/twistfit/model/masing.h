@@ -23,9 +23,11 @@ namespace twistfit::model {
 void PredictHistory(const Params& p, double P, std::span<const double> beta,
                     std::span<const double> omega, Evaluator e, std::span<Moment> out);
 
-// Elastic energy dissipated per closed cycle between -beta_amp and +beta_amp [J]:
-//   W = mu P a beta0 (4 x_A f(x_A) - 8 int_0^{x_A} f(u) du),   beta0 = mu P/(G a^2).
-// Small-amplitude check: W ~ x_A^3 (the cube law of Mindlin/Deresiewicz).
+// Elastic energy dissipated per closed cycle between -beta_amp and +beta_amp [J]: the area
+// between the ascending and descending Masing branches,
+//   W = mu P a beta0 (8 int_0^{x_A} f(u) du - 4 x_A f(x_A)),   beta0 = mu P/(G a^2), x_A = beta_amp/beta0.
+// Small amplitude: f = (16/3)(x - 4 x^2 + ...) (f''(0) = -128/3) gives W -> (256/9) mu P a beta0 x_A^3,
+// the cube law of Mindlin/Deresiewicz (energy ~ moment amplitude cubed). The viscous part is excluded.
 double LoopDissipation(const Params& p, double P, double beta_amp, Evaluator e = kDefaultEvaluator);
 
 }  // namespace twistfit::model

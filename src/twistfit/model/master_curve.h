@@ -14,7 +14,7 @@
 // 3 pi/16 - f ~ 4 kp^3/(3 pi), kp ~ 4 exp(-1 - 4 pi x/3).
 //
 // Domain: every double x, including subnormals, +-inf. The curve is odd in x: f(-x) = -f(x);
-// f', f'' and kp are even. NaN in gives NaN out.
+// f' and kp are even, f'' is odd. NaN in gives NaN out (valid = false).
 //
 // Evaluators (selectable by name, one spelling shared by parser and printer):
 //   exact  — series about full stick (in m = k^2) and full slip (in kp^2 with log terms, DLMF

@@ -1,0 +1,54 @@
+#include "twistfit/model/master_curve.h"
+
+#include <cmath>
+#include <limits>
+
+#include "master_internal.h"
+
+namespace twistfit::model {
+namespace {
+
+constexpr std::string_view kNames[] = {"exact", "fast", "lubkin", "series"};
+
+MasterPoint EvaluateNonNegative(Evaluator e, double x) {
+  switch (e) {
+    case Evaluator::kExact: return internal::ExactMaster(x);
+    case Evaluator::kFast: return internal::FastMaster(x);
+    case Evaluator::kLubkin: return internal::LubkinMaster(x);
+    case Evaluator::kSeries: return internal::SeriesMaster(x);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string_view EvaluatorName(Evaluator e) { return kNames[static_cast<int>(e)]; }
+
+std::optional<Evaluator> EvaluatorFromName(std::string_view name) {
+  for (int i = 0; i < 4; ++i)
+    if (kNames[i] == name) return static_cast<Evaluator>(i);
+  return std::nullopt;
+}
+
+MasterPoint EvaluateMaster(Evaluator e, double x) {
+  if (std::isnan(x)) {
+    constexpr double n = std::numeric_limits<double>::quiet_NaN();
+    return {n, n, n, n, false};
+  }
+  const bool neg = std::signbit(x);
+  const double ax = std::fabs(x);
+  MasterPoint p = std::isinf(ax) ? MasterPoint{e == Evaluator::kSeries ? 2.0 / 3 : kFullSlipF, 0, 0, 0,
+                                               e != Evaluator::kSeries}
+                                 : EvaluateNonNegative(e, ax);
+  if (neg) {  // f and f'' are odd in x (and -0 gives -0); f' and kp are even
+    p.f = -p.f;
+    p.d2fdx2 = -p.d2fdx2;
+  }
+  return p;
+}
+
+void EvaluateMaster(Evaluator e, std::span<const double> x, std::span<MasterPoint> out) {
+  for (std::size_t i = 0; i < x.size(); ++i) out[i] = EvaluateMaster(e, x[i]);
+}
+
+}  // namespace twistfit::model
