@@ -1,0 +1,29 @@
+// twistfit/fit/fit_json.h — FitResult as JSON.
+//
+// Keys (a superset of the `fit` keys of docs/cli.md; never NaN: an absent quantity is absent):
+//   status, message, warnings, n, p, dof, sse, s2, sigma, r2?, log_likelihood, aicc?, bic,
+//   confidence_level,
+//   parameters: {NAME: {value, stderr?, ci95? [lo, hi] (named ci95 whatever the level; the level
+//                is "confidence_level"), ci_one_sided?, ci_method, status, bound?, start,
+//                bootstrap_sd?, note?}},   (in Problem order with ToOrderedJson)
+//   residuals: {durbin_watson, lag1_autocorrelation, autocorrelated, effective_n, correction,
+//               covariance_inflation, block_length?},
+//   identifiability: {singular_values, order, condition_number (null when infinite), rank,
+//                     null_directions: [{singular_value, parameters: {NAME: component}}]},
+//   covariance: {order: [NAME...], matrix: [[...]...]} (when available),
+//   solver: {termination, message, iterations, starts, starts_agreeing, prior_passes,
+//            initial_sse, gradient_max_norm}.
+// Residual values are not written (the CLI can add them).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "twistfit/fit/least_squares.h"
+
+namespace twistfit::fit {
+
+nlohmann::json ToJson(const FitResult& result);
+// The same, with the keys in the order listed above.
+nlohmann::ordered_json ToOrderedJson(const FitResult& result);
+
+}  // namespace twistfit::fit

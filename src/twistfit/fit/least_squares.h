@@ -1,0 +1,290 @@
+// twistfit/fit/least_squares.h — a generic bounded nonlinear least-squares engine with honest
+// statistics. Knows nothing about torsion: any model given as residuals plus analytic Jacobian.
+//
+// THE PROBLEM
+//   Parameters theta (p of them, physical units, in the order of Problem::parameters) and n data
+//   residuals r_i(theta) computed by Model::eval. The engine minimises
+//       S(theta) = sum_i r_i(theta)^2  +  sum_{j with prior} (s_w (theta_j - m_j) / sd_j)^2
+//   subject to lower_j <= theta_j <= upper_j, with fixed parameters held at their start value.
+//   * Weighting: the caller weights the residuals, r_i = sqrt(w_i) (y_i - f_i(theta)), so that
+//     they are homoscedastic with a common unknown variance sigma^2; the engine estimates it.
+//     Residuals must be additive in the observation (r = w^(1/2) (y - f)): the residual
+//     bootstrap relies on that. They must be in time order when they come from a time series
+//     (autocorrelation diagnostics and the block bootstrap use the order), with the start of
+//     every independent segment (file / test) listed in Problem::segment_starts.
+//   * Gaussian priors are extra residuals, not data: a prior residual is expressed in units of
+//     the data residuals by the factor s_w = current estimate of sigma (from the data residuals
+//     only), re-estimated and refitted until it changes by < 0.1 % (at most 4 passes). So the
+//     posterior covariance below is (J_d^T J_d / s^2 + diag(1/sd^2))^-1 as it should be.
+//     n, SSE, s^2, R^2, AICc, BIC and the diagnostics use the data residuals only.
+//   * Scaling: the solver sees u_j = theta_j / scale_j (Transform::kLinear) or
+//     u_j = log(theta_j) (Transform::kLog, needs theta > 0), so that it works with numbers of
+//     order one; bounds are mapped the same way. Results are always in physical units.
+//
+// THE STATISTICS (all from the data residuals at the solution theta^)
+//   n = num_residuals, p = number of estimated parameters (free + prior + at_bound),
+//   dof = n - p, sse = sum r_i^2, s^2 = sse / dof, sigma = s,
+//   r2 = 1 - sse / sum w_i (y_i - ybar_w)^2            (only when observations are given)
+//   log L = -n/2 (ln(2 pi sse / n) + 1), k = p + 1 (sigma counts; the convention of R's AIC()),
+//   aicc = -2 log L + 2k + 2k(k+1)/(n-k-1)   (absent when n - k - 1 <= 0),  bic = -2 log L + k ln n.
+//   Covariance: C = c s^2 (J^T J)^-1 over the interior estimated parameters, J the Jacobian of
+//   data residuals and prior rows w.r.t. theta (physical units), computed by a rank-revealing
+//   SVD of the column-equilibrated Jacobian J D (D = diag(1/||J_j||)); never ceres::Covariance.
+//   c = 1, or (1 + rho)/(1 - rho) = n / n_eff when the AR(1) correction is applied (below).
+//   Wald intervals: theta^_j -/+ t_{dof', (1+level)/2} sqrt(C_jj), Student t from GSL, with
+//   dof' = dof, or floor(n_eff) - p under the AR(1) correction.
+//   Profile intervals: the set {theta_j : S_j(theta_j) - sse <= c s^2 F_{1,dof',level}}, where
+//   S_j is the SSE refitted with theta_j held (F_{1,v,level} = t_{v,(1+level)/2}^2); found by
+//   stepping out from the optimum and a safeguarded secant on sqrt(S_j - sse); asymmetric.
+//   Bootstrap: B refits of y* = f(theta^) + e*, e* resampled from the centred residuals times
+//   sqrt(n/dof), either i.i.d. (residual bootstrap) or in moving blocks of length L (within
+//   segments); percentile intervals. Seeded (FitOptions::seed): the same seed gives the same
+//   result on the same standard library and machine.
+//   Residual diagnostics: Durbin-Watson d = sum (r_i - r_{i-1})^2 / sum r_i^2 and lag-1
+//   autocorrelation rho = sum (r_i - rbar)(r_{i-1} - rbar) / sum (r_i - rbar)^2, both without
+//   the pairs that straddle a segment start. rho is "significant" when rho > z_{0.975}/sqrt(n)
+//   (Bartlett's bound for white noise); then n_eff = n (1 - rho)/(1 + rho) (AR(1)).
+//
+// BOUNDS, FIXED, PRIORS AND DEGENERACY (statuses are never silent and never NaN)
+//   * A parameter within bound_tolerance (in solver units) of a bound at the solution has
+//     status kAtBound. It counts in p but is held at the bound for the covariance of the others
+//     (a conditional covariance). Its own interval is one-sided: [bound, bound + t_{dof',level}
+//     se] for Wald (se from the full matrix including it, when that is non-singular), the
+//     one-sided profile / bootstrap equivalents otherwise. It gets a warning.
+//   * A fixed parameter: status kFixed, value = start, no standard error, no interval.
+//   * A parameter with a prior: status kPrior, estimated, interval as for a free one.
+//   * Degeneracy: the singular values of J D are reported (descending). Singular values below
+//     rank_tolerance * the largest one span near-null directions; the parameters with
+//     components > 0.1 in such a direction are named. They get no standard error and no
+//     interval (a note says why), status is kNotIdentifiable — unless a parameter's own
+//     Jacobian column vanished during the fit after being non-zero at the start: then the
+//     solver ran off to an asymptote where the model no longer depends on it, and the status
+//     is kNotConverged (this is what a far start on NIST BoxBOD does).
+//   * usable() is true only for status kOk. Results are still filled where meaningful.
+//
+// Thread-safety: Fit() is a pure function of (problem, options): no global state except that
+// GSL's process-wide error handler is switched off once (std::call_once). Model::eval is called
+// only from the calling thread, but Fit() may run concurrently on different problems.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace twistfit::fit {
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The model: residuals and their analytic Jacobian.
+struct Model {
+  int num_params = 0;     // p: length of the params array, = Problem::parameters.size()
+  int num_residuals = 0;  // n: data residuals (priors are added by the engine)
+  // eval(params, residuals, jacobian): params has num_params values (physical units, every
+  // parameter including fixed ones); write num_residuals residuals; when jacobian != nullptr
+  // also write d r_i / d theta_j at jacobian[i * num_params + j] (row-major n x p; columns of
+  // fixed parameters may be left untouched). Return false when the residuals cannot be
+  // evaluated at params (the solver then shortens its step). Must be deterministic.
+  std::function<bool(const double* params, double* residuals, double* jacobian)> eval;
+};
+
+enum class Transform {
+  kLinear,  // solver variable u = theta / scale
+  kLog,     // solver variable u = log(theta); needs start > 0 and lower >= 0
+};
+
+struct GaussianPrior {
+  double mean = 0;
+  double sd = 0;  // > 0, physical units
+};
+
+struct ParameterSpec {
+  std::string name;
+  double start = 0;    // physical units; must lie within [lower, upper]
+  double lower = -kInf;
+  double upper = kInf;
+  bool fixed = false;  // held at start
+  std::optional<GaussianPrior> prior;  // extra residual (theta - mean)/sd (see top)
+  double scale = 0;    // kLinear: u = theta/scale; 0 = automatic: |start|, else 1
+  Transform transform = Transform::kLinear;
+};
+
+struct Problem {
+  Model model;
+  std::vector<ParameterSpec> parameters;  // size Model::num_params
+  // Optional, for R^2 only: the (unweighted) observations y_i and weights w_i (empty = 1)
+  // such that r_i = sqrt(w_i) (y_i - f_i).
+  std::vector<double> observations;
+  std::vector<double> weights;
+  // Optional: indices where independent segments start (0 implied), strictly increasing.
+  std::vector<int> segment_starts;
+
+  // "" when the problem is well-formed, else a message naming the parameter, the field, the
+  // value and the rule, e.g. "parameter 'mu': start 1.5 is outside its bounds [0, 1]".
+  std::string Validate() const;
+};
+
+enum class IntervalMethod { kWald, kProfile, kBootstrap };
+enum class BootstrapKind {
+  kAuto,      // block bootstrap when the residuals are significantly autocorrelated, else i.i.d.
+  kResidual,  // i.i.d. resampling of the residuals
+  kBlock,     // moving-block bootstrap
+};
+enum class AutocorrelationCorrection {
+  kAuto,    // AR(1) effective sample size when rho is significant (see top)
+  kNone,    // never
+  kAlways,  // whenever rho > 0
+};
+
+struct FitOptions {
+  // Solver (Ceres Levenberg-Marquardt, DENSE_QR, on one cost function holding all residuals).
+  int max_iterations = 1000;
+  double function_tolerance = 1e-15;   // Ceres: |d cost| / cost
+  double gradient_tolerance = 1e-15;   // Ceres: max-norm of the projected gradient
+  double parameter_tolerance = 1e-15;  // Ceres: |d u| / (|u| + tol)
+  // Multi-start: num_starts >= 1 solves; the first from the given start, the others from
+  // seeded random starts (uniform in finite bounds, else start * 10^N(0,1), or N(0,1) * scale
+  // for start = 0). The lowest SSE wins; disagreement is reported in warnings.
+  int num_starts = 1;
+  std::uint64_t seed = 20240601;
+  // Statistics.
+  double confidence_level = 0.95;     // in (0, 1)
+  IntervalMethod interval_method = IntervalMethod::kWald;
+  AutocorrelationCorrection autocorrelation = AutocorrelationCorrection::kAuto;
+  BootstrapKind bootstrap_kind = BootstrapKind::kAuto;
+  int bootstrap_samples = 400;        // >= 20
+  int block_length = 0;               // 0 = automatic from rho (Carlstein's AR(1) rule)
+  double rank_tolerance = 1e-9;       // relative singular value of J D counted as zero
+  double bound_tolerance = 1e-8;      // |u - u_bound| <= tol * max(1, |u_bound|) is "at bound"
+  bool keep_residuals = true;         // copy the data residuals at the solution into the result
+
+  // "" when valid, else "FitOptions.NAME = VALUE: RULE".
+  std::string Validate() const;
+};
+
+enum class FitStatus {
+  kOk,
+  kNotConverged,      // solver gave up, ran off to an asymptote, or failed
+  kNotIdentifiable,   // converged, but the Jacobian is rank deficient (parameters named)
+  kInvalidProblem,    // Problem::Validate / FitOptions::Validate failed; message says why
+  kEvaluationFailed,  // the model could not be evaluated at the start
+};
+enum class ParameterStatus { kFree, kFixed, kAtBound, kPrior };
+enum class IntervalKind {
+  kNone,
+  kWald,
+  kProfile,
+  kBootstrapResidual,
+  kBootstrapBlock,
+};
+enum class BoundSide { kNone, kLower, kUpper };
+
+struct Interval {
+  double lower = 0;
+  double upper = 0;
+  bool one_sided = false;  // one end is the active bound
+};
+
+struct ParameterResult {
+  std::string name;
+  double value = 0;  // physical units
+  double start = 0;  // the start of the winning solve
+  ParameterStatus status = ParameterStatus::kFree;
+  BoundSide bound = BoundSide::kNone;  // which bound is active when status == kAtBound
+  std::optional<double> standard_error;  // sqrt(C_jj) (incl. the AR(1) factor when applied)
+  std::optional<Interval> ci;             // at FitResult::confidence_level
+  IntervalKind ci_method = IntervalKind::kNone;
+  std::optional<double> bootstrap_sd;     // when the bootstrap ran
+  std::string note;  // why there is no interval / what is special; "" otherwise
+};
+
+struct NullDirection {
+  double singular_value = 0;  // relative to the largest
+  std::vector<std::string> names;   // parameters with |component| > 0.1
+  std::vector<double> components;   // the corresponding components of the unit vector
+};
+
+struct Identifiability {
+  std::vector<double> singular_values;  // of J D, descending (interior estimated parameters)
+  std::vector<std::string> order;       // parameter names, the columns of J D
+  double condition_number = 0;          // s_max / s_min (inf when s_min = 0)
+  int rank = 0;
+  std::vector<NullDirection> null_directions;
+};
+
+struct ResidualDiagnostics {
+  double durbin_watson = 0;
+  double lag1_autocorrelation = 0;
+  bool autocorrelated = false;  // rho significantly > 0 (see top)
+  double effective_n = 0;       // n, or n (1 - rho)/(1 + rho) when the correction is applied
+  // "none" | "effective_sample_size" | "block_bootstrap": what the intervals used.
+  std::string correction = "none";
+  double covariance_inflation = 1;  // c
+  int block_length = 0;             // when the block bootstrap ran
+};
+
+struct SolverReport {
+  std::string termination;  // Ceres termination type of the winning solve, e.g. "CONVERGENCE"
+  std::string message;      // Ceres message
+  int iterations = 0;       // of the winning solve
+  int starts = 0;           // solves run
+  int starts_agreeing = 0;  // solves whose SSE is within 1e-6 (relative) of the best
+  int prior_passes = 0;     // passes re-estimating the prior scale (0 when there are no priors)
+  double initial_sse = 0;   // at the winning start
+  double gradient_max_norm = 0;  // |J_u^T r|_inf at the solution, solver units
+};
+
+struct FitResult {
+  FitStatus status = FitStatus::kInvalidProblem;
+  std::string message;  // one line: what happened; why not usable
+  std::vector<std::string> warnings;
+  bool usable() const { return status == FitStatus::kOk; }
+
+  int n = 0;     // data residuals
+  int p = 0;     // estimated parameters (free + prior + at_bound)
+  int dof = 0;   // n - p
+  std::vector<ParameterResult> parameters;  // Problem order, every parameter
+  double sse = 0;
+  double s2 = 0;     // sse / dof (0 when dof <= 0)
+  double sigma = 0;  // sqrt(s2)
+  std::optional<double> r2;
+  double log_likelihood = 0;
+  std::optional<double> aicc;
+  double bic = 0;
+  double confidence_level = 0.95;
+  // c s^2 (J^T J)^-1, p_all x p_all row-major in Problem order (rows/columns of fixed and
+  // at-bound parameters and of those in null directions are 0). Empty when unavailable.
+  std::vector<double> covariance;
+  std::vector<double> residuals;  // data residuals at the solution (keep_residuals)
+  ResidualDiagnostics residual_diagnostics;
+  Identifiability identifiability;
+  SolverReport solver;
+
+  // The value of a parameter by name (throws std::out_of_range when absent).
+  const ParameterResult& parameter(const std::string& name) const;
+};
+
+// Fits the problem. Never throws for a bad problem or bad options: the result says why
+// (status kInvalidProblem). May propagate exceptions thrown by Model::eval.
+FitResult Fit(const Problem& problem, const FitOptions& options = {});
+
+// One spelling per enumerator, shared by printers and parsers.
+const char* ToString(FitStatus s);         // "ok", "not_converged", "not_identifiable", ...
+const char* ToString(ParameterStatus s);   // "free", "fixed", "at_bound", "prior"
+const char* ToString(IntervalKind k);      // "none", "wald", "profile", "bootstrap_residual", ...
+const char* ToString(IntervalMethod m);    // "wald", "profile", "bootstrap"
+const char* ToString(BoundSide b);         // "none", "lower", "upper"
+std::optional<IntervalMethod> StringToIntervalMethod(const std::string& s);
+
+// Residual diagnostics as used by Fit (exposed for the CLI and for tests).
+// Pairs straddling a segment start are left out. Return 0 for fewer than 2 residuals.
+double DurbinWatson(const std::vector<double>& r, const std::vector<int>& segment_starts = {});
+double Lag1Autocorrelation(const std::vector<double>& r,
+                           const std::vector<int>& segment_starts = {});
+
+// Student t quantile: P(T_dof <= t) = p (GSL gsl_cdf_tdist_Pinv); dof > 0, 0 < p < 1, else NaN.
+double StudentTQuantile(double p, double dof);
+
+}  // namespace twistfit::fit
