@@ -9,6 +9,7 @@
 // - Steps are numbered from 1 in file order (docs/cli.md, inspect).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,7 @@ struct ColumnInfo {
   std::string si_unit;  // "N.m", "rad", "rad/s", "N", "s", or "" for other
   double scale = 1.0;   // value_SI = value_file * scale
   bool used = false;    // selected as the step's channel for its quantity
+  int field = 0;        // 1-based field index of the column in the file's rows
 };
 
 struct Step {
@@ -36,6 +38,8 @@ struct Step {
   std::vector<double> torque_Nm;
   std::vector<double> normal_force_N;
   bool angular_velocity_derived = false;
+  std::uint64_t first_line = 0;  // physical line of the step's header (or first row), 1-based
+  bool has_data = false;         // channel vectors were kept (ReadOptions::step/metadata_only)
 };
 
 struct Dataset {
@@ -46,6 +50,7 @@ struct Dataset {
   std::string decimal;   // "." or ","
   std::vector<Step> steps;
   std::vector<std::string> warnings;
+  std::uint64_t preamble_lines = 0;  // plain CSV: lines skipped above the header row
 };
 
 }  // namespace twistfit::io

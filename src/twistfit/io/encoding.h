@@ -1,0 +1,67 @@
+// twistfit/io/encoding.h — byte-order marks, encodings and line splitting.
+//
+// Contract:
+// - DetectEncoding looks at the BOM, then at the first 64 KiB: UTF-16 without BOM is recognised
+//   by NULs in every other byte; a NUL anywhere else means "not a text file" (InputError with the
+//   line and byte offset); bytes >= 0x80 that are not valid UTF-8 mean cp1252 (a superset of the
+//   printable Latin-1 range).
+// - LineSource hands out physical lines as UTF-8 without their terminator. "\n", "\r\n" and a
+//   lone "\r" each end one line (bad-input #5, #6); a missing final newline is fine (#7).
+//   UTF-8/cp1252 input is read in place (views into the caller's bytes, cp1252 lines transcoded
+//   one at a time), so memory does not grow with the file; UTF-16 input is transcoded once.
+// - A physical line longer than kMaxLineBytes is an InputError naming the line (#24).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace twistfit::io {
+
+enum class Encoding { kUtf8, kUtf8Bom, kUtf16Le, kUtf16Be, kCp1252 };
+
+// "utf-8", "utf-8-bom", "utf-16le", "utf-16be", "cp1252" (the names used in Dataset::encoding).
+std::string_view EncodingName(Encoding e);
+
+struct EncodingInfo {
+  Encoding encoding = Encoding::kUtf8;
+  std::size_t bom_bytes = 0;
+};
+
+// Throws InputError(path:line: ...) for binary input (NUL bytes outside UTF-16).
+EncodingInfo DetectEncoding(std::string_view bytes, const std::string& path);
+
+// Appends the UTF-8 encoding of code point `cp` to `out`.
+void AppendUtf8(std::string& out, std::uint32_t cp);
+
+// cp1252 byte -> Unicode code point (undefined bytes map to themselves, as Latin-1 does).
+std::uint32_t Cp1252ToUnicode(unsigned char b);
+
+inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;  // 1 MiB
+
+class LineSource {
+ public:
+  // `bytes` must outlive the source. `path` is used in error messages.
+  LineSource(std::string_view bytes, EncodingInfo enc, std::string path);
+
+  // Next physical line (UTF-8, terminator removed). False at end of input.
+  bool Next(std::string_view* line);
+  std::uint64_t line_number() const { return line_no_; }  // of the last line returned
+  bool mixed_endings() const { return (seen_lf_ + seen_crlf_ + seen_cr_) > 1; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string_view text_;   // UTF-8 or cp1252 text (after the BOM / after transcoding)
+  std::string owned_;       // UTF-16 transcoded to UTF-8
+  std::string scratch_;     // one cp1252 line transcoded
+  bool cp1252_ = false;
+  std::size_t pos_ = 0;
+  std::size_t next_nl_ = 0;  // cached position of the next '\n' at or after pos_ (npos: none)
+  bool nl_valid_ = false;
+  std::uint64_t line_no_ = 0;
+  int seen_lf_ = 0, seen_crlf_ = 0, seen_cr_ = 0;
+  std::string path_;
+};
+
+}  // namespace twistfit::io

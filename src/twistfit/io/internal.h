@@ -1,0 +1,111 @@
+// twistfit/io/internal.h — shared by the readers (not installed, not a public contract).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "twistfit/common/units.h"
+#include "twistfit/io/dataset.h"
+#include "twistfit/io/encoding.h"
+#include "twistfit/io/reader.h"
+#include "twistfit/io/rows.h"
+
+namespace twistfit::io {
+
+inline constexpr int kNumQuantities = 5;  // torque, angle, angular velocity, normal force, time
+
+Dimension QuantityDimension(Quantity q);
+
+// Lower-case ASCII, trimmed, inner runs of spaces collapsed.
+std::string NormalizeName(std::string_view name);
+
+struct NameMatch {
+  Quantity quantity = Quantity::kOther;
+  int rank = 0;  // lower is preferred
+};
+// Column name -> quantity by name only. `symbols` enables the HAAKE RheoWin symbols (M, phi, n, FN).
+std::optional<NameMatch> MatchColumnName(std::string_view name, bool symbols);
+
+// Splits "Torque (mN.m)", "Torque [mN·m]", "Torque(N m)" into name and unit (the last bracket
+// group at the end of the header cell); returns false when there is none.
+bool SplitTrailingUnit(std::string_view header, std::string* name, std::string* unit);
+
+class ReadContext {
+ public:
+  ReadContext(const ReadOptions& o, Dataset& d, LineSource& s, std::string_view b, EncodingInfo e)
+      : opt(o), ds(d), src(s), bytes(b), enc(e) {}
+  const ReadOptions& opt;
+  Dataset& ds;
+  LineSource& src;
+  std::string_view bytes;  // the whole input, for sniffers that look ahead with their own LineSource
+  EncodingInfo enc;
+  char delimiter = '\t';
+  char decimal = '.';
+  std::vector<bool> override_matched = std::vector<bool>(kNumQuantities, false);
+
+  std::string DialectText() const;
+  [[noreturn]] void Fail(std::uint64_t line, std::uint64_t col, const std::string& what) const;
+  void Warn(std::string message) { ds.warnings.push_back(std::move(message)); }
+  // Whether the channel data of step (index, name) are to be kept.
+  bool Wanted(int index, std::string_view name) const;
+  const std::string& OverrideFor(Quantity q) const;
+};
+
+// Builds one Step: maps the columns, parses the used cells of each row, derives velocity.
+class StepBuilder {
+ public:
+  StepBuilder(ReadContext& ctx, int index, std::string name, std::uint64_t first_line);
+
+  // names[i]/units[i] describe field i (0-based) of the data rows. Fields listed in `skip` (e.g.
+  // RheoCompass "Point No.", LIMS "Data point") are never mapped. `units_line` locates unit errors.
+  void SetColumns(const std::vector<std::string>& names, const std::vector<std::string>& units,
+                  std::uint64_t units_line, bool symbols, const std::vector<int>& skip = {});
+  // Field-count rule: rows must have exactly names.size() fields; more are fine when the extra
+  // ones are blank; fewer are fine only when `allow_short` (missing trailing cells = empty).
+  void set_allow_short(bool v) { allow_short_ = v; }
+  void AddRow(const std::vector<std::string_view>& fields, std::uint64_t line, bool last_line_hint = false);
+  Step Finish();
+  std::size_t field_count() const { return nfields_; }
+  std::size_t rows() const { return step_.rows; }
+
+ private:
+  void SelectColumns(std::uint64_t units_line, bool symbols, const std::vector<int>& skip);
+  ReadContext& ctx_;
+  Step step_;
+  bool keep_ = false;
+  bool allow_short_ = false;
+  std::size_t nfields_ = 0;
+  int used_field_[kNumQuantities] = {-1, -1, -1, -1, -1};
+  double scale_[kNumQuantities] = {1, 1, 1, 1, 1};
+  std::vector<double>* channel_[kNumQuantities] = {};
+  std::size_t missing_[kNumQuantities] = {};
+  std::vector<std::uint64_t> missing_lines_;
+  std::size_t underflow_ = 0;
+  std::size_t dropped_ = 0;
+  std::size_t bad_rows_ = 0;
+  std::vector<std::uint64_t> bad_lines_;
+};
+
+// Readers. Each reads from ctx.src (positioned at the start) into ctx.ds.steps.
+void ReadTriosText(ReadContext& ctx);   // trios-text and trios-csv (ctx.delimiter)
+void ReadTriosLims(ReadContext& ctx);
+void ReadRheoCompass(ReadContext& ctx);
+void ReadRspace(ReadContext& ctx);
+void ReadRheoWin(ReadContext& ctx);
+void ReadCsv(ReadContext& ctx);
+
+// Decimal separator of a sample of rows: '.', ',' or 0 when undecided (no decimal-looking cell).
+// Sets *mixed when both occur (and an example of each).
+char SniffDecimal(const std::vector<std::vector<std::string>>& rows, bool* mixed, std::string* example_dot,
+                  std::string* example_comma);
+
+// The first `max_lines` lines of the input split on `delim` (quote-aware), for sniffing.
+std::vector<std::vector<std::string>> SampleRows(const ReadContext& ctx, char delim, std::size_t max_lines);
+
+// Velocity by the windowed least-squares slope documented in reader.h.
+std::vector<double> DeriveVelocity(const std::vector<double>& t, const std::vector<double>& angle);
+
+}  // namespace twistfit::io

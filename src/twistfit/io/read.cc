@@ -1,0 +1,199 @@
+// ReadFile / ReadBuffer: encoding, format detection, dispatch to one reader per vendor.
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "twistfit/common/error.h"
+#include "twistfit/io/internal.h"
+
+namespace twistfit::io {
+namespace {
+
+constexpr std::string_view kFormats[] = {"trios-text", "trios-csv", "trios-lims", "rheocompass",
+                                         "rspace",     "rheowin",   "csv"};
+
+bool StartsWith(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
+
+bool IStartsWith(std::string_view s, std::string_view p) {
+  if (s.size() < p.size()) return false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    char a = s[i];
+    if (a >= 'A' && a <= 'Z') a = static_cast<char>(a - 'A' + 'a');
+    if (a != p[i]) return false;
+  }
+  return true;
+}
+
+bool IsRheoWinId(std::string_view s) {  // "12|7;"
+  std::size_t i = 0;
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+  if (i == 0 || i >= s.size() || s[i] != '|') return false;
+  const std::size_t j = ++i;
+  while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+  return i > j && i < s.size() && s[i] == ';';
+}
+
+// Looks at the first lines (decoded) and names the format.
+std::string DetectFormat(std::string_view bytes, EncodingInfo enc, const std::string& path) {
+  LineSource src(bytes.substr(0, std::min<std::size_t>(bytes.size(), 256 * 1024)), enc, path);
+  std::string_view line;
+  int n = 0;
+  bool trios_block = false, filename_tab = false, filename_comma = false;
+  int after_step = -1;
+  char step_delim = 0;
+  while (n < 400 && src.Next(&line)) {
+    ++n;
+    if (n == 1) {
+      if (StartsWith(line, "Filename\t")) filename_tab = true;
+      if (StartsWith(line, "Filename,")) filename_comma = true;
+      if (StartsWith(line, "Action Name;") || line.substr(0, 200).find("Time (action)(s)") != std::string_view::npos)
+        return "rspace";
+    }
+    if (StartsWith(line, "[Version]") || StartsWith(line, "TA Instruments LIMS export") ||
+        StartsWith(line, "Variables\t") || StartsWith(line, "Data point\t"))
+      return "trios-lims";
+    if (IsRheoWinId(line)) return "rheowin";
+    for (std::string_view kw : {"Interval data:", "Interval données:", "Intervalldaten:", "Interval and data points:",
+                                "Intervalle et points de données:", "Intervall und Datenpunkte:", "Interval:",
+                                "Intervall:", "Result:", "Résultat:", "Ergebnis:", "Projet:", "Project:", "Projekt:"}) {
+      if (StartsWith(line, kw) || StartsWith(line, std::string("\"") + std::string(kw))) return "rheocompass";
+    }
+    if (IStartsWith(TrimView(line), "[step]") && TrimView(line).size() == 6) {
+      trios_block = true;
+      after_step = 0;
+      continue;
+    }
+    if (after_step >= 0 && ++after_step == 2) {  // the names row of the first step
+      step_delim = line.find('\t') != std::string_view::npos ? '\t' : ',';
+      break;
+    }
+  }
+  if (trios_block || filename_tab || filename_comma) {
+    if (step_delim) return step_delim == '\t' ? "trios-text" : "trios-csv";
+    return filename_comma ? "trios-csv" : "trios-text";
+  }
+  return "csv";
+}
+
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw InputError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw InputError({path, 0, 0}, "expected a regular file, found something else (directory or device?)");
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0) {
+      void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+      if (p == MAP_FAILED) {
+        ::close(fd_);
+        throw InputError({path, 0, 0}, std::string("cannot map file: ") + std::strerror(errno));
+      }
+      ::madvise(p, size_, MADV_SEQUENTIAL);
+      data_ = static_cast<const char*>(p);
+    }
+  }
+  ~MappedFile() {
+    if (data_) ::munmap(const_cast<char*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view bytes() const { return {data_ ? data_ : "", size_}; }
+
+ private:
+  int fd_ = -1;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
+std::vector<std::vector<std::string>> SampleRows(const ReadContext& ctx, char delim, std::size_t max_lines) {
+  LineSource src(ctx.bytes.substr(0, std::min<std::size_t>(ctx.bytes.size(), 256 * 1024)), ctx.enc, ctx.ds.path);
+  RowReader rows(src, delim, true);
+  std::vector<std::vector<std::string>> out;
+  try {
+    while (out.size() < max_lines && rows.Next()) {
+      std::vector<std::string> r;
+      for (auto f : rows.fields()) r.emplace_back(f);
+      out.push_back(std::move(r));
+    }
+  } catch (const InputError&) {
+    // A quoting problem in the sample: the real pass reports it with its location.
+  }
+  return out;
+}
+
+std::string_view FormatNames() { return "trios-text, trios-csv, trios-lims, rheocompass, rspace, rheowin, csv"; }
+
+Dataset ReadFile(const std::string& path, const ReadOptions& options) {
+  MappedFile f(path);
+  return ReadBuffer(f.bytes(), path, options);
+}
+
+Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, const ReadOptions& options) {
+  if (!options.format.empty()) {
+    bool ok = false;
+    for (auto f : kFormats) ok = ok || f == options.format;
+    if (!ok)
+      throw UsageError("--format: expected one of " + std::string(FormatNames()) + ", found \"" + options.format + "\"");
+  }
+  if (options.delimiter && std::string_view(",;\t|").find(options.delimiter) == std::string_view::npos)
+    throw UsageError(std::string("--delimiter: expected one of , ; TAB |, found \"") + options.delimiter + "\"");
+  if (options.decimal && options.decimal != '.' && options.decimal != ',')
+    throw UsageError(std::string("--decimal: expected . or ,, found \"") + options.decimal + "\"");
+  Dataset ds;
+  ds.path = display_path;
+  if (bytes.empty()) throw InputError({display_path, 0, 0}, "expected a rheometer export, found an empty file");
+  const EncodingInfo enc = DetectEncoding(bytes, display_path);
+  ds.encoding = std::string(EncodingName(enc.encoding));
+  ds.format = options.format.empty() ? DetectFormat(bytes, enc, display_path) : options.format;
+  LineSource src(bytes, enc, display_path);
+  ReadContext ctx(options, ds, src, bytes, enc);
+  if (ds.format == "trios-text") ctx.delimiter = '\t', ReadTriosText(ctx);
+  else if (ds.format == "trios-csv") ctx.delimiter = ',', ReadTriosText(ctx);
+  else if (ds.format == "trios-lims") ctx.delimiter = '\t', ReadTriosLims(ctx);
+  else if (ds.format == "rheocompass") ReadRheoCompass(ctx);
+  else if (ds.format == "rspace") ctx.delimiter = ';', ctx.decimal = ',', ReadRspace(ctx);
+  else if (ds.format == "rheowin") ctx.delimiter = ';', ctx.decimal = ',', ReadRheoWin(ctx);
+  else ReadCsv(ctx);
+  ds.delimiter = std::string(1, ctx.delimiter);
+  ds.decimal = std::string(1, ctx.decimal);
+  if (src.mixed_endings()) ctx.Warn("mixed line endings (\\n, \\r\\n, \\r); each counts as one line");
+  if (ds.steps.empty())
+    ctx.Fail(src.line_number(), 0, "expected at least one data table (" + ds.format + " layout), found none");
+  for (int q = 0; q < kNumQuantities; ++q) {
+    const std::string& ov = ctx.OverrideFor(static_cast<Quantity>(q));
+    if (!ov.empty() && !ctx.override_matched[static_cast<std::size_t>(q)]) {
+      std::string cols;
+      for (const auto& c : ds.steps.front().columns) cols += (cols.empty() ? "" : ", ") + ("\"" + c.name + "\"");
+      throw InputError({display_path, 0, 0}, "expected a column named \"" + ov +
+                                                 "\" (column override), found none; step 1 has " + cols +
+                                                 ctx.DialectText());
+    }
+  }
+  if (!options.step.empty() && !FindStep(ds, options.step)) {
+    std::string list;
+    for (const auto& s : ds.steps) list += (list.empty() ? "" : ", ") + std::to_string(s.index) + " \"" + s.name + "\"";
+    throw UsageError("--step: expected a step number or name, found \"" + options.step + "\"; steps: " + list);
+  }
+  return ds;
+}
+
+const Step* FindStep(const Dataset& ds, std::string_view selector) {
+  for (const auto& s : ds.steps)
+    if (std::to_string(s.index) == selector) return &s;
+  for (const auto& s : ds.steps)
+    if (s.name == selector) return &s;
+  return nullptr;
+}
+
+}  // namespace twistfit::io

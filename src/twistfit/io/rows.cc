@@ -1,0 +1,115 @@
+#include "twistfit/io/rows.h"
+
+#include <cstring>
+
+#include "twistfit/common/error.h"
+
+namespace twistfit::io {
+
+std::string_view TrimView(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+void SplitSimple(std::string_view line, char delim, std::vector<std::string_view>* out) {
+  out->clear();
+  const char* p = line.data();
+  const char* e = p + line.size();
+  while (true) {
+    const void* d = std::memchr(p, delim, static_cast<std::size_t>(e - p));
+    if (!d) {
+      out->emplace_back(p, static_cast<std::size_t>(e - p));
+      return;
+    }
+    const char* q = static_cast<const char*>(d);
+    out->emplace_back(p, static_cast<std::size_t>(q - p));
+    p = q + 1;
+  }
+}
+
+void RowReader::SplitSimple(std::string_view line) { io::SplitSimple(line, delim_, &fields_); }
+
+bool RowReader::blank() const {
+  for (char c : line_)
+    if (c != delim_ && c != ' ' && c != '\t') return false;
+  return true;
+}
+
+bool RowReader::Next() {
+  std::string_view line;
+  if (!src_.Next(&line)) return false;
+  line_ = line;
+  line_no_ = src_.line_number();
+  if (!quotes_ || std::memchr(line.data(), '"', line.size()) == nullptr) {
+    SplitSimple(line);
+    return true;
+  }
+  // Quote-aware split. Field text goes to unquoted_; offsets are fixed up at the end because
+  // unquoted_ may reallocate while it grows.
+  joined_.assign(line.data(), line.size());
+  unquoted_.clear();
+  std::vector<std::pair<std::size_t, std::size_t>> spans;  // (offset, length) into unquoted_
+  std::size_t i = 0;
+  std::size_t field_no = 1;
+  std::uint64_t field_line = line_no_;
+  while (true) {
+    const std::size_t start = unquoted_.size();
+    if (i < joined_.size() && joined_[i] == '"') {
+      const std::uint64_t open_line = src_.line_number();
+      ++i;
+      while (true) {
+        if (i >= joined_.size()) {
+          std::string_view more;
+          if (!src_.Next(&more)) {
+            throw InputError({src_.path(), open_line, field_no},
+                             "expected a closing quote for the field opened here, found the end of the file");
+          }
+          if (joined_.size() + more.size() > kMaxLineBytes) {
+            throw InputError({src_.path(), open_line, field_no},
+                             "expected a closing quote within " + std::to_string(kMaxLineBytes) +
+                                 " bytes of the field opened here, found none (runaway quote?)");
+          }
+          unquoted_ += '\n';
+          joined_ += '\n';
+          joined_.append(more.data(), more.size());
+          continue;
+        }
+        const char c = joined_[i];
+        if (c == '"') {
+          if (i + 1 < joined_.size() && joined_[i + 1] == '"') {
+            unquoted_ += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        unquoted_ += c;
+        ++i;
+      }
+      if (i < joined_.size() && joined_[i] != delim_) {
+        throw InputError({src_.path(), field_line, field_no},
+                         std::string("expected a delimiter or the end of the line after a closing quote, found '") +
+                             joined_[i] + "'");
+      }
+    } else {
+      while (i < joined_.size() && joined_[i] != delim_) unquoted_ += joined_[i++];
+    }
+    spans.emplace_back(start, unquoted_.size() - start);
+    if (i >= joined_.size()) break;
+    ++i;  // the delimiter
+    ++field_no;
+    field_line = src_.line_number();
+    if (i == joined_.size()) {  // trailing delimiter: one more empty field
+      spans.emplace_back(unquoted_.size(), 0);
+      break;
+    }
+  }
+  fields_.clear();
+  for (const auto& [off, len] : spans) fields_.emplace_back(unquoted_.data() + off, len);
+  line_ = std::string_view(joined_).substr(0, joined_.find('\n'));
+  return true;
+}
+
+}  // namespace twistfit::io
