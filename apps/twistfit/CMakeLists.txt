@@ -1,5 +1,12 @@
 # The CLI: main.cc wires one file per subcommand (cmd_*.cc); all logic lives in the libraries.
+# A subcommand's file is built only when its layer is (cmd_inspect/convert need io, cmd_fit fit).
 file(GLOB TWISTFIT_CMD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+if(NOT TARGET twistfit::io)
+  list(FILTER TWISTFIT_CMD_SOURCES EXCLUDE REGEX "cmd_(inspect|convert|fit)\\.cc$")
+endif()
+if(NOT TARGET twistfit::fit)
+  list(FILTER TWISTFIT_CMD_SOURCES EXCLUDE REGEX "cmd_fit\\.cc$")
+endif()
 add_executable(twistfit main.cc cli_common.cc ${TWISTFIT_CMD_SOURCES})
 target_link_libraries(twistfit PRIVATE twistfit::model CLI11::CLI11 nlohmann_json::nlohmann_json twistfit_warnings)
 foreach(lib io fit)

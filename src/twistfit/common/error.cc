@@ -17,7 +17,15 @@ std::string FormatLocation(const Location& loc) {
   return out;
 }
 
+namespace {
+std::string Join(const Location& loc, const std::string& message) {
+  std::string out = FormatLocation(loc);
+  out.append(message);
+  return out;
+}
+}  // namespace
+
 InputError::InputError(Location loc, const std::string& message)
-    : std::runtime_error(FormatLocation(loc) + message), loc_(std::move(loc)), message_(message) {}
+    : std::runtime_error(Join(loc, message)), loc_(std::move(loc)), message_(message) {}
 
 }  // namespace twistfit

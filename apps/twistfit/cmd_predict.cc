@@ -1,0 +1,135 @@
+// twistfit predict — the model on a grid of twist angles (docs/cli.md, "predict").
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "twistfit/common/error.h"
+#include "twistfit/common/format.h"
+#include "twistfit/model/torsion.h"
+
+namespace twistfit::cli {
+namespace {
+
+struct PredictOptions {
+  QuantityOption mu{"", Dimension::kDimensionless, "mu"};
+  QuantityOption G{"", Dimension::kPressure, "G"};
+  QuantityOption eta{"0", Dimension::kViscosity, "eta"};
+  QuantityOption a{"", Dimension::kLength, "a"};
+  QuantityOption P{"", Dimension::kForce, "P"};
+  QuantityOption omega{"0", Dimension::kAngularVelocity, "omega"};
+  std::string beta_range;
+  std::string beta_list;
+  std::string evaluator{model::EvaluatorName(model::kDefaultEvaluator)};
+  std::string output;
+};
+
+// "LO:HI:N" (N points, inclusive; each bound may carry an angle unit) -> the grid.
+std::vector<double> ParseBetaRange(const std::string& text) {
+  const auto c1 = text.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  if (c2 == std::string::npos)
+    throw UsageError("--beta: expected LO:HI:N (for example 0:0.2:101), found \"" + text + "\"");
+  const double lo = ParseQuantity(text.substr(0, c1), Dimension::kAngle, "beta");
+  const double hi = ParseQuantity(text.substr(c1 + 1, c2 - c1 - 1), Dimension::kAngle, "beta");
+  const std::string ns = text.substr(c2 + 1);
+  long long n = 0;
+  const auto res = std::from_chars(ns.data(), ns.data() + ns.size(), n);
+  if (res.ec != std::errc() || res.ptr != ns.data() + ns.size() || n < 1 || n > 100000000)
+    throw UsageError("--beta: N must be a whole number from 1 to 100000000, found \"" + ns + "\"");
+  std::vector<double> beta(static_cast<std::size_t>(n));
+  for (long long i = 0; i < n; ++i) {
+    // lo + (hi - lo) i/(N-1), with both ends exact.
+    beta[i] = n == 1 ? lo : (i == n - 1 ? hi : lo + (hi - lo) * (static_cast<double>(i) / static_cast<double>(n - 1)));
+  }
+  return beta;
+}
+
+std::vector<double> ParseBetaList(const std::string& text) {
+  std::vector<double> beta;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto comma = text.find(',', start);
+    const auto item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    beta.push_back(ParseQuantity(item, Dimension::kAngle, "beta-list"));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return beta;
+}
+
+void RequirePositive(double v, const char* name) {
+  if (!(v > 0) || !std::isfinite(v))
+    throw UsageError(std::string("--") + name + ": must be positive and finite, found " + FormatDouble(v));
+}
+
+int RunPredict(const PredictOptions& o) {
+  model::Params p;
+  p.mu = o.mu.si();
+  p.G = o.G.si();
+  p.eta = o.eta.si();
+  p.a = o.a.si();
+  const double P = o.P.si();
+  const double omega = o.omega.si();
+  RequirePositive(p.mu, "mu");
+  RequirePositive(p.G, "G");
+  RequirePositive(p.a, "a");
+  if (!(p.eta >= 0) || !std::isfinite(p.eta)) throw UsageError("--eta: must be >= 0 and finite");
+  if (!(P >= 0) || !std::isfinite(P)) throw UsageError("--P: must be >= 0 and finite");
+  if (!std::isfinite(omega)) throw UsageError("--omega: must be finite");
+  const auto ev = model::EvaluatorFromName(o.evaluator);
+  if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + o.evaluator + "\"");
+  if (o.beta_range.empty() == o.beta_list.empty())
+    throw UsageError("give exactly one of --beta LO:HI:N and --beta-list v1,v2,...");
+  const std::vector<double> beta = o.beta_range.empty() ? ParseBetaList(o.beta_list) : ParseBetaRange(o.beta_range);
+
+  std::string out = "beta_rad,omega_rad_s,torque_Nm,torque_elastic_Nm,torque_viscous_Nm,stiffness_Nm_per_rad,stick_ratio\n";
+  out.reserve(out.size() + beta.size() * 120);
+  std::size_t invalid = 0;
+  double first_invalid = NAN;
+  for (const double b : beta) {
+    const model::Moment m = model::TwistMoment(p, P, b, omega, *ev);
+    if (!m.valid && invalid++ == 0) first_invalid = b;
+    for (const double v : {b, omega, m.total, m.elastic, m.viscous, m.stiffness}) {
+      out += FormatDouble(v);
+      out += ',';
+    }
+    out += FormatDouble(m.stick_ratio);
+    out += '\n';
+  }
+  if (invalid > 0) {
+    std::fprintf(stderr,
+                 "twistfit predict: warning: %zu of %zu points are outside the validity of the '%s' "
+                 "evaluator (first at beta = %s rad)%s\n",
+                 invalid, beta.size(), o.evaluator.c_str(), FormatDouble(first_invalid).c_str(),
+                 *ev == model::Evaluator::kSeries ? ": the two-term series has no stick radius beyond x = 33/128"
+                                                  : ": the seed's route does not converge there");
+  }
+  WriteOutput(o.output, out);
+  return 0;
+}
+
+}  // namespace
+
+void SetupPredict(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<PredictOptions>();
+  CLI::App* sub = app.add_subcommand("predict", "Torque against twist from the model (CSV on stdout)");
+  sub->add_option("--mu", opt->mu.text, "Friction coefficient")->required();
+  sub->add_option("--G", opt->G.text, "Effective shear modulus of the pair (e.g. 3.42MPa)")->required();
+  sub->add_option("--eta", opt->eta.text, "Effective viscosity (e.g. 6658Pa.s)")->capture_default_str();
+  sub->add_option("--a", opt->a.text, "Contact radius (e.g. 5mm)")->required();
+  sub->add_option("--P", opt->P.text, "Normal force (e.g. 20.05N)")->required();
+  sub->add_option("--omega", opt->omega.text, "Constant twist rate (e.g. 0.1rad/s)")->capture_default_str();
+  sub->add_option("--beta", opt->beta_range, "Twist grid LO:HI:N (N points, inclusive; rad or with unit)");
+  sub->add_option("--beta-list", opt->beta_list, "Twist angles v1,v2,... (rad or with unit)");
+  sub->add_option("--evaluator", opt->evaluator, "Master-curve evaluator: exact|fast|lubkin|series")
+      ->capture_default_str();
+  sub->add_option("-o,--output", opt->output, "Write the CSV here instead of stdout (atomically)");
+  sub->callback([opt, exit_code] { *exit_code = RunPredict(*opt); });
+}
+
+}  // namespace twistfit::cli

@@ -1,0 +1,43 @@
+// Runs the built twistfit binary (TWISTFIT_BINARY) through the shell and captures its output.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace twistfit::testing {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// `args` is appended to the binary's path as shell words.
+inline RunResult RunTwistfit(const std::string& args) {
+  static int counter = 0;
+  const std::string err_path = ::testing::TempDir() + "twistfit_err_" + std::to_string(++counter);
+  const std::string cmd = std::string("'") + TWISTFIT_BINARY + "' " + args + " 2>'" + err_path + "'";
+  RunResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[65536];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = ReadFile(err_path);
+  std::remove(err_path.c_str());
+  return r;
+}
+
+}  // namespace twistfit::testing
