@@ -24,6 +24,10 @@ using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eig
 
 std::string Num(double v) { return FormatDouble(v); }
 
+// Prior residuals are re-scaled by the data's s until it changes by less than this.
+constexpr double kPriorScaleTolerance = 1e-6;
+constexpr int kMaxPriorPasses = 10;
+
 // ---------------------------------------------------------------------------------------------
 // Parameter mapping theta <-> solver variable u.
 struct Mapping {
@@ -650,11 +654,11 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   }
   // Prior passes: express prior residuals in units of the data residuals.
   if (!core.priors.empty()) {
-    for (int pass = 0; pass < 4; ++pass) {
+    for (int pass = 0; pass < kMaxPriorPasses; ++pass) {
       std::vector<double> rr;
       EvalData(core, best.theta, rr, nullptr);
       const double s_new = std::max(std::sqrt(SumSq(rr) / dof0), 1e-300);
-      if (std::abs(s_new - prior_weight) <= 1e-3 * prior_weight) break;
+      if (std::abs(s_new - prior_weight) <= kPriorScaleTolerance * prior_weight) break;
       prior_weight = s_new;
       SolveOutcome o = SolveOnce(core, free_idx, best.theta, nullptr, prior_weight);
       ++res.solver.prior_passes;

@@ -14,7 +14,7 @@
 //     every independent segment (file / test) listed in Problem::segment_starts.
 //   * Gaussian priors are extra residuals, not data: a prior residual is expressed in units of
 //     the data residuals by the factor s_w = current estimate of sigma (from the data residuals
-//     only), re-estimated and refitted until it changes by < 0.1 % (at most 4 passes). So the
+//     only), re-estimated and refitted until it changes by < 1e-6 (at most 10 passes). So the
 //     posterior covariance below is (J_d^T J_d / s^2 + diag(1/sd^2))^-1 as it should be.
 //     n, SSE, s^2, R^2, AICc, BIC and the diagnostics use the data residuals only.
 //   * Scaling: the solver sees u_j = theta_j / scale_j (Transform::kLinear) or
