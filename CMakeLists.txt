@@ -26,6 +26,10 @@ find_package(Threads REQUIRED)
 # One interface target carries the warning flags and build-wide options.
 add_library(twistfit_warnings INTERFACE)
 target_compile_options(twistfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# GCC 12 reports false -Wrestrict positives inside std::string (GCC bug 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(twistfit_warnings INTERFACE -Wno-restrict)
+endif()
 add_library(twistfit_flags INTERFACE)
 # -fno-math-errno lets GCC vectorise loops that call sqrt; errno is never read here.
 target_compile_options(twistfit_flags INTERFACE -fno-math-errno)

@@ -1,9 +1,13 @@
-# One library per layer: common <- model <- io <- fit. Apps link them; tests link them too.
+# One library per layer: common <- model <- io, fit (generic engine) <- analysis (torsion fits).
+# Apps link them; tests link them too.
 option(TWISTFIT_WITH_IO "Build the ingest layer (inspect, convert, fit)" ON)
 option(TWISTFIT_WITH_FIT "Build the fitting layer (fit)" ON)
-foreach(layer common model io fit)
+foreach(layer common model io fit analysis)
   string(TOUPPER ${layer} LAYER)
   if(DEFINED TWISTFIT_WITH_${LAYER} AND NOT TWISTFIT_WITH_${LAYER})
+    continue()
+  endif()
+  if(layer STREQUAL "analysis" AND NOT (TARGET twistfit::io AND TARGET twistfit::fit))
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/twistfit/${layer}/CMakeLists.txt)

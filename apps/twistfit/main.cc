@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   twistfit::cli::SetupInspect(app, &exit_code);
   twistfit::cli::SetupConvert(app, &exit_code);
 #endif
-#ifdef TWISTFIT_HAVE_FIT
+#ifdef TWISTFIT_HAVE_ANALYSIS
   twistfit::cli::SetupFit(app, &exit_code);
 #endif
   try {

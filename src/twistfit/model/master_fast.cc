@@ -119,7 +119,9 @@ MasterPoint FastMaster(double x) {
   const double kp = kp0 * (1 - L0 * kp0 * kp0 / 4);
   const double kp3 = kp * kp * kp;
   const double q = kp * kp;
-  const double E = 1 + q / 2 * (std::log(4 / kp) - 0.5);
+  // E(k) = 1 + q/2 (ln(4/kp) - 1/2) + O(q^2 ln kp), with ln(4/kp) = L0 to O(q L0) (and no
+  // overflow of 4/kp when kp underflows: q = 0 then).
+  const double E = 1 + q / 2 * (L0 - 0.5);
   return {kFullSlipF, 16 * kp3 / 3, -64 * std::numbers::pi * kp3 / (3 * E), kp, true};
 }
 

@@ -1,0 +1,215 @@
+// twistfit fit — contact parameters of one test (or several, jointly) (docs/cli.md, "fit").
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "fit_report.h"
+#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/common/error.h"
+#include "twistfit/common/format.h"
+#include "twistfit/io/reader.h"
+
+namespace twistfit::cli {
+namespace {
+
+struct FitCliOptions {
+  std::vector<std::string> files;
+  std::string step;
+  QuantityOption P{"", Dimension::kForce, "P"};
+  QuantityOption a{"", Dimension::kLength, "a"};
+  QuantityOption a_sd{"", Dimension::kLength, "a-sd"};
+  std::string a_bounds, hertz;
+  std::vector<std::string> fix, bounds, start;
+  std::string model = "auto", ci = "wald", evaluator, json, plot, shared;
+  int starts = 1;
+  unsigned long long seed = 20240601;
+  double level = 0.95;
+  io::ReadOptions read;
+};
+
+Dimension DimensionOf(const std::string& name) {
+  if (name == "mu") return Dimension::kDimensionless;
+  if (name == "G") return Dimension::kPressure;
+  if (name == "eta") return Dimension::kViscosity;
+  if (name == "a") return Dimension::kLength;
+  throw UsageError("unknown parameter \"" + name + "\"; expected mu, G, eta or a");
+}
+
+analysis::ParameterSetting& SettingOf(analysis::TorsionFitOptions& o, const std::string& name) {
+  DimensionOf(name);
+  return name == "mu" ? o.mu : name == "G" ? o.G : name == "eta" ? o.eta : o.a;
+}
+
+// "NAME=VALUE" -> (name, SI value)
+std::pair<std::string, std::string> SplitAssign(const std::string& text, const char* option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError(std::string("--") + option + ": expected NAME=VALUE, found \"" + text + "\"");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+std::pair<double, double> ParseRange(const std::string& text, Dimension d, const std::string& option) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos)
+    throw UsageError("--" + option + ": expected LO:HI, found \"" + text + "\"");
+  const double lo = ParseQuantity(text.substr(0, colon), d, option);
+  const double hi = ParseQuantity(text.substr(colon + 1), d, option);
+  if (!(lo < hi)) throw UsageError("--" + option + ": LO must be below HI, found \"" + text + "\"");
+  return {lo, hi};
+}
+
+analysis::HertzTie ParseHertz(const std::string& text) {
+  analysis::HertzTie h;
+  bool haveR = false, haveNu = false;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const auto comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto [k, v] = SplitAssign(item, "hertz");
+    if (k == "R") h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), haveR = true;
+    else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), haveNu = true;
+    else throw UsageError("--hertz: expected R=... and nu=..., found \"" + k + "\"");
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (!haveR || !haveNu || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
+    throw UsageError("--hertz: expected R=RADIUS,nu=POISSON with R > 0 and 0 <= nu < 0.5, found \"" + text + "\"");
+  return h;
+}
+
+analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
+  analysis::TorsionFitOptions o;
+  const auto model = analysis::ModelChoiceFromString(c.model);
+  if (!model) throw UsageError("--model: expected auto, elastic or viscoelastic, found \"" + c.model + "\"");
+  o.model = *model;
+  const auto ci = fit::StringToIntervalMethod(c.ci);
+  if (!ci) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + c.ci + "\"");
+  o.engine.interval_method = *ci;
+  if (!c.evaluator.empty()) {
+    const auto ev = model::EvaluatorFromName(c.evaluator);
+    if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + c.evaluator + "\"");
+    o.evaluator = *ev;
+  }
+  if (c.starts < 1) throw UsageError("--starts: must be at least 1");
+  o.engine.num_starts = c.starts;
+  o.engine.seed = c.seed;
+  if (!(c.level > 0 && c.level < 1)) throw UsageError("--level: must be in (0, 1)");
+  o.engine.confidence_level = c.level;
+  if (c.a.given()) {
+    if (c.a_sd.given()) {
+      o.a_prior_mean = c.a.si();
+      o.a_prior_sd = c.a_sd.si();
+      if (!(*o.a_prior_sd > 0)) throw UsageError("--a-sd: must be positive");
+    } else {
+      o.a.fixed = c.a.si();
+    }
+    if (!(c.a.si() > 0)) throw UsageError("--a: must be positive");
+  } else if (c.a_sd.given()) {
+    throw UsageError("--a-sd needs --a (the measured contact radius)");
+  }
+  if (!c.a_bounds.empty()) {
+    const auto [lo, hi] = ParseRange(c.a_bounds, Dimension::kLength, "a-bounds");
+    o.a_min = lo, o.a_max = hi;
+  }
+  if (!c.hertz.empty()) o.hertz = ParseHertz(c.hertz);
+  for (const auto& f : c.fix) {
+    const auto [k, v] = SplitAssign(f, "fix");
+    SettingOf(o, k).fixed = ParseQuantity(v, DimensionOf(k), "fix " + k);
+  }
+  for (const auto& s : c.start) {
+    const auto [k, v] = SplitAssign(s, "start");
+    SettingOf(o, k).start = ParseQuantity(v, DimensionOf(k), "start " + k);
+  }
+  for (const auto& b : c.bounds) {
+    const auto [k, v] = SplitAssign(b, "bounds");
+    const auto [lo, hi] = ParseRange(v, DimensionOf(k), "bounds " + k);
+    SettingOf(o, k).lower = lo;
+    SettingOf(o, k).upper = hi;
+  }
+  if (!c.shared.empty()) {
+    // --shared mu,G,eta: every other parameter is estimated per file.
+    std::vector<std::string> shared;
+    std::size_t start = 0;
+    while (start <= c.shared.size()) {
+      const auto comma = c.shared.find(',', start);
+      shared.push_back(c.shared.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      DimensionOf(shared.back());
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    for (const char* n : {"mu", "G", "eta", "a"})
+      if (std::find(shared.begin(), shared.end(), n) == shared.end()) o.per_test.push_back(n);
+  }
+  return o;
+}
+
+int RunFit(const FitCliOptions& c) {
+  const analysis::TorsionFitOptions o = BuildOptions(c);
+  const std::optional<double> P = c.P.si_if_given();
+  if (P && !(*P > 0)) throw UsageError("--P: must be positive");
+  std::vector<analysis::TorsionTest> tests;
+  for (const auto& file : c.files) {
+    io::ReadOptions ro = c.read;
+    ro.step = c.step;
+    const io::Dataset ds = io::ReadFile(file, ro);
+    for (const auto& w : ds.warnings) std::fprintf(stderr, "twistfit fit: %s: %s\n", file.c_str(), w.c_str());
+    for (auto& t : analysis::TestsFromDataset(ds, c.step, P)) tests.push_back(std::move(t));
+  }
+  if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
+  const analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);
+  const std::string json = analysis::ToJson(r, c.files).dump(2) + "\n";
+  const std::string table = FitReportTable(r, tests);
+  if (c.json == "-") {
+    WriteOutput("-", json);
+    std::fputs(table.c_str(), stderr);
+  } else {
+    std::fputs(table.c_str(), stdout);
+    if (!c.json.empty()) WriteOutput(c.json, json);
+  }
+  if (!c.plot.empty()) WriteFitPlot(c.plot, r);
+  if (r.status == "invalid") return 2;
+  return r.usable() ? 0 : 1;
+}
+
+}  // namespace
+
+void SetupFit(CLI::App& app, int* exit_code) {
+  auto opt = std::make_shared<FitCliOptions>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit mu, G, eta and a to torque-twist data, with confidence intervals");
+  sub->add_option("files", opt->files, "Rheometer exports (several: a joint fit)")->required();
+  sub->add_option("--step", opt->step, "Step to fit: number or exact name (default: every step with angle and torque)");
+  sub->add_option("--P", opt->P.text, "Normal force, overriding the file's channel (e.g. 20N)");
+  sub->add_option("--a", opt->a.text, "Measured contact radius (fixed, or the mean of a prior with --a-sd)");
+  sub->add_option("--a-sd", opt->a_sd.text, "Standard uncertainty of --a (Gaussian prior)");
+  sub->add_option("--a-bounds", opt->a_bounds, "Range of a, LO:HI (e.g. 4mm:7mm)");
+  sub->add_option("--hertz", opt->hertz, "Tie a to the load by Hertz: R=RADIUS,nu=POISSON");
+  sub->add_option("--fix", opt->fix, "Hold a parameter: NAME=VALUE (repeatable)");
+  sub->add_option("--bounds", opt->bounds, "Bounds of a parameter: NAME=LO:HI (repeatable)");
+  sub->add_option("--start", opt->start, "Start value: NAME=VALUE (default: from the data)");
+  sub->add_option("--model", opt->model, "auto|elastic|viscoelastic")->capture_default_str();
+  sub->add_option("--ci", opt->ci, "Interval method: wald|profile|bootstrap")->capture_default_str();
+  sub->add_option("--level", opt->level, "Confidence level")->capture_default_str();
+  sub->add_option("--evaluator", opt->evaluator, "Force the master-curve evaluator: exact|fast|lubkin|series");
+  sub->add_option("--starts", opt->starts, "Number of solver starts (multi-start)")->capture_default_str();
+  sub->add_option("--seed", opt->seed, "Seed of multi-start and bootstrap")->capture_default_str();
+  sub->add_option("--shared", opt->shared, "Joint fit: parameters shared by all files (the rest per file)");
+  sub->add_option("--json", opt->json, "Write the JSON report here ('-' = stdout)");
+  sub->add_option("--plot", opt->plot, "Draw data, fit and residuals to this SVG (gnuplot)");
+  sub->add_option("--format", opt->read.format, "Force the input format");
+  sub->add_option("--torque-column", opt->read.torque_column, "Torque column name or #K");
+  sub->add_option("--angle-column", opt->read.angle_column, "Twist-angle column name or #K");
+  sub->add_option("--velocity-column", opt->read.velocity_column, "Angular-velocity column name or #K");
+  sub->add_option("--normal-force-column", opt->read.normal_force_column, "Normal-force column name or #K");
+  sub->add_option("--time-column", opt->read.time_column, "Time column name or #K");
+  sub->callback([opt, exit_code] { *exit_code = RunFit(*opt); });
+}
+
+}  // namespace twistfit::cli

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The test command of the README: set-up (packages, configure, build), then the whole suite,
+# then the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer.
+# Usage: scripts/test.sh            (both builds)
+#        TWISTFIT_NO_SANITIZE=1 scripts/test.sh   (the release build only, for quick local runs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS=$(nproc)
+
+scripts/setup.sh build
+ctest --test-dir build --output-on-failure -j"$JOBS"
+
+if [ -z "${TWISTFIT_NO_SANITIZE:-}" ]; then
+  echo "== the suite again under ASan + UBSan ==" >&2
+  scripts/setup.sh build-asan -DTWISTFIT_SANITIZE=ON -DTWISTFIT_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$JOBS"
+fi

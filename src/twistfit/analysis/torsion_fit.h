@@ -1,0 +1,139 @@
+// twistfit/analysis/torsion_fit.h — contact parameters from torsion tests: the torsion model
+// (twistfit::model) fitted with the generic engine (twistfit::fit) to data read by twistfit::io.
+//
+// THE FIT
+//   Data: one or more tests (curves), each with per-point twist beta_i [rad], torque M_i [N.m],
+//   twist rate omega_i [rad/s] and normal force P_i [N]. Residuals r_i = M_i - M(beta_i; theta),
+//   unweighted, in time order, one segment per test.
+//   Model (torsion.h): M = mu P a f(x) + eta omega a^3 f'(x), x = G a^2 (beta - beta_0)/(mu P),
+//   on the branch selected automatically per test:
+//     virgin loading — the test starts at rest (|M| at its first point below 5 % of its range):
+//                      beta_0 = beta of the first point;
+//     Masing branch  — the test starts at a turning point (beta*, M*):
+//                      M = M* + 2 M_e(x/2) + eta omega a^3 f'(x/2) (masing.h).
+//   The branch is the first monotone run of beta (a reversal ends it).
+//   Parameters mu [-], G [Pa], eta [Pa.s], a [m]; each estimated within bounds, fixed, or with a
+//   Gaussian prior; with Hertz (R, nu) a is not a parameter but a_i = (3 P_i R (1 - nu)/(8 G))^(1/3)
+//   (E* = 2 G/(1 - nu) for two identical spheres with the pair's G, and for a sphere on a rigid
+//   plate alike). The solver sees log(theta) (all four are positive scales).
+//   Several tests: parameters are shared unless listed in per_test (then one per test, named
+//   NAME_K, K = 1-based test number).
+//
+// IDENTIFIABILITY (docs/model.md)
+//   From one curve with P known only three combinations are determined: the slip torque
+//   M_max = 3 pi mu P a/16, the initial stiffness S0 = 16 G a^3/3 and the time constant eta/G.
+//   (mu/l, G/l^3, eta/l^3, l a) gives the same curve for every l. So when a is free with no
+//   prior and no Hertz tie, the fit is made at a = a_ref (fixed) and the result has status
+//   not_identifiable: mu, G, eta get no interval, their range over a_bounds is reported, and the
+//   three combinations (which do not depend on a_ref) get intervals. Other degeneracies are
+//   detected from the singular values of the scaled Jacobian (fit::Identifiability). A static
+//   ramp (|omega| tiny) cannot determine eta: the elastic model is chosen and a warning says so.
+//
+// MODEL CHOICE ("model no more than the scene needs")
+//   kAuto fits the elastic (eta = 0) and the viscoelastic model and keeps the viscoelastic one
+//   only when its AICc is lower by more than 2 (and eta is determined); the reason is reported.
+//   The master curve is evaluated with `fast` (the exact curve to <= 4 ulp); the two-term series
+//   is chosen instead when every point lies within its validity (x <= 33/128) and its largest
+//   deviation from the exact curve at the fitted parameters is below sigma/10 (then it is the
+//   simpler model that explains the data equally well), and the fit is repeated with it.
+//
+// DERIVED QUANTITIES: torque_max_Nm (with P = the mean normal force), stiffness0_Nm_per_rad,
+//   time_constant_s, with delta-method intervals from the engine's covariance (Student t with the
+//   engine's dof), or, when mu, G, eta are not identifiable, from the fit at a_ref.
+//
+// Thread-safety: FitTorsion is a pure function of (tests, options).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "twistfit/fit/least_squares.h"
+#include "twistfit/model/master_curve.h"
+
+namespace twistfit::analysis {
+
+struct TorsionTest {
+  std::string source;          // "file" or "file#step", for messages and the report
+  std::vector<double> time_s;  // optional (may be empty)
+  std::vector<double> beta_rad, torque_Nm, omega_rad_s, P_N;  // same length
+};
+
+enum class ModelChoice { kAuto, kElastic, kViscoelastic };
+const char* ToString(ModelChoice m);  // "auto", "elastic", "viscoelastic"
+std::optional<ModelChoice> ModelChoiceFromString(const std::string& s);
+
+struct ParameterSetting {
+  std::optional<double> fixed;  // hold at this value
+  std::optional<double> start;  // else from the data
+  std::optional<double> lower, upper;  // else the physical defaults (DefaultBounds)
+  std::optional<double> prior_sd;      // with `start`/`fixed` value as prior mean: see a
+};
+
+struct HertzTie {
+  double R = 0;   // relative radius [m]
+  double nu = 0;  // Poisson's ratio
+};
+
+struct TorsionFitOptions {
+  ModelChoice model = ModelChoice::kAuto;
+  std::optional<model::Evaluator> evaluator;  // unset: fast, or series where adequate
+  ParameterSetting mu, G, eta, a;
+  std::optional<double> a_prior_mean, a_prior_sd;  // --a 5.6mm --a-sd 0.3mm
+  std::optional<double> a_min, a_max;              // --a-bounds
+  std::optional<HertzTie> hertz;
+  std::vector<std::string> per_test;  // parameter names estimated per test
+  fit::FitOptions engine;             // interval method, level, starts, seed, ...
+};
+
+// Physical default bounds (SI): mu [1e-3, 5], G [1e2, 1e11] Pa, eta [0, 1e9] Pa.s
+// (eta > 0 strictly on a log scale: [1e-6, 1e9]), a [1e-5, 0.2] m.
+struct Bounds {
+  double lower, upper;
+};
+Bounds DefaultBounds(const std::string& name);
+
+struct DerivedQuantity {
+  double value = 0;
+  std::optional<double> standard_error;
+  std::optional<fit::Interval> ci;
+  std::string note;
+};
+
+struct TorsionFitResult {
+  std::string status;  // "ok", "not_converged", "not_identifiable", "invalid", ...
+  std::vector<std::string> warnings;
+  std::string model_name;  // "elastic" | "viscoelastic"
+  model::Evaluator evaluator = model::Evaluator::kFast;
+  std::string model_reason;
+  fit::FitResult core;  // the chosen fit, parameters in the order mu, G, eta, a (+ per test)
+  // Ranges of mu, G, eta over the a bounds when they are not identifiable.
+  struct Range {
+    std::string name;
+    double lo, hi;
+  };
+  std::vector<Range> ranges;
+  std::optional<double> a_reference;  // the a the fit was made at when a is not identifiable
+  DerivedQuantity torque_max, stiffness0, time_constant;
+  struct Branch {
+    std::string kind;  // "virgin" | "masing"
+    std::size_t first = 0, last = 0;  // indices in the test's arrays (inclusive)
+    double beta0 = 0, torque0 = 0;
+  };
+  std::vector<Branch> branches;  // one per test
+  std::vector<double> fitted;    // model torque at the fitted points, concatenated over tests
+  std::vector<double> fitted_beta;
+  std::vector<double> fitted_torque;
+  bool usable() const { return status == "ok" || status == "not_identifiable"; }
+};
+
+// Fits. Throws UsageError for contradictory options (e.g. --a and --hertz together) and for
+// tests with too few points; all numerical outcomes are in the result.
+TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& options);
+
+// The JSON report of docs/cli.md ("schema": "twistfit.fit/1").
+nlohmann::ordered_json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files);
+
+}  // namespace twistfit::analysis

@@ -1,0 +1,90 @@
+// The `fit` JSON report (docs/cli.md). Never NaN: an absent quantity is an absent key.
+#include <cmath>
+
+#include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/fit/fit_json.h"
+
+namespace twistfit::analysis {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+void PutIfFinite(Json& j, const char* key, double v) {
+  if (std::isfinite(v)) j[key] = v;
+}
+
+Json Derived(const DerivedQuantity& q, const char* method) {
+  Json j;
+  PutIfFinite(j, "value", q.value);
+  if (q.standard_error) j["stderr"] = *q.standard_error;
+  if (q.ci) {
+    j["ci95"] = {q.ci->lower, q.ci->upper};
+    j["ci_method"] = method;
+  }
+  if (!q.note.empty()) j["note"] = q.note;
+  return j;
+}
+
+}  // namespace
+
+Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
+  const fit::FitResult& c = r.core;
+  Json j;
+  j["schema"] = "twistfit.fit/1";
+  j["files"] = files;
+  j["n"] = c.n;
+  j["dof"] = c.dof;
+  j["model"] = {{"name", r.model_name}, {"evaluator", model::EvaluatorName(r.evaluator)}, {"reason", r.model_reason}};
+  j["status"] = r.status;
+  j["warnings"] = r.warnings;
+  Json params = Json::object();
+  const bool not_id = r.a_reference.has_value();
+  for (const auto& p : c.parameters) {
+    Json q;
+    PutIfFinite(q, "value", p.value);
+    const bool base_not_id = not_id && (p.name == "mu" || p.name == "G" || p.name == "eta" || p.name == "a");
+    if (!base_not_id) {
+      if (p.standard_error) q["stderr"] = *p.standard_error;
+      if (p.ci) {
+        q["ci95"] = {p.ci->lower, p.ci->upper};
+        if (p.ci->one_sided) q["ci_one_sided"] = true;
+      }
+    }
+    q["ci_method"] = fit::ToString(p.ci_method);
+    q["status"] = fit::ToString(p.status);
+    if (base_not_id) {
+      q["identifiable"] = false;
+      for (const auto& rg : r.ranges)
+        if (rg.name == p.name) q["range_over_a_bounds"] = {rg.lo, rg.hi};
+      if (p.name == "a") q["note"] = "held at the reference radius: a cannot be fitted from one torque-twist curve";
+      else q["note"] = "value at a = a_reference; not determined by the data";
+    } else if (!p.note.empty()) {
+      q["note"] = p.note;
+    }
+    params[p.name] = q;
+  }
+  if (!params.contains("a") && r.a_reference) params["a"] = {{"value", *r.a_reference}, {"status", "fixed"}};
+  j["parameters"] = params;
+  if (r.a_reference) j["a_reference_m"] = *r.a_reference;
+  const char* method = "delta";
+  j["derived"] = {{"torque_max_Nm", Derived(r.torque_max, method)},
+                  {"stiffness0_Nm_per_rad", Derived(r.stiffness0, method)},
+                  {"time_constant_s", Derived(r.time_constant, method)}};
+  j["sse"] = c.sse;
+  j["sigma"] = c.sigma;
+  if (c.r2) j["r2"] = *c.r2;
+  if (c.aicc) j["aicc"] = *c.aicc;
+  PutIfFinite(j, "bic", c.bic);
+  const Json engine = fit::ToOrderedJson(c);
+  j["residuals"] = engine.contains("residuals") ? engine["residuals"] : Json::object();
+  j["identifiability"] = engine.contains("identifiability") ? engine["identifiability"] : Json::object();
+  j["solver"] = engine.contains("solver") ? engine["solver"] : Json::object();
+  Json br = Json::array();
+  for (const auto& b : r.branches)
+    br.push_back({{"kind", b.kind}, {"first_row", b.first}, {"last_row", b.last}, {"beta0_rad", b.beta0},
+                  {"torque0_Nm", b.torque0}});
+  j["branches"] = br;
+  return j;
+}
+
+}  // namespace twistfit::analysis
