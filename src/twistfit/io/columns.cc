@@ -244,7 +244,7 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
       if (hits.size() > 1) {
         std::string list;
         for (int h : hits) list += (list.empty() ? "" : ", ") + std::to_string(h + 1);
-        ctx_.Fail(units_line ? units_line - 1 : step_.first_line, 0,
+        ctx_.Fail(units_line, 0,
                   std::string("expected one column named ") + Quote(ov) + " for " + kOptionNames[q] +
                       ", found columns " + list + "; select one by index, e.g. " + kOptionNames[q] + " '#" +
                       std::to_string(hits[0] + 1) + "'");
@@ -288,6 +288,9 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
     c.used = true;
     used_field_[q] = chosen;
     scale_[q] = *scale;
+    // -183.214 uN.m is -1.83214e-4 N.m: dividing by 1e6 rounds once, multiplying by 1e-6 (inexact) twice.
+    const double inv = std::round(1.0 / *scale);
+    divisor_[q] = *scale < 1 && inv * *scale == 1.0 && inv <= 1e18 ? inv : 0.0;
   }
   std::vector<double>* chans[kNumQuantities] = {&step_.torque_Nm, &step_.angle_rad, &step_.angular_velocity_rad_s,
                                                 &step_.normal_force_N, &step_.time_s};
@@ -325,7 +328,7 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     double v = 0;
     switch (ParseNumber(cell, ctx_.decimal, &v)) {
       case NumberStatus::kOk:
-        values[q] = v * scale_[q];
+        values[q] = divisor_[q] != 0 ? v / divisor_[q] : v * scale_[q];
         any_value = true;
         break;
       case NumberStatus::kUnderflow:

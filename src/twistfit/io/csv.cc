@@ -40,7 +40,7 @@ Block LongestBlock(const std::vector<std::vector<std::string>>& rows) {
     } else {
       cur = Block{i, 1, w};
     }
-    if (w >= 2 && (cur.length > best.length || (cur.length == best.length && w > best.width))) best = cur;
+    if (w >= 2 && cur.length > best.length) best = cur;  // ties: the earlier block
   }
   return best;
 }

@@ -80,6 +80,7 @@ class StepBuilder {
   std::size_t nfields_ = 0;
   int used_field_[kNumQuantities] = {-1, -1, -1, -1, -1};
   double scale_[kNumQuantities] = {1, 1, 1, 1, 1};
+  double divisor_[kNumQuantities] = {0, 0, 0, 0, 0};  // scale = 1/divisor exactly (1e-3, 1e-6): divide instead
   std::vector<double>* channel_[kNumQuantities] = {};
   std::size_t missing_[kNumQuantities] = {};
   std::vector<std::uint64_t> missing_lines_;

@@ -158,13 +158,26 @@ Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, cons
   ds.format = options.format.empty() ? DetectFormat(bytes, enc, display_path) : options.format;
   LineSource src(bytes, enc, display_path);
   ReadContext ctx(options, ds, src, bytes, enc);
-  if (ds.format == "trios-text") ctx.delimiter = '\t', ReadTriosText(ctx);
-  else if (ds.format == "trios-csv") ctx.delimiter = ',', ReadTriosText(ctx);
-  else if (ds.format == "trios-lims") ctx.delimiter = '\t', ReadTriosLims(ctx);
-  else if (ds.format == "rheocompass") ReadRheoCompass(ctx);
-  else if (ds.format == "rspace") ctx.delimiter = ';', ctx.decimal = ',', ReadRspace(ctx);
-  else if (ds.format == "rheowin") ctx.delimiter = ';', ctx.decimal = ',', ReadRheoWin(ctx);
-  else ReadCsv(ctx);
+  try {
+    if (ds.format == "trios-text" || ds.format == "trios-csv") {
+      ctx.delimiter = ds.format == "trios-text" ? '\t' : ',';
+      ReadTriosText(ctx);
+    } else if (ds.format == "trios-lims") {
+      ReadTriosLims(ctx);
+    } else if (ds.format == "rheocompass") {
+      ReadRheoCompass(ctx);
+    } else if (ds.format == "rspace") {
+      ReadRspace(ctx);
+    } else if (ds.format == "rheowin") {
+      ReadRheoWin(ctx);
+    } else {
+      ReadCsv(ctx);
+    }
+  } catch (const InputError& e) {
+    // Errors raised below the readers (quoting, line length) do not know the dialect yet.
+    if (e.message().find(" [dialect: ") != std::string::npos) throw;
+    throw InputError(e.location(), e.message() + ctx.DialectText());
+  }
   ds.delimiter = std::string(1, ctx.delimiter);
   ds.decimal = std::string(1, ctx.decimal);
   if (src.mixed_endings()) ctx.Warn("mixed line endings (\\n, \\r\\n, \\r); each counts as one line");

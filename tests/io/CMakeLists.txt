@@ -1,0 +1,12 @@
+twistfit_add_test(test_io SOURCES
+  test_io_samples.cc test_io_formats.cc test_io_bad_input.cc test_io_cli.cc test_io_units.cc
+  LIBS twistfit::io)
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+# The CLI tests run the built binary.
+add_dependencies(test_io twistfit)
+# Regression inputs of the fuzzer are replayed by test_io (FuzzCorpus.*); the libFuzzer target
+# itself is built only with -DTWISTFIT_FUZZ=ON and clang.
+target_compile_definitions(test_io PRIVATE TWISTFIT_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus")
+if(TWISTFIT_FUZZ)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/fuzz ${CMAKE_BINARY_DIR}/tests/fuzz)
+endif()

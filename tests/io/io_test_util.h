@@ -1,0 +1,71 @@
+// Helpers for the io tests: temporary files and running the built CLI (TWISTFIT_BINARY).
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "twistfit/io/reader.h"
+
+namespace twistfit::io::testing {
+
+inline std::string TempDir() {
+  static const std::string dir = [] {
+    std::string t = (std::filesystem::temp_directory_path() / ("twistfit_io_test_" + std::to_string(::getpid()))).string();
+    std::filesystem::create_directories(t);
+    return t;
+  }();
+  return dir;
+}
+
+// Writes `bytes` to TempDir()/name and returns the path.
+inline std::string WriteTemp(const std::string& name, const std::string& bytes) {
+  const std::string path = TempDir() + "/" + name;
+  std::ofstream f(path, std::ios::binary);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+inline std::string ReadAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs the twistfit binary with `args` (already shell-quoted where needed).
+inline RunResult RunTwistfit(const std::string& args) {
+  static int counter = 0;
+  const std::string base = TempDir() + "/run" + std::to_string(++counter);
+  const std::string cmd = std::string("'") + TWISTFIT_BINARY + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
+  const int st = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = ReadAll(base + ".out");
+  r.err = ReadAll(base + ".err");
+  return r;
+}
+
+inline std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+template <class F>
+ReadOptions Opts(F set) {
+  ReadOptions o;
+  set(o);
+  return o;
+}
+
+inline std::string SharedSample(const std::string& name) { return std::string(TWISTFIT_SHARED_DIR) + "/samples/" + name; }
+
+}  // namespace twistfit::io::testing

@@ -1,0 +1,81 @@
+// The number parser (bad-input #21-#23) and the unit spellings of the issue, through a column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "twistfit/io/number.h"
+#include "twistfit/io/reader.h"
+
+namespace twistfit::io {
+namespace {
+
+double Parse(std::string_view s, char dec = '.') {
+  double v = -12345;
+  EXPECT_EQ(ParseNumber(s, dec, &v), NumberStatus::kOk) << s;
+  return v;
+}
+
+TEST(Number, SyntaxAcceptedLikeNistFiles) {
+  EXPECT_EQ(Parse(".5"), 0.5);
+  EXPECT_EQ(Parse("5."), 5.0);
+  EXPECT_EQ(Parse("1E-0"), 1.0);
+  EXPECT_EQ(Parse("1.5E+3"), 1500.0);
+  EXPECT_EQ(Parse("+2.25"), 2.25);
+  EXPECT_EQ(Parse("  -3 "), -3.0);
+  EXPECT_EQ(Parse("9.06666682567447E-06"), 9.06666682567447E-06);
+  EXPECT_EQ(Parse("4,75275E+003", ','), 4752.75);
+  EXPECT_EQ(Parse("-0,09", ','), -0.09);
+}
+
+TEST(Number, MissingBadNonFiniteUnderflow) {
+  double v = 7;
+  for (std::string_view m : {"", " ", "NaN", "nan", "NA", "N/A", "n/a", "NULL", "null", "None", "--", "#N/A", "-1.#IND", "<NA>"})
+    EXPECT_EQ(ParseNumber(m, '.', &v), NumberStatus::kMissing) << m;
+  EXPECT_EQ(v, 7);  // never written: a missing cell is not 0
+  for (std::string_view b : {"0xB6453", "abc", "1,5", "10/17/2022", "1.2.3", "1e", "FRT", "++1"})
+    EXPECT_EQ(ParseNumber(b, '.', &v), NumberStatus::kBad) << b;
+  EXPECT_EQ(ParseNumber("1.5", ',', &v), NumberStatus::kBad);
+  for (std::string_view n : {"inf", "-Infinity", "INF", "1e999", "-1e400"})
+    EXPECT_EQ(ParseNumber(n, '.', &v), NumberStatus::kNonFinite) << n;
+  EXPECT_EQ(ParseNumber("1e-400", '.', &v), NumberStatus::kUnderflow);
+  EXPECT_EQ(v, 0.0);
+}
+
+struct UnitCase {
+  const char* header;
+  const char* unit;
+  double value_si;  // of the cell "2"
+};
+
+TEST(Units, IssueTableThroughColumns) {
+  const double pi = std::numbers::pi;
+  const UnitCase cases[] = {
+      {"Torque", "N.m", 2},         {"Torque", "mN.m", 2e-3},    {"Torque", "uN.m", 2e-6},
+      {"Torque", "\xC2\xB5N.m", 2e-6}, {"Torque", "nN.m", 2e-9}, {"Torque", "g.cm", 2 * 9.80665e-5},
+      {"Torque", "N m", 2},         {"Torque", "\xC2\xB5Nm", 2e-6},
+      {"Angle", "rad", 2},          {"Angle", "mrad", 2e-3},     {"Angle", "\xC2\xB5rad", 2e-6},
+      {"Angle", "deg", 2 * pi / 180}, {"Angle", "\xC2\xB0", 2 * pi / 180},
+      {"Velocity", "rad/s", 2},     {"Velocity", "1/min", 2 * 2 * pi / 60}, {"Velocity", "rpm", 2 * 2 * pi / 60},
+      {"Velocity", "deg/s", 2 * pi / 180},
+      {"Normal force", "N", 2},     {"Normal force", "mN", 2e-3}, {"Normal force", "kN", 2e3},
+      {"Time", "s", 2},             {"Time", "ms", 2e-3},        {"Time", "min", 120},  {"Time", "h", 7200},
+  };
+  for (const auto& c : cases) {
+    const std::string csv = std::string("x,") + c.header + " [" + c.unit + "]\n1,2\n";
+    const Dataset ds = ReadBuffer(csv, "u.csv");
+    const Step& s = ds.steps.at(0);
+    const std::vector<double>* ch = nullptr;
+    const std::string h = c.header;
+    if (h == "Torque") ch = &s.torque_Nm;
+    if (h == "Angle") ch = &s.angle_rad;
+    if (h == "Velocity") ch = &s.angular_velocity_rad_s;
+    if (h == "Normal force") ch = &s.normal_force_N;
+    if (h == "Time") ch = &s.time_s;
+    ASSERT_EQ(ch->size(), 1u) << csv;
+    EXPECT_DOUBLE_EQ((*ch)[0], c.value_si) << csv;
+  }
+}
+
+}  // namespace
+}  // namespace twistfit::io
