@@ -108,10 +108,12 @@ TEST(BadInput, R11_NoHeaderDetectedOrForced) {
   EXPECT_EQ(ds.steps[0].rows, 2u);
   EXPECT_EQ(ds.steps[0].torque_Nm[1], 4e-3);
   HasWarning(ds, "no header row (the first row is numeric); columns are named column1..column2");
-  o.no_header = true;
+  o.no_header = true;  // forced: the text cell "a" is data, in a column that is not used
+  o.torque_column = "#2";
+  o.column_units = {"column2=N.m"};
+  EXPECT_EQ(ReadBuffer("a,2\n3,4\n", "b.csv", o).steps[0].rows, 2u);
   o.torque_column = "#1";
   o.column_units = {"column1=N.m"};
-  EXPECT_EQ(ReadBuffer("a,2\n3,4\n", "b.csv", o).steps.size(), 1u);
   EXPECT_EQ(ErrorOf("a,2\n3,4\n", o), "b.csv:1:1: expected a number in column \"column1\" (torque), found \"a\"" + kComma);
 }
 // 12
@@ -229,7 +231,7 @@ TEST(BadInput, R24_HugeLine) {
 // 25
 TEST(BadInput, R25_CommentLinesOnlyInThePreamble) {
   EXPECT_EQ(ReadBuffer("# a comment\ntime (s),torque (N.m)\n1,2\n", "b.csv").steps[0].rows, 1u);
-  EXPECT_EQ(ErrorOf("time (s),torque (N.m)\n1,2\n# note\n"), "b.csv:3: expected 2 fields, saw 1" + kComma);
+  EXPECT_EQ(ErrorOf("time (s),torque (N.m)\n1,2\n# note\n3,4\n"), "b.csv:3: expected 2 fields, saw 1" + kComma);
 }
 // 26
 TEST(BadInput, R26_EmptyFileHeaderOnlyWhitespaceOnly) {

@@ -315,7 +315,7 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
       }
       ctx_.Fail(line, 0,
                 "expected " + std::to_string(nfields_) + " fields, saw " + std::to_string(fields.size()) +
-                    (fields.size() < nfields_ && last_line_hint ? " (file may be truncated)" : ""));
+                    (fields.size() < nfields_ && last_line_hint && ctx_.src.AtEnd() ? " (file may be truncated)" : ""));
     }
   }
   double values[kNumQuantities];

@@ -150,13 +150,17 @@ void ReadCsv(ReadContext& ctx) {
   // The tool's own output.
   bool own = header && names.size() == std::size(kOwnHeader);
   for (std::size_t i = 0; own && i < names.size(); ++i) own = TrimView(raw[i]) == kOwnHeader[i];
-  if (own)
-    for (std::size_t i = 0; i < names.size(); ++i) units[i] = std::string(kOwnUnits[i]);
+  // The tool's own column names carry their SI unit in the name.
+  for (std::size_t i = 0; header && i < names.size(); ++i)
+    for (std::size_t k = 1; k < std::size(kOwnHeader); ++k)
+      if (units[i].empty() && TrimView(raw[i]) == kOwnHeader[k]) units[i] = std::string(kOwnUnits[k]);
   // 6. Units row (bad-input #12).
   std::optional<std::vector<std::string>> first_data;
   std::uint64_t first_data_line = 0;
   std::uint64_t units_line = header_line;
-  if (header && rows.Next()) {
+  bool more = header && rows.Next();
+  while (more && rows.blank()) more = rows.Next();
+  if (more) {
     bool numeric = false, text = false;
     for (auto f : rows.fields()) {
       const std::string_view t = TrimView(f);

@@ -150,6 +150,14 @@ LineSource::LineSource(std::string_view bytes, EncodingInfo enc, std::string pat
   cp1252_ = enc.encoding == Encoding::kCp1252;
 }
 
+bool LineSource::AtEnd() const {
+  for (std::size_t i = pos_; i < text_.size(); ++i) {
+    const char c = text_[i];
+    if (c != '\n' && c != '\r' && c != ' ' && c != '\t') return false;
+  }
+  return true;
+}
+
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const char* base = text_.data();

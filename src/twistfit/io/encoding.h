@@ -50,6 +50,8 @@ class LineSource {
   std::uint64_t line_number() const { return line_no_; }  // of the last line returned
   bool mixed_endings() const { return (seen_lf_ + seen_crlf_ + seen_cr_) > 1; }
   const std::string& path() const { return path_; }
+  // True when only line breaks and spaces remain (the last line returned ends the data).
+  bool AtEnd() const;
 
  private:
   std::string_view text_;   // UTF-8 or cp1252 text (after the BOM / after transcoding)
