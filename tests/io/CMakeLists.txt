@@ -1,7 +1,8 @@
 twistfit_add_test(test_io SOURCES
   test_io_samples.cc test_io_formats.cc test_io_bad_input.cc test_io_cli.cc test_io_units.cc
+  test_io_fuzz_corpus.cc
   LIBS twistfit::io)
-target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/fuzz)
 # The CLI tests run the built binary.
 add_dependencies(test_io twistfit)
 # Regression inputs of the fuzzer are replayed by test_io (FuzzCorpus.*); the libFuzzer target

@@ -1,0 +1,91 @@
+// Reading speed of a large TRIOS text export (docs/performance.md "Reading exports"; the issue's
+// target is >= 200 MB/s). The benchmark writes its own synthetic file to /tmp once: raw-waveform
+// style stress-relaxation steps with the AR-G2 column set (Torque uN.m, Displacement rad,
+// Step time s, Temperature with the 32768 sentinel, Axial force N, Gap mm).
+// Environment: TWISTFIT_BENCH_IO_MB (file size, default 100).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "twistfit/io/reader.h"
+
+namespace {
+
+const std::string& BenchFile() {
+  static const std::string path = [] {
+    const char* env = std::getenv("TWISTFIT_BENCH_IO_MB");
+    const double mb = env ? std::atof(env) : 100.0;
+    const std::string p = "/tmp/twistfit_bench_io_" + std::to_string(static_cast<int>(mb)) + "MB.txt";
+    const auto want = static_cast<std::uintmax_t>(mb * 1e6);
+    if (std::filesystem::exists(p) && std::filesystem::file_size(p) >= want) return p;
+    std::FILE* f = std::fopen(p.c_str(), "wb");
+    std::fputs("Filename\tbench\nInstrument name\tARG2_bench\nProcedure name\tStress relaxation\n"
+               "[File Parameters]\nTrios version\t5.1.0.46403\n", f);
+    std::uintmax_t written = 0;
+    unsigned step = 0;
+    unsigned seed = 12345;
+    char line[256];
+    while (written < want) {
+      ++step;
+      written += static_cast<std::uintmax_t>(std::fprintf(
+          f, "[step]\nStress relaxation - %u\nTorque\tDisplacement\tStep time\tTemperature\tAxial force\tGap\n"
+             "\xC2\xB5N.m\trad\ts\t\xC2\xB0" "C\tN\tmm\n", step));
+      for (int i = 0; i < 200000 && written < want; ++i) {
+        seed = seed * 1103515245u + 12345u;
+        const double noise = static_cast<double>((seed >> 8) & 0xFFFF) / 65536.0 - 0.5;
+        const double t = i * 5.12e-4;
+        const int n = std::snprintf(line, sizeof line, "%.6g\t%.6g\t%.6g\t32768.00\t%.6g\t1.50000\n",
+                                    3323.1 * (1 + 0.01 * noise) / (1 + t), 0.05 * (1 - 1 / (1 + t)) + 1e-7 * noise,
+                                    t, -0.367599 + 1e-3 * noise);
+        std::fwrite(line, 1, static_cast<std::size_t>(n), f);
+        written += static_cast<std::uintmax_t>(n);
+      }
+      std::fputs("\n", f);
+      ++written;
+    }
+    std::fclose(f);
+    return p;
+  }();
+  return path;
+}
+
+void Run(benchmark::State& state, const twistfit::io::ReadOptions& o) {
+  const std::string& path = BenchFile();
+  const auto size = std::filesystem::file_size(path);
+  std::size_t rows = 0;
+  for (auto _ : state) {
+    const auto ds = twistfit::io::ReadFile(path, o);
+    rows = 0;
+    for (const auto& s : ds.steps) rows += s.rows;
+    benchmark::DoNotOptimize(rows);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * size));
+  state.counters["rows"] = static_cast<double>(rows);
+  state.counters["file_MB"] = static_cast<double>(size) / 1e6;
+}
+
+// Every step kept in memory (convert without --step).
+void BM_TriosTextAllSteps(benchmark::State& state) { Run(state, {}); }
+// One step kept (convert --step 2): memory follows the step, not the file.
+void BM_TriosTextOneStep(benchmark::State& state) {
+  twistfit::io::ReadOptions o;
+  o.step = "2";
+  Run(state, o);
+}
+// Nothing kept (inspect).
+void BM_TriosTextInspect(benchmark::State& state) {
+  twistfit::io::ReadOptions o;
+  o.metadata_only = true;
+  Run(state, o);
+}
+
+BENCHMARK(BM_TriosTextAllSteps)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TriosTextOneStep)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_TriosTextInspect)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
