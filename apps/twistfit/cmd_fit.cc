@@ -76,12 +76,14 @@ analysis::HertzTie ParseHertz(const std::string& text) {
     const auto [k, v] = SplitAssign(item, "hertz");
     if (k == "R") h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), haveR = true;
     else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), haveNu = true;
-    else throw UsageError("--hertz: expected R=... and nu=..., found \"" + k + "\"");
+    else if (k == "Estar") h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), haveNu = true;
+    else throw UsageError("--hertz: expected R=..., nu=... or Estar=..., found \"" + k + "\"");
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   if (!haveR || !haveNu || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
-    throw UsageError("--hertz: expected R=RADIUS,nu=POISSON with R > 0 and 0 <= nu < 0.5, found \"" + text + "\"");
+    throw UsageError("--hertz: expected R=RADIUS,nu=POISSON or R=RADIUS,Estar=MODULUS with R > 0 and 0 <= nu < 0.5, found \"" +
+                     text + "\"");
   return h;
 }
 
@@ -190,7 +192,8 @@ void SetupFit(CLI::App& app, int* exit_code) {
   sub->add_option("--a", opt->a.text, "Measured contact radius (fixed, or the mean of a prior with --a-sd)");
   sub->add_option("--a-sd", opt->a_sd.text, "Standard uncertainty of --a (Gaussian prior)");
   sub->add_option("--a-bounds", opt->a_bounds, "Range of a, LO:HI (e.g. 4mm:7mm)");
-  sub->add_option("--hertz", opt->hertz, "Tie a to the load by Hertz: R=RADIUS,nu=POISSON");
+  sub->add_option("--hertz", opt->hertz,
+                  "Tie a to the load by Hertz: R=RADIUS,Estar=MODULUS (or R=..,nu=.. with E* from G: mu and G then stay confounded)");
   sub->add_option("--fix", opt->fix, "Hold a parameter: NAME=VALUE (repeatable)");
   sub->add_option("--bounds", opt->bounds, "Bounds of a parameter: NAME=LO:HI (repeatable)");
   sub->add_option("--start", opt->start, "Start value: NAME=VALUE (default: from the data)");

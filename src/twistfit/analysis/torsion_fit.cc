@@ -62,7 +62,12 @@ Branch SelectBranch(const TorsionTest& t) {
     br.P.push_back(t.P_N[i]);
     range = std::max(range, std::fabs(t.torque_Nm[i] - br.info.torque0));
   }
-  br.info.kind = std::fabs(br.info.torque0) < 0.05 * range ? "virgin" : "masing";
+  // A turning point: a sizeable moment at the first point with the branch heading towards the
+  // opposite sign. A virgin loading starts near zero, or with the viscous jump M_v(0), which has
+  // the sign of the motion.
+  const double travel = br.torque.back() - br.info.torque0;
+  const bool towards_opposite = travel * br.info.torque0 < 0;
+  br.info.kind = std::fabs(br.info.torque0) >= 0.05 * range && towards_opposite ? "masing" : "virgin";
   if (br.info.kind == "virgin") br.info.torque0 = 0;
   if (br.dbeta.size() < 5) throw UsageError(t.source + ": the loading branch has fewer than 5 points");
   return br;
@@ -72,9 +77,13 @@ Branch SelectBranch(const TorsionTest& t) {
 struct Layout {
   std::vector<std::string> names;  // engine parameters
   int index[4][64];                // [base][test] -> engine index, -1 = not a parameter (a under Hertz)
+  int torque0[64];                 // [test] -> engine index of M* (Masing branches), else -1
 };
 
-double HertzRadius(const HertzTie& h, double P, double G) { return std::cbrt(3 * P * h.R * (1 - h.nu) / (8 * G)); }
+// a = (3 P R/(4 E*))^(1/3), E* given or E* = 2 G/(1 - nu) (see the header).
+double HertzRadius(const HertzTie& h, double P, double G) {
+  return h.Estar > 0 ? std::cbrt(3 * P * h.R / (4 * h.Estar)) : std::cbrt(3 * P * h.R * (1 - h.nu) / (8 * G));
+}
 
 struct Evaluation {
   const std::vector<Branch>* branches;
@@ -92,6 +101,8 @@ struct Evaluation {
         v[k] = idx[k] >= 0 ? th[idx[k]] : 0;
       }
       const bool masing = b.info.kind == "masing";
+      const int i0 = layout->torque0[t];
+      const double M0 = i0 >= 0 ? th[i0] : 0.0;
       for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
         model::Params p{v[0], v[1], v[2], v[3]};
         if (hertz) p.a = HertzRadius(*hertz, b.P[i], p.G);
@@ -100,15 +111,16 @@ struct Evaluation {
         pm.mu = fac * p.mu;
         model::MomentGradient g;
         const model::Moment m = model::TwistMoment(pm, b.P[i], b.dbeta[i], b.omega[i], ev, J ? &g : nullptr);
-        const double pred = b.info.torque0 + m.total;
+        const double pred = M0 + m.total;
         if (!std::isfinite(pred)) return false;
         r[row] = b.torque[i] - pred;
         if (J) {
           double* Jr = J + row * np;
           double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
-          if (hertz) d[1] += g.d_a * (-p.a / (3 * p.G));  // a = a(G): da/dG = -a/(3G)
+          if (hertz && hertz->Estar <= 0) d[1] += g.d_a * (-p.a / (3 * p.G));  // a = a(G): da/dG = -a/(3G)
           for (int k = 0; k < 4; ++k)
             if (idx[k] >= 0) Jr[idx[k]] = -d[k];
+          if (i0 >= 0) Jr[i0] = -1;
         }
       }
     }
@@ -272,6 +284,18 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         for (std::size_t t = 0; t < tests.size(); ++t)
           if (!per || static_cast<int>(t) == c) L.index[k][t] = idx;
       }
+    }
+    // M* of every Masing branch is a nuisance parameter (the elastic moment at the turning
+    // point): taking it from the first, noisy point would bias the fit.
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+      L.torque0[t] = -1;
+      if (branches[t].info.kind != "masing") continue;
+      fit::ParameterSpec s;
+      s.name = tests.size() > 1 ? "torque0_" + std::to_string(t + 1) : "torque0";
+      s.start = branches[t].info.torque0;
+      s.scale = std::max(std::fabs(s.start), 1e-300);
+      L.torque0[t] = static_cast<int>(specs.size());
+      specs.push_back(s);
     }
     for (const auto& s : specs) L.names.push_back(s.name);
     fit::Problem prob;

@@ -7,15 +7,17 @@
 //   unweighted, in time order, one segment per test.
 //   Model (torsion.h): M = mu P a f(x) + eta omega a^3 f'(x), x = G a^2 (beta - beta_0)/(mu P),
 //   on the branch selected automatically per test:
-//     virgin loading — the test starts at rest (|M| at its first point below 5 % of its range):
-//                      beta_0 = beta of the first point;
-//     Masing branch  — the test starts at a turning point (beta*, M*):
+//     virgin loading — the test starts at rest: beta_0 = beta of the first point (its moment is
+//                      the model's, e.g. the viscous jump M_v(0));
+//     Masing branch  — the test starts at a turning point (beta*, M*): |M*| >= 5 % of the range
+//                      of M on the branch and M heads towards the opposite sign:
 //                      M = M* + 2 M_e(x/2) + eta omega a^3 f'(x/2) (masing.h).
 //   The branch is the first monotone run of beta (a reversal ends it).
 //   Parameters mu [-], G [Pa], eta [Pa.s], a [m]; each estimated within bounds, fixed, or with a
-//   Gaussian prior; with Hertz (R, nu) a is not a parameter but a_i = (3 P_i R (1 - nu)/(8 G))^(1/3)
-//   (E* = 2 G/(1 - nu) for two identical spheres with the pair's G, and for a sphere on a rigid
-//   plate alike). The solver sees log(theta) (all four are positive scales).
+//   Gaussian prior; with Hertz (HertzTie) a is not a parameter but a_i = (3 P_i R/(4 E*))^(1/3)
+//   (E* given, or E* = 2 G/(1 - nu) for two identical spheres with the pair's G, and for a sphere
+//   on a rigid plate alike). The solver sees log(theta) (all four are positive scales). A Masing
+//   branch adds its turning-point moment M* as a nuisance parameter "torque0" (N.m).
 //   Several tests: parameters are shared unless listed in per_test (then one per test, named
 //   NAME_K, K = 1-based test number).
 //
@@ -72,9 +74,15 @@ struct ParameterSetting {
   std::optional<double> prior_sd;      // with `start`/`fixed` value as prior mean: see a
 };
 
+// a from the load by Hertz (hertz.h): a = (3 P R/(4 E*))^(1/3). With Estar given (e.g. from a
+// compression test) a is known at every point and mu, G become identifiable. Without it, E* is
+// taken from the pair's G as E* = 2 G/(1 - nu); then M depends on mu and G only through
+// mu G^(-1/3) (a ~ G^(-1/3)): mu and G stay confounded, and the fit says so (not_identifiable,
+// with the null direction named) — Hertz alone does not replace a measured radius.
 struct HertzTie {
-  double R = 0;   // relative radius [m]
-  double nu = 0;  // Poisson's ratio
+  double R = 0;      // relative radius [m]
+  double nu = 0;     // Poisson's ratio
+  double Estar = 0;  // effective Young's modulus E* [Pa]; 0 = from G and nu
 };
 
 struct TorsionFitOptions {

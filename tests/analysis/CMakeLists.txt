@@ -1,0 +1,1 @@
+twistfit_add_test(test_torsion_fit SOURCES test_torsion_fit.cc LIBS twistfit::analysis)
