@@ -91,8 +91,8 @@ J ToJsonImpl(const FitResult& r) {
   const SolverReport& s = r.solver;
   j["solver"] = {{"termination", s.termination},       {"message", s.message},
                  {"iterations", s.iterations},         {"starts", s.starts},
-                 {"starts_agreeing", s.starts_agreeing}, {"prior_passes", s.prior_passes},
-                 {"initial_sse", Number(s.initial_sse)},
+                 {"starts_agreeing", s.starts_agreeing}, {"prior_passes", s.prior_passes}, {"polish_steps", s.polish_steps},
+                 {"initial_objective", Number(s.initial_objective)},
                  {"gradient_max_norm", Number(s.gradient_max_norm)}};
   return j;
 }

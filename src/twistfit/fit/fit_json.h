@@ -12,7 +12,7 @@
 //                     null_directions: [{singular_value, parameters: {NAME: component}}]},
 //   covariance: {order: [NAME...], matrix: [[...]...]} (when available),
 //   solver: {termination, message, iterations, starts, starts_agreeing, prior_passes,
-//            initial_sse, gradient_max_norm}.
+//            initial_objective, gradient_max_norm}.
 // Residual values are not written (the CLI can add them).
 #pragma once
 

@@ -27,6 +27,10 @@ std::string Num(double v) { return FormatDouble(v); }
 // Prior residuals are re-scaled by the data's s until it changes by less than this.
 constexpr double kPriorScaleTolerance = 1e-6;
 constexpr int kMaxPriorPasses = 10;
+// Function and parameter tolerance of refits (profile, bootstrap).
+constexpr double kRefitTolerance = 1e-10;
+// Gauss-Newton polish steps after the main LM solve (see Polish).
+constexpr int kMaxPolishSteps = 3;
 
 // ---------------------------------------------------------------------------------------------
 // Parameter mapping theta <-> solver variable u.
@@ -55,12 +59,15 @@ struct Core {
   int n = 0;
   int p = 0;
   Mapping map;
-  std::vector<int> priors;  // non-fixed parameters with a prior
+  std::vector<int> priors;    // non-fixed parameters with a prior
+  double residual_scale = 1;  // RMS of the data residuals at the start (solver units)
 };
 
 // One Ceres cost function for all residuals (docs/performance.md: one block per point costs
 // ~0.7 ms of overhead per 1000 points). Parameter block: the solver variables of `active`.
-// Rows: n data residuals (+ offsets, for the bootstrap), then one row per prior.
+// Rows: n data residuals (+ offsets, for the bootstrap), then one row per prior, all divided by
+// Core::residual_scale so that the solver sees residuals of order one (Ceres's gradient
+// tolerance is absolute). Ceres itself rejects non-finite residuals and Jacobians.
 class AllResiduals final : public ceres::CostFunction {
  public:
   AllResiduals(const Core& core, const std::vector<int>& active, const std::vector<double>& base,
@@ -70,7 +77,9 @@ class AllResiduals final : public ceres::CostFunction {
         theta_(base),
         offsets_(offsets),
         prior_weight_(prior_weight),
-        jac_(static_cast<std::size_t>(core.n) * core.p, 0.0) {
+        inv_scale_(1 / core.residual_scale),
+        jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
+        slope_(active.size(), 0.0) {
     set_num_residuals(core.n + static_cast<int>(core.priors.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(active.size()));
   }
@@ -83,37 +92,46 @@ class AllResiduals final : public ceres::CostFunction {
     if (!core_.pb.model.eval(theta_.data(), residuals, want_jac ? jac_.data() : nullptr))
       return false;
     const int n = core_.n, p = core_.p;
+    if (want_jac && offsets_ == nullptr) {  // keep the data residuals of this point
+      last_theta_ = theta_;
+      last_r_.assign(residuals, residuals + n);
+    }
     if (offsets_ != nullptr)
       for (int i = 0; i < n; ++i) residuals[i] += (*offsets_)[i];
-    for (int i = 0; i < n; ++i)
-      if (!std::isfinite(residuals[i])) return false;
+    for (int i = 0; i < n; ++i) residuals[i] *= inv_scale_;
     for (std::size_t q = 0; q < core_.priors.size(); ++q) {
       const int j = core_.priors[q];
       const GaussianPrior& pr = *core_.pb.parameters[j].prior;
-      residuals[n + q] = prior_weight_ * (theta_[j] - pr.mean) / pr.sd;
+      residuals[n + q] = inv_scale_ * prior_weight_ * (theta_[j] - pr.mean) / pr.sd;
     }
     if (!want_jac) return true;
     double* J = jacobians[0];
-    for (int k = 0; k < m; ++k) slope_[k] = core_.map.Slope(active_[k], theta_[active_[k]]);
+    for (int k = 0; k < m; ++k)
+      slope_[k] = inv_scale_ * core_.map.Slope(active_[k], theta_[active_[k]]);
     for (int i = 0; i < n; ++i) {
       const double* src = &jac_[static_cast<std::size_t>(i) * p];
       double* dst = J + static_cast<std::size_t>(i) * m;
       for (int k = 0; k < m; ++k) dst[k] = src[active_[k]] * slope_[k];
     }
-    for (int i = 0; i < n * m; ++i)
-      if (!std::isfinite(J[i])) return false;
     for (std::size_t q = 0; q < core_.priors.size(); ++q) {
       double* dst = J + (static_cast<std::size_t>(n) + q) * m;
       const int j = core_.priors[q];
       for (int k = 0; k < m; ++k)
-        dst[k] = active_[k] == j
-                     ? prior_weight_ / core_.pb.parameters[j].prior->sd * slope_[k]
-                     : 0.0;
+        dst[k] = active_[k] == j ? prior_weight_ / core_.pb.parameters[j].prior->sd * slope_[k]
+                                 : 0.0;
     }
     return true;
   }
 
-  void PrepareSlopes() { slope_.assign(active_.size(), 0.0); }
+  // The data residuals and full model Jacobian of the last Jacobian evaluation, when it was at
+  // exactly theta (Ceres evaluates the Jacobian at every accepted point, so normally at the
+  // solution): saves one model evaluation per fit.
+  bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, RowMajorMatrix* J) {
+    if (last_theta_ != theta || last_r_.empty()) return false;
+    *r = std::move(last_r_);
+    *J = Eigen::Map<const RowMajorMatrix>(jac_.data(), core_.n, core_.p);
+    return true;
+  }
 
  private:
   const Core& core_;
@@ -121,8 +139,11 @@ class AllResiduals final : public ceres::CostFunction {
   mutable std::vector<double> theta_;
   const std::vector<double>* offsets_;
   double prior_weight_;
+  double inv_scale_;
   mutable std::vector<double> jac_;
   mutable std::vector<double> slope_;
+  mutable std::vector<double> last_theta_;
+  mutable std::vector<double> last_r_;
 };
 
 struct SolveOutcome {
@@ -132,17 +153,25 @@ struct SolveOutcome {
   ceres::TerminationType termination = ceres::FAILURE;
   std::string message;
   int iterations = 0;
+  int residual_evaluations = 0;
+  int jacobian_evaluations = 0;
   bool ok = false;  // the solver produced a usable point (CONVERGENCE or NO_CONVERGENCE)
+  bool have_final = false;  // r and J below are at theta
+  std::vector<double> r;
+  RowMajorMatrix J;
 };
+
+// Refits (profile points, bootstrap replicates) start next to their optimum and only need the
+// objective to ~1e-10: looser tolerances than the main fit.
+enum class SolveKind { kMain, kRefit };
 
 // Solves with the parameters in `active` free (the others held at `start`).
 SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
                        const std::vector<double>& start, const std::vector<double>* offsets,
-                       double prior_weight) {
+                       double prior_weight, SolveKind kind = SolveKind::kRefit) {
   SolveOutcome out;
   out.theta = start;
   AllResiduals cost(core, active, start, offsets, prior_weight);
-  cost.PrepareSlopes();
   const int m = static_cast<int>(active.size());
   std::vector<double> u(static_cast<std::size_t>(m));
   for (int k = 0; k < m; ++k) u[k] = core.map.ToU(active[k], start[active[k]]);
@@ -153,7 +182,7 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
     out.ok = cost.Evaluate(params, r.data(), nullptr);
     double s = 0;
     for (double v : r) s += v * v;
-    out.objective = out.initial_objective = s;
+    out.objective = out.initial_objective = s * core.residual_scale * core.residual_scale;
     out.termination = ceres::CONVERGENCE;
     out.message = "nothing to estimate";
     return out;
@@ -177,6 +206,10 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
   so.function_tolerance = core.opt.function_tolerance;
   so.gradient_tolerance = core.opt.gradient_tolerance;
   so.parameter_tolerance = core.opt.parameter_tolerance;
+  if (kind == SolveKind::kRefit) {
+    so.function_tolerance = std::max(so.function_tolerance, kRefitTolerance);
+    so.parameter_tolerance = std::max(so.parameter_tolerance, kRefitTolerance);
+  }
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   so.num_threads = 1;
@@ -185,11 +218,15 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
   out.termination = summary.termination_type;
   out.message = summary.message;
   out.iterations = static_cast<int>(summary.iterations.size());
-  out.initial_objective = 2 * summary.initial_cost;
-  out.objective = 2 * summary.final_cost;
+  out.residual_evaluations = summary.num_residual_evaluations;
+  out.jacobian_evaluations = summary.num_jacobian_evaluations;
+  const double rs2 = core.residual_scale * core.residual_scale;
+  out.initial_objective = 2 * summary.initial_cost * rs2;
+  out.objective = 2 * summary.final_cost * rs2;
   out.ok = summary.termination_type == ceres::CONVERGENCE ||
            summary.termination_type == ceres::NO_CONVERGENCE;
   for (int k = 0; k < m; ++k) out.theta[active[k]] = core.map.FromU(active[k], u[k]);
+  if (kind == SolveKind::kMain) out.have_final = cost.TakeLast(out.theta, &out.r, &out.J);
   return out;
 }
 
@@ -297,6 +334,76 @@ MatrixXd PseudoInverseNormal(const Svd& s, double tol) {
     Ms += s.V.col(k) * s.V.col(k).transpose() / (s.sv[k] * s.sv[k]);
   }
   return s.d.asDiagonal() * Ms * s.d.asDiagonal();
+}
+
+// Gauss-Newton polish of the LM solution: undamped steps -(J_u D)^+ r (rank-revealing SVD,
+// column-equilibrated, solver units), each accepted only when it lowers the objective. LM
+// stops on its function tolerance when damped steps stall in a flat valley (NIST ENSO needs
+// |d cost|/cost ~ 1e-15 for 6 digits); near the optimum an undamped step gets the last digits
+// for one model evaluation, which lets the default tolerances stay moderate.
+// `cols`: interior estimated parameters. Updates theta, r, J, objective; returns the steps taken.
+int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
+           std::vector<double>& theta, std::vector<double>& r, RowMajorMatrix& J,
+           double& objective) {
+  const int m = static_cast<int>(cols.size());
+  if (m == 0) return 0;
+  auto prior_terms = [&](const std::vector<double>& th, VectorXd* rows) {
+    double s = 0;
+    if (rows != nullptr) rows->resize(static_cast<Eigen::Index>(core.priors.size()));
+    for (std::size_t q = 0; q < core.priors.size(); ++q) {
+      const int j = core.priors[q];
+      const GaussianPrior& pr = *core.pb.parameters[j].prior;
+      const double v = prior_weight * (th[j] - pr.mean) / pr.sd;
+      if (rows != nullptr) (*rows)[static_cast<Eigen::Index>(q)] = v;
+      s += v * v;
+    }
+    return s;
+  };
+  objective = SumSq(r) + prior_terms(theta, nullptr);  // same arithmetic as the candidates
+  int steps = 0;
+  for (int it = 0; it < kMaxPolishSteps; ++it) {
+    MatrixXd A = AugmentedJacobian(core, J, cols, prior_weight);
+    VectorXd rr(A.rows());
+    for (int i = 0; i < core.n; ++i) rr[i] = r[i];
+    {
+      VectorXd pr;
+      prior_terms(theta, &pr);
+      int row = core.n;
+      for (std::size_t q = 0; q < core.priors.size(); ++q)
+        if (std::find(cols.begin(), cols.end(), core.priors[q]) != cols.end())
+          rr[row++] = pr[static_cast<Eigen::Index>(q)];
+    }
+    for (int k = 0; k < m; ++k) A.col(k) *= core.map.Slope(cols[k], theta[cols[k]]);
+    const Svd svd = Decompose(A, cols);
+    if (svd.sv.size() == 0 || !(svd.sv[svd.sv.size() - 1] > core.opt.rank_tolerance * svd.max_sv))
+      return steps;  // rank deficient: leave it to the identifiability report
+    // delta = -D V S^-1 U^T r = -D V S^-2 V^T D A^T r.
+    const VectorXd g = svd.d.asDiagonal() * (A.transpose() * rr);
+    VectorXd z = svd.V.transpose() * g;
+    for (int k = 0; k < z.size(); ++k) z[k] /= svd.sv[k] * svd.sv[k];
+    const VectorXd delta = -(svd.d.asDiagonal() * (svd.V * z));
+    std::vector<double> cand = theta;
+    for (int k = 0; k < m; ++k) {
+      const int j = cols[k];
+      const ParameterSpec& ps = core.pb.parameters[j];
+      cand[j] = core.map.FromU(j, core.map.ToU(j, theta[j]) + delta[k]);
+      if (!(cand[j] > ps.lower && cand[j] < ps.upper)) return steps;
+    }
+    if (cand == theta) return steps;
+    std::vector<double> rc;
+    RowMajorMatrix Jc;
+    if (!EvalData(core, cand, rc, &Jc)) return steps;
+    const double obj = SumSq(rc) + prior_terms(cand, nullptr);
+    if (!(obj < objective)) return steps;
+    const double gain = (objective - obj) / objective;
+    theta = std::move(cand);
+    r = std::move(rc);
+    J = std::move(Jc);
+    objective = obj;
+    ++steps;
+    if (gain < 1e-15) break;
+  }
+  return steps;
 }
 
 }  // namespace
@@ -613,6 +720,10 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   }
   const int p_est = static_cast<int>(free_idx.size());
   const int dof0 = std::max(core.n - p_est, 1);
+  {
+    const double rms = std::sqrt(SumSq(r0) / core.n);
+    core.residual_scale = rms > 1e-300 && std::isfinite(rms) ? rms : 1.0;
+  }
   double prior_weight = 1;
   if (!core.priors.empty()) prior_weight = std::max(std::sqrt(SumSq(r0) / dof0), 1e-300);
 
@@ -628,7 +739,7 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       objectives.push_back(kInf);
       continue;
     }
-    SolveOutcome o = SolveOnce(core, free_idx, st, nullptr, prior_weight);
+    SolveOutcome o = SolveOnce(core, free_idx, st, nullptr, prior_weight, SolveKind::kMain);
     if (o.termination == ceres::USER_FAILURE && s == 0 && opt.num_starts == 1) {
       best = o;
       best_start = st;
@@ -660,7 +771,7 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       const double s_new = std::max(std::sqrt(SumSq(rr) / dof0), 1e-300);
       if (std::abs(s_new - prior_weight) <= kPriorScaleTolerance * prior_weight) break;
       prior_weight = s_new;
-      SolveOutcome o = SolveOnce(core, free_idx, best.theta, nullptr, prior_weight);
+      SolveOutcome o = SolveOnce(core, free_idx, best.theta, nullptr, prior_weight, SolveKind::kMain);
       ++res.solver.prior_passes;
       if (!o.ok) break;
       o.initial_objective = best.initial_objective;
@@ -683,22 +794,23 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   res.solver.termination = ceres::TerminationTypeToString(best.termination);
   res.solver.message = best.message;
   res.solver.iterations = best.iterations;
+  res.solver.residual_evaluations = best.residual_evaluations;
+  res.solver.jacobian_evaluations = best.jacobian_evaluations;
 
   // The solution.
   Solution sol;
   sol.theta = best.theta;
   sol.prior_weight = prior_weight;
   sol.side.assign(core.p, BoundSide::kNone);
-  if (!EvalData(core, sol.theta, sol.r, &sol.J)) {
+  if (best.have_final) {
+    sol.r = std::move(best.r);
+    sol.J = std::move(best.J);
+  } else if (!EvalData(core, sol.theta, sol.r, &sol.J)) {
     res.status = FitStatus::kNotConverged;
     res.message = "the model cannot be evaluated at the solver's final point";
     return res;
   }
-  {
-    std::vector<double> rs;
-    EvalData(core, best_start, rs, nullptr);
-    res.solver.initial_sse = SumSq(rs);
-  }
+  res.solver.initial_objective = best.initial_objective;
   sol.objective = best.objective;
   for (int j : free_idx) {
     const ParameterSpec& ps = pb.parameters[j];
@@ -714,6 +826,9 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
     sol.estimated.push_back(j);
     if (sol.side[j] == BoundSide::kNone) sol.interior.push_back(j);
   }
+  if (best.termination == ceres::CONVERGENCE)
+    res.solver.polish_steps =
+        Polish(core, sol.interior, sol.prior_weight, sol.theta, sol.r, sol.J, sol.objective);
   for (int j = 0; j < core.p; ++j) {
     res.parameters[j].value = sol.theta[j];
     res.parameters[j].start = best_start[j];

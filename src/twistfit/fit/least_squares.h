@@ -141,9 +141,9 @@ enum class AutocorrelationCorrection {
 struct FitOptions {
   // Solver (Ceres Levenberg-Marquardt, DENSE_QR, on one cost function holding all residuals).
   int max_iterations = 1000;
-  double function_tolerance = 1e-15;   // Ceres: |d cost| / cost
-  double gradient_tolerance = 1e-15;   // Ceres: max-norm of the projected gradient
-  double parameter_tolerance = 1e-15;  // Ceres: |d u| / (|u| + tol)
+  double function_tolerance = 1e-16;   // Ceres: |d cost| / cost
+  double gradient_tolerance = 0;       // Ceres: max-norm of the projected gradient (absolute)
+  double parameter_tolerance = 1e-10;  // Ceres: |d u| / (|u| + tol)
   // Multi-start: num_starts >= 1 solves; the first from the given start, the others from
   // seeded random starts (uniform in finite bounds, else start * 10^N(0,1), or N(0,1) * scale
   // for start = 0). The lowest SSE wins; disagreement is reported in warnings.
@@ -229,10 +229,13 @@ struct SolverReport {
   std::string termination;  // Ceres termination type of the winning solve, e.g. "CONVERGENCE"
   std::string message;      // Ceres message
   int iterations = 0;       // of the winning solve
+  int residual_evaluations = 0;  // model evaluations by the winning solve (Ceres's count)
+  int jacobian_evaluations = 0;
   int starts = 0;           // solves run
   int starts_agreeing = 0;  // solves whose SSE is within 1e-6 (relative) of the best
   int prior_passes = 0;     // passes re-estimating the prior scale (0 when there are no priors)
-  double initial_sse = 0;   // at the winning start
+  int polish_steps = 0;     // accepted Gauss-Newton steps after LM (see least_squares.cc)
+  double initial_objective = 0;  // data SSE + prior terms at the winning start
   double gradient_max_norm = 0;  // |J_u^T r|_inf at the solution, solver units
 };
 
