@@ -363,6 +363,12 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
       if (!TrimView(f).empty()) { blank = false; break; }
     if (blank) return;
   }
+  if (step_.rows == 0 && size_hint_ && keep_ && !fields.empty()) {
+    const std::size_t line_bytes = static_cast<std::size_t>(fields.back().data() + fields.back().size() - fields.front().data()) + 1;
+    const std::size_t estimate = std::min<std::size_t>(size_hint_ / line_bytes + size_hint_ / line_bytes / 4 + 16, std::size_t{1} << 27);
+    for (auto* ch : channel_)
+      if (ch) ch->reserve(estimate);
+  }
   for (int q = 0; q < kNumQuantities; ++q) {
     if (used_field_[q] < 0) continue;
     if (std::isnan(values[q])) {

@@ -170,9 +170,14 @@ bool LineSource::Next(std::string_view* line) {
   std::size_t end = next_nl_ == std::string_view::npos ? n : next_nl_;
   std::size_t next = next_nl_ == std::string_view::npos ? n : next_nl_ + 1;
   bool crlf = false;
-  const void* cr = std::memchr(base + pos_, '\r', end - pos_);
+  if (!cr_valid_ || (next_cr_ != std::string_view::npos && next_cr_ < pos_)) {
+    const void* c = std::memchr(base + pos_, '\r', n - pos_);
+    next_cr_ = c ? static_cast<std::size_t>(static_cast<const char*>(c) - base) : std::string_view::npos;
+    cr_valid_ = true;
+  }
+  const char* cr = next_cr_ != std::string_view::npos && next_cr_ < end ? base + next_cr_ : nullptr;
   if (cr) {
-    const std::size_t r = static_cast<std::size_t>(static_cast<const char*>(cr) - base);
+    const std::size_t r = static_cast<std::size_t>(cr - base);
     if (r + 1 == end && end < n) {
       crlf = true;
       end = r;

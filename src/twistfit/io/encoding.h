@@ -50,6 +50,8 @@ class LineSource {
   std::uint64_t line_number() const { return line_no_; }  // of the last line returned
   bool mixed_endings() const { return (seen_lf_ + seen_crlf_ + seen_cr_) > 1; }
   const std::string& path() const { return path_; }
+  // The text not yet returned (UTF-8 or cp1252 bytes), for size estimates.
+  std::string_view remaining() const { return text_.substr(pos_ < text_.size() ? pos_ : text_.size()); }
   // True when only line breaks and spaces remain (the last line returned ends the data).
   bool AtEnd() const;
 
@@ -61,6 +63,8 @@ class LineSource {
   std::size_t pos_ = 0;
   std::size_t next_nl_ = 0;  // cached position of the next '\n' at or after pos_ (npos: none)
   bool nl_valid_ = false;
+  std::size_t next_cr_ = 0;  // cached position of the next '\r' at or after pos_ (npos: none)
+  bool cr_valid_ = false;
   std::uint64_t line_no_ = 0;
   int seen_lf_ = 0, seen_crlf_ = 0, seen_cr_ = 0;
   std::string path_;

@@ -68,6 +68,9 @@ class StepBuilder {
   void set_allow_short(bool v) { allow_short_ = v; }
   void AddRow(const std::vector<std::string_view>& fields, std::uint64_t line, bool last_line_hint = false);
   Step Finish();
+  // The step's data span about this many bytes: channel vectors are reserved once from the
+  // first row's length instead of growing by doubling (page faults dominate otherwise).
+  void set_size_hint(std::size_t bytes) { size_hint_ = bytes; }
   std::size_t field_count() const { return nfields_; }
   std::size_t rows() const { return step_.rows; }
 
@@ -77,6 +80,7 @@ class StepBuilder {
   Step step_;
   bool keep_ = false;
   bool allow_short_ = false;
+  std::size_t size_hint_ = 0;
   std::size_t nfields_ = 0;
   int used_field_[kNumQuantities] = {-1, -1, -1, -1, -1};
   double scale_[kNumQuantities] = {1, 1, 1, 1, 1};

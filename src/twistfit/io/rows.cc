@@ -13,19 +13,18 @@ std::string_view TrimView(std::string_view s) {
 }
 
 void SplitSimple(std::string_view line, char delim, std::vector<std::string_view>* out) {
+  // A byte loop beats memchr here: data fields are a few bytes long.
   out->clear();
   const char* p = line.data();
-  const char* e = p + line.size();
-  while (true) {
-    const void* d = std::memchr(p, delim, static_cast<std::size_t>(e - p));
-    if (!d) {
-      out->emplace_back(p, static_cast<std::size_t>(e - p));
-      return;
+  const char* const e = p + line.size();
+  const char* start = p;
+  for (; p != e; ++p) {
+    if (*p == delim) {
+      out->emplace_back(start, static_cast<std::size_t>(p - start));
+      start = p + 1;
     }
-    const char* q = static_cast<const char*>(d);
-    out->emplace_back(p, static_cast<std::size_t>(q - p));
-    p = q + 1;
   }
+  out->emplace_back(start, static_cast<std::size_t>(e - start));
 }
 
 void RowReader::SplitSimple(std::string_view line) { io::SplitSimple(line, delim_, &fields_); }

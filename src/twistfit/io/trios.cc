@@ -58,6 +58,11 @@ void ReadTriosText(ReadContext& ctx) {
                                     std::to_string(units.size()));
     }
     b.SetColumns(names, units, units_line, false);
+    {
+      const std::string_view rest = ctx.src.remaining();
+      const std::size_t end = std::min(rest.find("\n\n"), rest.find("\n[step]"));
+      b.set_size_hint(end == std::string_view::npos ? rest.size() : end);
+    }
     pending = false;
     while (rows.Next()) {
       if (rows.blank()) break;
