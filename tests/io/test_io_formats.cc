@@ -367,5 +367,39 @@ TEST(Velocity, LeastSquaresWindowIsExactForLinesAndCentredParabolas) {
   for (int i = 2; i < 7; ++i) EXPECT_NEAR(q.angular_velocity_rad_s[static_cast<std::size_t>(i)], 2 * i * 0.5, 1e-12) << i;
 }
 
+TEST(PlainCsv, RheoPlusMeasPtsTableWithKeyLines) {
+  // R loader layout (docs/formats.md 2e): key lines, then "Meas. Pts." names, a units row that
+  // starts with a TAB, decimal comma.
+  const Dataset ds = ReadBuffer(
+      "Name:\tec_solution\nMeasuring Date/Time:\t1.1.2020\nNumber of Data Points:\t\t\t2\n\n"
+      "Meas. Pts.\tShear Rate\tShear Stress\tViscosity\tSpeed\tTorque\tStatus\n"
+      "\t[1/s]\t[Pa]\t[Pa\xC2\xB7s]\t[1/min]\t[\xC2\xB5Nm]\t\n"
+      "1\t0,1\t0,00442\t0,0442\t0,0167\t0,0181\tDy_auto\n"
+      "2\t0,2\t0,00884\t0,0442\t0,0334\t0,0362\tDy_auto\n",
+      "rheoplus.txt");
+  EXPECT_EQ(ds.format, "csv");
+  EXPECT_EQ(ds.delimiter, "\t");
+  EXPECT_EQ(ds.decimal, ",");
+  EXPECT_EQ(ds.preamble_lines, 4u);
+  ASSERT_EQ(ds.steps.size(), 1u);
+  const Step& s = ds.steps[0];
+  ASSERT_EQ(s.rows, 2u);
+  EXPECT_DOUBLE_EQ(s.torque_Nm[1], 0.0362e-6);
+  EXPECT_DOUBLE_EQ(s.angular_velocity_rad_s[1], 0.0334 * 2 * std::numbers::pi / 60);
+}
+
+TEST(TriosText, CrLfAndTrailingTabsAndEmptyUnits) {
+  const std::string text =
+      "Filename\tx\r\n[step]\r\nCreep - 1\r\nTorque\tVelocity\tTan(delta)\tModulus\r\n"
+      "N.m\trad/s\t\t\r\n1\t2\t3\t\r\n4\t5\t6\t\r\n\r\n";
+  const Dataset ds = ReadBuffer(text, "crlf.txt");
+  EXPECT_EQ(ds.format, "trios-text");
+  ASSERT_EQ(ds.steps.size(), 1u);
+  EXPECT_EQ(ds.steps[0].rows, 2u);
+  EXPECT_EQ(ds.steps[0].torque_Nm[1], 4.0);
+  EXPECT_EQ(ds.steps[0].angular_velocity_rad_s[1], 5.0);
+  EXPECT_EQ(ds.steps[0].columns[2].unit, "");
+}
+
 }  // namespace
 }  // namespace twistfit::io
