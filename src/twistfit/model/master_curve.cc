@@ -48,6 +48,7 @@ MasterPoint EvaluateMaster(Evaluator e, double x) {
 }
 
 void EvaluateMaster(Evaluator e, std::span<const double> x, std::span<MasterPoint> out) {
+  if (e == Evaluator::kFast) return internal::FastMasterSpan(x.data(), out.data(), x.size());
   for (std::size_t i = 0; i < x.size(); ++i) out[i] = EvaluateMaster(e, x[i]);
 }
 

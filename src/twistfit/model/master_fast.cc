@@ -11,6 +11,7 @@
 // (from K - E = (1 - kp^2/4) ln(4/kp) - 1 + O(kp^4 ln kp), DLMF 19.12.1-2): relative error of
 // the neglected term < 1e-20 there.
 #include <array>
+#include <limits>
 #include <cmath>
 #include <numbers>
 
@@ -98,7 +99,7 @@ inline V2 Estrin(const V2* c, double t, double t2, double t4, double t8) {
 
 }  // namespace
 
-MasterPoint FastMaster(double x) {
+inline MasterPoint FastMasterInline(double x) {
   if (x < kFastMaxX) {
     const Table& tab = GetTable();
     const int p = static_cast<int>(x * kInvWidth);
@@ -123,6 +124,30 @@ MasterPoint FastMaster(double x) {
   // overflow of 4/kp when kp underflows: q = 0 then).
   const double E = 1 + q / 2 * (L0 - 0.5);
   return {kFullSlipF, 16 * kp3 / 3, -64 * std::numbers::pi * kp3 / (3 * E), kp, true};
+}
+
+}  // namespace twistfit::model::internal
+
+namespace twistfit::model::internal {
+
+MasterPoint FastMaster(double x) { return FastMasterInline(x); }
+
+void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = x[i];
+    if (std::isnan(xi)) {
+      constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+      out[i] = {kNan, kNan, kNan, kNan, false};
+      continue;
+    }
+    const double ax = std::fabs(xi);
+    MasterPoint p = std::isinf(ax) ? MasterPoint{kFullSlipF, 0, 0, 0, true} : FastMasterInline(ax);
+    if (std::signbit(xi)) {
+      p.f = -p.f;
+      p.d2fdx2 = -p.d2fdx2;
+    }
+    out[i] = p;
+  }
 }
 
 }  // namespace twistfit::model::internal

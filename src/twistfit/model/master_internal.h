@@ -8,6 +8,9 @@ namespace twistfit::model::internal {
 
 MasterPoint ExactMaster(double x);
 MasterPoint FastMaster(double x);
+// The batch form of `fast` for any doubles (sign, inf, NaN handled as in EvaluateMaster): one
+// loop in the table's translation unit, so the per-point work inlines and pipelines.
+void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n);
 MasterPoint LubkinMaster(double x);
 MasterPoint SeriesMaster(double x);
 

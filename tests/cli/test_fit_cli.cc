@@ -1,0 +1,131 @@
+// `twistfit fit` through the built binary on the bundled examples (data/examples, made by
+// scripts/make_examples.py with the seed's Fig. 3 parameters: mu 0.27, G 3.42 MPa,
+// eta 6658 Pa s, a 5 mm, P 20.05 N): JSON keys of docs/cli.md, exit codes, exact messages.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "run.h"
+
+namespace twistfit {
+namespace {
+
+using testing::RunTwistfit;
+const std::string kSlow = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_slow.txt";
+const std::string kFast = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_fast.txt";
+
+nlohmann::json FitJson(const std::string& args, int expected_exit = 0) {
+  const auto r = RunTwistfit("fit " + args + " --json -");
+  EXPECT_EQ(r.exit_code, expected_exit) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+void ExpectCovers(const nlohmann::json& p, double truth, const char* name) {
+  ASSERT_TRUE(p.contains("ci95")) << name << ": " << p.dump();
+  EXPECT_LE(p["ci95"][0].get<double>(), truth) << name;
+  EXPECT_GE(p["ci95"][1].get<double>(), truth) << name;
+}
+
+TEST(FitCli, JsonReportHasTheDocumentedKeysAndCoversTheTruth) {
+  const auto j = FitJson("'" + kSlow + "' --a 5mm");
+  EXPECT_EQ(j["schema"], "twistfit.fit/1");
+  EXPECT_EQ(j["files"][0], kSlow);
+  EXPECT_EQ(j["n"], 301);
+  EXPECT_EQ(j["dof"], 298);
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["model"]["name"], "viscoelastic");
+  EXPECT_TRUE(j["model"].contains("evaluator"));
+  EXPECT_TRUE(j["model"].contains("reason"));
+  EXPECT_TRUE(j["warnings"].is_array());
+  for (const char* k : {"mu", "G", "eta", "a"}) {
+    ASSERT_TRUE(j["parameters"].contains(k)) << k;
+    EXPECT_TRUE(j["parameters"][k].contains("value"));
+    EXPECT_TRUE(j["parameters"][k].contains("status"));
+  }
+  EXPECT_EQ(j["parameters"]["a"]["status"], "fixed");
+  EXPECT_EQ(j["parameters"]["a"]["value"], 0.005);
+  for (const char* k : {"mu", "G", "eta"}) {
+    EXPECT_EQ(j["parameters"][k]["status"], "free");
+    EXPECT_EQ(j["parameters"][k]["ci_method"], "wald");
+    EXPECT_TRUE(j["parameters"][k].contains("stderr"));
+  }
+  ExpectCovers(j["parameters"]["mu"], 0.27, "mu");
+  ExpectCovers(j["parameters"]["G"], 3.42e6, "G");
+  ExpectCovers(j["parameters"]["eta"], 6658, "eta");
+  for (const char* k : {"torque_max_Nm", "stiffness0_Nm_per_rad", "time_constant_s"}) EXPECT_TRUE(j["derived"].contains(k)) << k;
+  ExpectCovers(j["derived"]["torque_max_Nm"], 3 * 3.141592653589793 / 16 * 0.27 * 20.05 * 0.005, "torque_max");
+  ExpectCovers(j["derived"]["time_constant_s"], 6658 / 3.42e6, "time_constant");
+  for (const char* k : {"sse", "sigma", "r2", "aicc", "bic"}) EXPECT_TRUE(j[k].is_number()) << k;
+  // The examples carry 0.05 mN.m of noise.
+  EXPECT_NEAR(j["sigma"].get<double>(), 5e-5, 1e-5);
+  EXPECT_TRUE(j["residuals"]["durbin_watson"].is_number());
+  EXPECT_TRUE(j["residuals"]["lag1_autocorrelation"].is_number());
+}
+
+TEST(FitCli, WithoutTheContactRadiusTheReportSaysWhatIsMissing) {
+  const auto j = FitJson("'" + kSlow + "' --a-bounds 4mm:7mm");
+  EXPECT_EQ(j["status"], "not_identifiable");
+  for (const char* k : {"mu", "G", "eta"}) {
+    EXPECT_FALSE(j["parameters"][k].contains("ci95")) << k;
+    EXPECT_EQ(j["parameters"][k]["identifiable"], false);
+    EXPECT_TRUE(j["parameters"][k].contains("range_over_a_bounds")) << k;
+  }
+  EXPECT_TRUE(j["derived"]["torque_max_Nm"].contains("ci95"));
+  bool named = false;
+  for (const auto& w : j["warnings"]) named |= w.get<std::string>().find("--a-sd") != std::string::npos;
+  EXPECT_TRUE(named) << j["warnings"].dump();
+  const auto mu = j["parameters"]["mu"]["range_over_a_bounds"];
+  EXPECT_LT(mu[0].get<double>(), 0.27);
+  EXPECT_GT(mu[1].get<double>(), 0.27);
+}
+
+TEST(FitCli, TwoSpeedsJointly) {
+  const auto j = FitJson("'" + kSlow + "' '" + kFast + "' --a 5mm");
+  EXPECT_EQ(j["n"], 602);
+  EXPECT_EQ(j["files"].size(), 2u);
+  ExpectCovers(j["parameters"]["eta"], 6658, "eta");
+}
+
+TEST(FitCli, HumanTableAndPlot) {
+  const std::string svg = ::testing::TempDir() + "fit_plot.svg";
+  std::filesystem::remove(svg);
+  const auto r = RunTwistfit("fit '" + kSlow + "' --a 5mm --plot '" + svg + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("status: ok"), std::string::npos);
+  EXPECT_NE(r.out.find("95% interval"), std::string::npos);
+  EXPECT_NE(r.out.find("torque_max"), std::string::npos);
+  const std::string text = testing::ReadFile(svg);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  EXPECT_NE(text.find("residual"), std::string::npos);
+}
+
+TEST(FitCli, ProfileIntervals) {
+  const auto j = FitJson("'" + kSlow + "' --a 5mm --ci profile");
+  EXPECT_EQ(j["parameters"]["mu"]["ci_method"], "profile");
+  ExpectCovers(j["parameters"]["mu"], 0.27, "mu");
+}
+
+TEST(FitCli, UsageErrorsAreExact) {
+  auto r = RunTwistfit("fit '" + kSlow + "' --a-sd 0.3mm");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "twistfit: error: --a-sd needs --a (the measured contact radius)\n");
+  r = RunTwistfit("fit '" + kSlow + "' --model fancy");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "twistfit: error: --model: expected auto, elastic or viscoelastic, found \"fancy\"\n");
+  r = RunTwistfit("fit '" + kSlow + "' --fix nu=0.3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "twistfit: error: unknown parameter \"nu\"; expected mu, G, eta or a\n");
+  r = RunTwistfit("fit '" + kSlow + "' --a 5mm --hertz R=35mm,nu=0.3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "twistfit: error: --hertz ties a to the load: do not give --a, --a-sd or --a-bounds with it\n");
+}
+
+TEST(FitCli, MissingFileIsAnInputError) {
+  const auto r = RunTwistfit("fit /nonexistent/test.txt --a 5mm");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/test.txt"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace twistfit
