@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/fuzz.sh [SECONDS] — build the reader fuzzer with clang + ASan/UBSan and run it.
 #   SECONDS   total fuzzing time (default 600)
-# Environment: CC/CXX (default clang-14/clang++-14), FUZZ_BUILD_DIR (default build-fuzz).
+# Environment: CC/CXX (default clang-14/clang++-14), FUZZ_BUILD_DIR (default build-fuzz),
+#   FUZZ_MAX_LEN (largest input, default 65536; smaller runs faster).
 # Seeds: tests/fuzz/corpus/seeds (synthetic layouts and bad-input cases), the regression inputs
 # in tests/fuzz/corpus/regressions, and ../shared/samples when present (read only). New corpus
 # units go to $FUZZ_BUILD_DIR/fuzz-work/corpus; crashes to $FUZZ_BUILD_DIR/fuzz-work/artifacts.
@@ -22,7 +23,7 @@ dirs=("$work/corpus" "$root/tests/fuzz/corpus/seeds" "$root/tests/fuzz/corpus/re
 [ -d "$root/../shared/samples" ] && dirs+=("$root/../shared/samples")
 echo "fuzz.sh: running fuzz_reader for ${secs}s (ASan+UBSan) on ${dirs[*]}" >&2
 set +e
-"$build/tests/fuzz/fuzz_reader" -max_total_time="$secs" -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+"$build/tests/fuzz/fuzz_reader" -max_total_time="$secs" -max_len="${FUZZ_MAX_LEN:-65536}" -timeout=10 -rss_limit_mb=2048 \
   -artifact_prefix="$work/artifacts/" -print_final_stats=1 "${dirs[@]}"
 rc=$?
 set -e

@@ -66,7 +66,7 @@ void ReadTriosText(ReadContext& ctx) {
     pending = false;
     while (rows.Next()) {
       if (rows.blank()) break;
-      if (IsStepMarker(rows.line(), false) || (rows.line().size() > 0 && rows.line()[0] == '[')) {
+      if (!rows.line().empty() && rows.line()[0] == '[') {  // the next "[step]" or another section
         pending = true;
         break;
       }
