@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "twistfit/fit/fit_json.h"
@@ -518,6 +519,45 @@ TEST(Fit, JsonCarriesTheCliKeys) {
   EXPECT_TRUE(j["residuals"].contains("durbin_watson"));
   EXPECT_TRUE(j["residuals"].contains("lag1_autocorrelation"));
   EXPECT_EQ(j["status"], "ok");
+}
+
+}  // namespace
+}  // namespace twistfit::fit
+
+namespace twistfit::fit {
+namespace {
+
+TEST(CheckJacobian, AcceptsTheRightDerivativeAndFlagsAWrongOne) {
+  const Data d = DecayData(30, 0.02, 18);
+  Problem pb = Decay(d.x, d.y);
+  const JacobianCheck good = CheckJacobian(pb.model, {2.0, 1.3, 0.5});
+  EXPECT_TRUE(good.evaluated);
+  EXPECT_LT(good.max_error, 1e-7);
+  auto base = pb.model.eval;
+  pb.model.eval = [base](const double* t, double* r, double* J) {
+    base(t, r, J);
+    if (J) J[3 * 4 + 1] *= 1.5;  // a wrong d r_4 / d k
+    return true;
+  };
+  const JacobianCheck bad = CheckJacobian(pb.model, {2.0, 1.3, 0.5});
+  EXPECT_GT(bad.max_error, 0.01);
+  EXPECT_EQ(bad.worst_row, 4);
+  EXPECT_EQ(bad.worst_col, 1);
+}
+
+TEST(Fit, IsAPureFunctionAcrossThreads) {
+  const Data d = DecayData(200, 0.05, 19);
+  const Problem pb = Decay(d.x, d.y);
+  FitOptions opt;
+  opt.interval_method = IntervalMethod::kBootstrap;
+  opt.bootstrap_samples = 50;
+  const std::string serial = ToJson(Fit(pb, opt)).dump();
+  std::vector<std::string> out(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] { out[t] = ToJson(Fit(pb, opt)).dump(); });
+  for (auto& th : threads) th.join();
+  for (const auto& o : out) EXPECT_EQ(o, serial);
 }
 
 }  // namespace

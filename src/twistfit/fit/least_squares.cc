@@ -572,8 +572,10 @@ struct ProfileEnd {
   std::string reason;
 };
 
+// `slope[k]` = C_kj / C_jj: the linearised path of the other parameters along the profile
+// (the conditional mean), used to warm-start each refit; zeros when unknown.
 ProfileEnd ProfileSide(const Core& core, const Solution& sol, int j, int dir, double target,
-                       double step0, std::string* warning) {
+                       double step0, const std::vector<double>& slope, std::string* warning) {
   ProfileEnd end;
   const ParameterSpec& ps = core.pb.parameters[j];
   std::vector<int> active;
@@ -587,6 +589,10 @@ ProfileEnd ProfileSide(const Core& core, const Solution& sol, int j, int dir, do
   auto h = [&](double delta, bool* ok) {
     std::vector<double> st = warm;
     st[j] = t0 + dir * delta;
+    for (int k : active) {
+      const ParameterSpec& pk = core.pb.parameters[k];
+      st[k] = std::clamp(warm[k] + slope[k] * (st[j] - warm[j]), pk.lower, pk.upper);
+    }
     SolveOutcome o = SolveOnce(core, active, st, nullptr, sol.prior_weight);
     *ok = o.ok;
     if (!o.ok) return 0.0;
@@ -1069,6 +1075,11 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       const double target = c * res.s2 * q;
       const double step = pr.standard_error ? std::sqrt(q) * *pr.standard_error
                                             : 0.1 * core.map.scale[j];
+      std::vector<double> slope(core.p, 0.0);
+      const std::size_t P = static_cast<std::size_t>(core.p);
+      if (!res.covariance.empty() && res.covariance[j * P + j] > 0)
+        for (int k = 0; k < core.p; ++k)
+          slope[k] = res.covariance[k * P + j] / res.covariance[j * P + j];
       std::string warn;
       Interval iv{sol.theta[j], sol.theta[j], atb};
       bool good = true;
@@ -1076,7 +1087,8 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       for (int dir : {-1, +1}) {
         if ((dir < 0 && sol.side[j] == BoundSide::kLower) || (dir > 0 && sol.side[j] == BoundSide::kUpper))
           continue;
-        ProfileEnd e = ProfileSide(core, sol, j, dir, target, std::max(step, 1e-300), &warn);
+        ProfileEnd e =
+            ProfileSide(core, sol, j, dir, target, std::max(step, 1e-300), slope, &warn);
         if (!e.value) {
           good = false;
           why = e.reason;

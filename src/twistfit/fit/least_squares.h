@@ -287,6 +287,20 @@ double DurbinWatson(const std::vector<double>& r, const std::vector<int>& segmen
 double Lag1Autocorrelation(const std::vector<double>& r,
                            const std::vector<int>& segment_starts = {});
 
+// Checks Model::eval's analytic Jacobian against central differences at params:
+// step h_j = rel_step * max(|theta_j|, 1e-300 + |scale_j|) (scale_j = 1 when scales is empty),
+// error of column j = max_i |J_ij - FD_ij| / max_i |FD_ij| (column-relative, so near-zero
+// entries do not dominate; a column that is all zero in both counts 0). The worst column wins.
+// Expect ~1e-8 for a correct Jacobian with rel_step = 1e-6; O(1) for a wrong one.
+struct JacobianCheck {
+  bool evaluated = false;  // false: eval returned false somewhere
+  double max_error = 0;
+  int worst_row = -1;
+  int worst_col = -1;
+};
+JacobianCheck CheckJacobian(const Model& model, const std::vector<double>& params,
+                            const std::vector<double>& scales = {}, double rel_step = 1e-6);
+
 // Student t quantile: P(T_dof <= t) = p (GSL gsl_cdf_tdist_Pinv); dof > 0, 0 < p < 1, else NaN.
 double StudentTQuantile(double p, double dof);
 

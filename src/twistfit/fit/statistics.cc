@@ -1,4 +1,5 @@
 // Residual diagnostics (formulas in least_squares.h).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -45,6 +46,41 @@ double Lag1Autocorrelation(const std::vector<double>& r, const std::vector<int>&
     if (i > 0 && !seg.StartsAt(i)) num += d * (r[i - 1] - mean);
   }
   return den > 0 ? num / den : 0;
+}
+
+JacobianCheck CheckJacobian(const Model& model, const std::vector<double>& params,
+                            const std::vector<double>& scales, double rel_step) {
+  JacobianCheck out;
+  const int n = model.num_residuals, p = model.num_params;
+  if (static_cast<int>(params.size()) != p || n < 1 || !model.eval) return out;
+  std::vector<double> r(n), rp(n), rm(n), J(static_cast<std::size_t>(n) * p, 0.0);
+  if (!model.eval(params.data(), r.data(), J.data())) return out;
+  std::vector<double> t = params;
+  for (int j = 0; j < p; ++j) {
+    const double sc = scales.empty() ? 1.0 : std::abs(scales[j]);
+    const double h = rel_step * std::max(std::abs(params[j]), 1e-300 + sc);
+    t[j] = params[j] + h;
+    if (!model.eval(t.data(), rp.data(), nullptr)) return out;
+    t[j] = params[j] - h;
+    if (!model.eval(t.data(), rm.data(), nullptr)) return out;
+    t[j] = params[j];
+    double fd_max = 0, err_max = 0;
+    int row = 0;
+    for (int i = 0; i < n; ++i) {
+      const double fd = (rp[i] - rm[i]) / (2 * h);
+      fd_max = std::max(fd_max, std::abs(fd));
+      const double e = std::abs(J[static_cast<std::size_t>(i) * p + j] - fd);
+      if (e > err_max) err_max = e, row = i;
+    }
+    const double rel = fd_max > 0 ? err_max / fd_max : (err_max > 0 ? err_max : 0.0);
+    if (rel > out.max_error || out.worst_col < 0) {
+      out.max_error = rel;
+      out.worst_row = row;
+      out.worst_col = j;
+    }
+  }
+  out.evaluated = true;
+  return out;
 }
 
 }  // namespace twistfit::fit
