@@ -1,1 +1,2 @@
 add_subdirectory(twistfit)
+add_subdirectory(studies)
