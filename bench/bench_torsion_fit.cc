@@ -1,0 +1,131 @@
+// bench_torsion_fit — cost of one torsion fit (twistfit::analysis::FitTorsion) on a 1000-point
+// synthetic viscoelastic ramp: seed Fig. 3 truth (mu = 0.27, G = 3.42 MPa, eta = 6658 Pa s,
+// a = 5 mm, P = 20.05 N), omega = 0.2 rad/s, beta = 0 .. 0.3 rad, exact-evaluator data with
+// i.i.d. noise of 1 % of the plateau (fixed seed); a given (options.a.fixed, `--a 5mm`).
+// Issue 4's budgets (portable build, this machine): Wald <= 300 us median, profile <= 5 ms.
+//
+//   torsion_fit/wald        model forced viscoelastic, Wald intervals (the budgeted case)
+//   torsion_fit/profile     the same with profile-likelihood intervals (budgeted)
+//   torsion_fit/auto        model kAuto (elastic + viscoelastic fits, AICc), Wald: for reference
+//   torsion_fit/wald_fast   as wald with options.evaluator = fast (skips the series check)
+//   torsion_fit/oscillation 1000-point quarter-period oscillation, forced viscoelastic, Wald
+//   model/residuals_jacobian one evaluation of the 1000 moments with their gradient (fast
+//                           evaluator): the model's share of each solver iteration
+// Counters: the winning solve's iterations, residual and Jacobian evaluations (Ceres's counts).
+//
+//   bench_torsion_fit --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/model/torsion.h"
+
+namespace {
+
+namespace analysis = twistfit::analysis;
+namespace fit = twistfit::fit;
+namespace model = twistfit::model;
+
+const model::Params kTruth{0.27, 3.42e6, 6658.0, 5e-3};
+constexpr double kP = 20.05;
+constexpr int kPoints = 1000;
+
+analysis::TorsionTest MakeTest(bool oscillation) {
+  std::mt19937_64 rng(20261213);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const double sigma = 0.01 * model::FullSlipTorque(kTruth.mu, kP, kTruth.a);
+  const double w = 2 * std::numbers::pi;  // 1 Hz
+  analysis::TorsionTest t;
+  t.source = oscillation ? "synthetic oscillation" : "synthetic ramp";
+  for (int i = 0; i < kPoints; ++i) {
+    const double u = static_cast<double>(i) / (kPoints - 1);
+    double time, beta, omega;
+    if (oscillation) {
+      time = 0.25 * u;
+      beta = 0.3 * std::sin(w * time);
+      omega = 0.3 * w * std::cos(w * time);
+    } else {
+      beta = 0.3 * u;
+      omega = 0.2;
+      time = beta / omega;
+    }
+    t.time_s.push_back(time);
+    t.beta_rad.push_back(beta);
+    t.omega_rad_s.push_back(omega);
+    t.P_N.push_back(kP);
+    t.torque_Nm.push_back(model::TwistMoment(kTruth, kP, beta, omega, model::Evaluator::kExact).total + sigma * z(rng));
+  }
+  return t;
+}
+
+analysis::TorsionFitOptions Options(analysis::ModelChoice m, fit::IntervalMethod im) {
+  analysis::TorsionFitOptions o;
+  o.a.fixed = kTruth.a;
+  o.model = m;
+  o.engine.interval_method = im;
+  return o;
+}
+
+void RunFit(benchmark::State& state, const analysis::TorsionTest& test, const analysis::TorsionFitOptions& o) {
+  const std::vector<analysis::TorsionTest> tests{test};
+  analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);  // warm-up (fast tables, GSL)
+  if (r.status != "ok") state.SkipWithError(("fit status " + r.status + ": " + r.core.message).c_str());
+  for (auto _ : state) {
+    r = analysis::FitTorsion(tests, o);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["iterations"] = r.core.solver.iterations;
+  state.counters["residual_evals"] = r.core.solver.residual_evaluations;
+  state.counters["jacobian_evals"] = r.core.solver.jacobian_evaluations;
+}
+
+void BM_Wald(benchmark::State& state) {
+  RunFit(state, MakeTest(false), Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kWald));
+}
+void BM_Profile(benchmark::State& state) {
+  RunFit(state, MakeTest(false), Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kProfile));
+}
+void BM_Auto(benchmark::State& state) {
+  RunFit(state, MakeTest(false), Options(analysis::ModelChoice::kAuto, fit::IntervalMethod::kWald));
+}
+void BM_WaldFast(benchmark::State& state) {
+  auto o = Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kWald);
+  o.evaluator = model::Evaluator::kFast;
+  RunFit(state, MakeTest(false), o);
+}
+void BM_Oscillation(benchmark::State& state) {
+  RunFit(state, MakeTest(true), Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kWald));
+}
+
+// One model evaluation with the gradient over the 1000 points, as the analysis layer makes it.
+void BM_ModelResidualsJacobian(benchmark::State& state) {
+  const analysis::TorsionTest t = MakeTest(false);
+  std::vector<double> r(kPoints), J(4 * kPoints);
+  for (auto _ : state) {
+    for (int i = 0; i < kPoints; ++i) {
+      model::MomentGradient g;
+      const model::Moment m =
+          model::TwistMoment(kTruth, kP, t.beta_rad[i], t.omega_rad_s[i], model::Evaluator::kFast, &g);
+      r[i] = t.torque_Nm[i] - m.total;
+      J[4 * i] = -g.d_mu, J[4 * i + 1] = -g.d_G, J[4 * i + 2] = -g.d_eta, J[4 * i + 3] = -g.d_a;
+    }
+    benchmark::DoNotOptimize(r.data());
+    benchmark::DoNotOptimize(J.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_Wald)->Name("torsion_fit/wald")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Profile)->Name("torsion_fit/profile")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Auto)->Name("torsion_fit/auto")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WaldFast)->Name("torsion_fit/wald_fast")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Oscillation)->Name("torsion_fit/oscillation")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ModelResidualsJacobian)->Name("model/residuals_jacobian")->Unit(benchmark::kMicrosecond);
+
+BENCHMARK_MAIN();
