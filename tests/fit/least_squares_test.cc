@@ -562,3 +562,45 @@ TEST(Fit, IsAPureFunctionAcrossThreads) {
 
 }  // namespace
 }  // namespace twistfit::fit
+
+namespace twistfit::fit {
+namespace {
+
+TEST(EdgeCases, AllFixedAndNoDegreesOfFreedom) {
+  const Data d = LineData(2, 1, 2, 0.1, 20);
+  Problem pb = Line(d.x, d.y);
+  FitResult r = Fit(pb);  // n = p = 2: an exact fit, no dof
+  EXPECT_EQ(r.status, FitStatus::kOk) << r.message;
+  EXPECT_EQ(r.dof, 0);
+  EXPECT_FALSE(r.parameter("a").standard_error.has_value());
+  EXPECT_FALSE(r.parameter("a").note.empty());
+  EXPECT_FALSE(r.warnings.empty());
+  EXPECT_EQ(ToJson(r).dump().find("NaN"), std::string::npos);
+  pb.parameters[0].fixed = pb.parameters[1].fixed = true;
+  r = Fit(pb);
+  EXPECT_EQ(r.status, FitStatus::kOk) << r.message;
+  EXPECT_EQ(r.p, 0);
+  EXPECT_EQ(r.dof, 2);
+  EXPECT_EQ(r.parameter("b").status, ParameterStatus::kFixed);
+}
+
+}  // namespace
+}  // namespace twistfit::fit
+
+namespace twistfit::fit {
+namespace {
+
+TEST(EdgeCases, IterationLimitIsNotConverged) {
+  const Data d = DecayData(40, 0.01, 21);
+  Problem pb = Decay(d.x, d.y);
+  pb.parameters[1].start = 20;  // far
+  FitOptions opt;
+  opt.max_iterations = 1;
+  const FitResult r = Fit(pb, opt);
+  EXPECT_EQ(r.status, FitStatus::kNotConverged) << r.message;
+  EXPECT_FALSE(r.usable());
+  EXPECT_NE(r.message.find("without converging"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace twistfit::fit

@@ -20,6 +20,23 @@
 //   * Scaling: the solver sees u_j = theta_j / scale_j (Transform::kLinear) or
 //     u_j = log(theta_j) (Transform::kLog, needs theta > 0), so that it works with numbers of
 //     order one; bounds are mapped the same way. Results are always in physical units.
+//     Residuals are divided by their RMS at the start for the solver (Ceres's gradient
+//     tolerance is absolute); SSE and everything reported are unscaled.
+//     Prefer kLog for a positive parameter: lower = 0 then maps to -inf and costs nothing,
+//     whereas any finite bound makes Ceres's LM run a projected line search (about twice the
+//     Jacobian evaluations per iteration).
+//
+// THE SOLVER
+//   Ceres Levenberg-Marquardt, DENSE_QR, one CostFunction holding every residual (no per-point
+//   residual blocks), fixed parameters not exposed to Ceres. Defaults stop on the parameter
+//   tolerance (1e-10 relative step); the function tolerance is set below rounding and the
+//   gradient tolerance off, because Ceres measures the gradient through the projection
+//   x - P(x - g), which is quantised at ulp(x) and stops ill-conditioned problems early
+//   (NIST Lanczos1). After LM, up to 3 undamped Gauss-Newton steps (rank-revealing SVD) are
+//   taken while they lower the objective ("polish"; NIST ENSO gains a digit). The data
+//   residuals and Jacobian of Ceres's last Jacobian evaluation are reused when it was at the
+//   solution. Refits (profile points, bootstrap replicates) use 1e-10 function and parameter
+//   tolerances and warm starts.
 //
 // THE STATISTICS (all from the data residuals at the solution theta^)
 //   n = num_residuals, p = number of estimated parameters (free + prior + at_bound),
@@ -34,8 +51,13 @@
 //   Wald intervals: theta^_j -/+ t_{dof', (1+level)/2} sqrt(C_jj), Student t from GSL, with
 //   dof' = dof, or floor(n_eff) - p under the AR(1) correction.
 //   Profile intervals: the set {theta_j : S_j(theta_j) - sse <= c s^2 F_{1,dof',level}}, where
-//   S_j is the SSE refitted with theta_j held (F_{1,v,level} = t_{v,(1+level)/2}^2); found by
-//   stepping out from the optimum and a safeguarded secant on sqrt(S_j - sse); asymmetric.
+//   S_j is the objective refitted with theta_j held (F_{1,v,level} = t_{v,(1+level)/2}^2, so
+//   for a linear model the profile interval equals the Wald one; with c = 1 the threshold is
+//   sse (1 + F/dof)). Found by stepping out from the optimum (first step: the Wald half-width;
+//   refits warm-started along the conditional path C_kj / C_jj) and Illinois regula falsi on
+//   sqrt(S_j - sse) - sqrt(threshold) to 1e-6 relative; asymmetric. If the profile does not
+//   rise enough before a bound, that side ends at the bound (one_sided); if it never rises, or
+//   a refit fails, the Wald interval is kept and a warning says why.
 //   Bootstrap: B refits of y* = f(theta^) + e*, e* resampled from the centred residuals times
 //   sqrt(n/dof), either i.i.d. (residual bootstrap) or in moving blocks of length L (within
 //   segments); percentile intervals. Seeded (FitOptions::seed): the same seed gives the same
@@ -61,6 +83,9 @@
 //     solver ran off to an asymptote where the model no longer depends on it, and the status
 //     is kNotConverged (this is what a far start on NIST BoxBOD does).
 //   * usable() is true only for status kOk. Results are still filled where meaningful.
+//     Profile and bootstrap intervals are computed only for kOk fits (otherwise Wald, if any).
+//   * Multi-start: the lowest objective wins; the number of starts that reached it is reported
+//     and disagreement is a warning (not a status).
 //
 // Thread-safety: Fit() is a pure function of (problem, options): no global state except that
 // GSL's process-wide error handler is switched off once (std::call_once). Model::eval is called
