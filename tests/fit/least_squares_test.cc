@@ -604,3 +604,19 @@ TEST(EdgeCases, IterationLimitIsNotConverged) {
 
 }  // namespace
 }  // namespace twistfit::fit
+
+namespace twistfit::fit {
+namespace {
+
+TEST(Fit, JacobianCachingDoesNotChangeTheAnswer) {
+  const Data d = DecayData(50, 0.03, 22);
+  const Problem pb = Decay(d.x, d.y);
+  FitOptions opt;
+  opt.interval_method = IntervalMethod::kProfile;
+  const std::string eager = ToJson(Fit(pb, opt)).dump();
+  opt.jacobian_with_residuals = false;
+  EXPECT_EQ(ToJson(Fit(pb, opt)).dump(), eager);
+}
+
+}  // namespace
+}  // namespace twistfit::fit

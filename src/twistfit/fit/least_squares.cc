@@ -31,6 +31,7 @@ constexpr int kMaxPriorPasses = 10;
 constexpr double kRefitTolerance = 1e-10;
 // Gauss-Newton polish steps after the main LM solve (see Polish).
 constexpr int kMaxPolishSteps = 3;
+constexpr double kPolishMinGain = 1e-15;  // relative predicted decrease worth an evaluation
 
 // ---------------------------------------------------------------------------------------------
 // Parameter mapping theta <-> solver variable u.
@@ -78,27 +79,47 @@ class AllResiduals final : public ceres::CostFunction {
         offsets_(offsets),
         prior_weight_(prior_weight),
         inv_scale_(1 / core.residual_scale),
+        eager_(core.opt.jacobian_with_residuals),
+        raw_(static_cast<std::size_t>(core.n), 0.0),
+        acc_r_(static_cast<std::size_t>(core.n), 0.0),
         jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
+        acc_jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
         slope_(active.size(), 0.0) {
     set_num_residuals(core.n + static_cast<int>(core.priors.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(active.size()));
   }
 
+  // Ceres evaluates the cost at a candidate and, when it accepts the step, the cost and
+  // Jacobian at the same point again. With FitOptions::jacobian_with_residuals the model
+  // computes the Jacobian every time and the second request is served from the cache.
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const int m = static_cast<int>(active_.size());
-    for (int k = 0; k < m; ++k) theta_[active_[k]] = core_.map.FromU(active_[k], parameters[0][k]);
-    const bool want_jac = jacobians != nullptr && jacobians[0] != nullptr;
-    if (!core_.pb.model.eval(theta_.data(), residuals, want_jac ? jac_.data() : nullptr))
-      return false;
     const int n = core_.n, p = core_.p;
-    if (want_jac && offsets_ == nullptr) {  // keep the data residuals of this point
-      last_theta_ = theta_;
-      last_r_.assign(residuals, residuals + n);
+    const double* u = parameters[0];
+    const bool want_jac = jacobians != nullptr && jacobians[0] != nullptr;
+    const bool hit = want_jac && cache_valid_ && std::equal(u, u + m, cache_u_.begin());
+    if (!hit) {
+      for (int k = 0; k < m; ++k) theta_[active_[k]] = core_.map.FromU(active_[k], u[k]);
+      const bool compute_jac = want_jac || eager_;
+      cache_valid_ = false;
+      if (!core_.pb.model.eval(theta_.data(), raw_.data(), compute_jac ? jac_.data() : nullptr))
+        return false;
+      cache_u_.assign(u, u + m);
+      cache_valid_ = compute_jac;
     }
+    if (want_jac) {  // an accepted point: keep its data residuals and Jacobian (TakeLast)
+      std::swap(jac_, acc_jac_);
+      std::swap(raw_, acc_r_);
+      acc_theta_ = theta_;
+      acc_valid_ = true;
+      cache_valid_ = false;
+    }
+    const std::vector<double>& raw = want_jac ? acc_r_ : raw_;
     if (offsets_ != nullptr)
-      for (int i = 0; i < n; ++i) residuals[i] += (*offsets_)[i];
-    for (int i = 0; i < n; ++i) residuals[i] *= inv_scale_;
+      for (int i = 0; i < n; ++i) residuals[i] = (raw[i] + (*offsets_)[i]) * inv_scale_;
+    else
+      for (int i = 0; i < n; ++i) residuals[i] = raw[i] * inv_scale_;
     for (std::size_t q = 0; q < core_.priors.size(); ++q) {
       const int j = core_.priors[q];
       const GaussianPrior& pr = *core_.pb.parameters[j].prior;
@@ -109,7 +130,7 @@ class AllResiduals final : public ceres::CostFunction {
     for (int k = 0; k < m; ++k)
       slope_[k] = inv_scale_ * core_.map.Slope(active_[k], theta_[active_[k]]);
     for (int i = 0; i < n; ++i) {
-      const double* src = &jac_[static_cast<std::size_t>(i) * p];
+      const double* src = &acc_jac_[static_cast<std::size_t>(i) * p];
       double* dst = J + static_cast<std::size_t>(i) * m;
       for (int k = 0; k < m; ++k) dst[k] = src[active_[k]] * slope_[k];
     }
@@ -123,13 +144,12 @@ class AllResiduals final : public ceres::CostFunction {
     return true;
   }
 
-  // The data residuals and full model Jacobian of the last Jacobian evaluation, when it was at
-  // exactly theta (Ceres evaluates the Jacobian at every accepted point, so normally at the
-  // solution): saves one model evaluation per fit.
+  // The data residuals and full model Jacobian of the last accepted point, when it is exactly
+  // theta (normally the solution): saves one model evaluation per fit.
   bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, RowMajorMatrix* J) {
-    if (last_theta_ != theta || last_r_.empty()) return false;
-    *r = std::move(last_r_);
-    *J = Eigen::Map<const RowMajorMatrix>(jac_.data(), core_.n, core_.p);
+    if (!acc_valid_ || acc_theta_ != theta) return false;
+    *r = acc_r_;
+    *J = Eigen::Map<const RowMajorMatrix>(acc_jac_.data(), core_.n, core_.p);
     return true;
   }
 
@@ -140,10 +160,14 @@ class AllResiduals final : public ceres::CostFunction {
   const std::vector<double>* offsets_;
   double prior_weight_;
   double inv_scale_;
-  mutable std::vector<double> jac_;
+  bool eager_;
+  mutable std::vector<double> raw_, acc_r_;      // data residuals: latest, last accepted
+  mutable std::vector<double> jac_, acc_jac_;    // model Jacobians, n x p row-major
   mutable std::vector<double> slope_;
-  mutable std::vector<double> last_theta_;
-  mutable std::vector<double> last_r_;
+  mutable std::vector<double> cache_u_;
+  mutable bool cache_valid_ = false;             // jac_ and raw_ are at cache_u_
+  mutable std::vector<double> acc_theta_;
+  mutable bool acc_valid_ = false;
 };
 
 struct SolveOutcome {
@@ -379,8 +403,12 @@ int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
       return steps;  // rank deficient: leave it to the identifiability report
     // delta = -D V S^-1 U^T r = -D V S^-2 V^T D A^T r.
     const VectorXd g = svd.d.asDiagonal() * (A.transpose() * rr);
-    VectorXd z = svd.V.transpose() * g;
+    const VectorXd vg = svd.V.transpose() * g;
+    VectorXd z = vg;
     for (int k = 0; k < z.size(); ++k) z[k] /= svd.sv[k] * svd.sv[k];
+    // The decrease the linearised model predicts, |U^T r|^2: when it is at rounding level the
+    // step cannot help, and the evaluation is saved.
+    if (!(z.dot(vg) > kPolishMinGain * objective)) return steps;
     const VectorXd delta = -(svd.d.asDiagonal() * (svd.V * z));
     std::vector<double> cand = theta;
     for (int k = 0; k < m; ++k) {
@@ -401,7 +429,7 @@ int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
     J = std::move(Jc);
     objective = obj;
     ++steps;
-    if (gain < 1e-15) break;
+    if (gain < kPolishMinGain) break;
   }
   return steps;
 }

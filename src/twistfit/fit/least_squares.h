@@ -184,6 +184,10 @@ struct FitOptions {
   double rank_tolerance = 1e-9;       // relative singular value of J D counted as zero
   double bound_tolerance = 1e-8;      // |u - u_bound| <= tol * max(1, |u_bound|) is "at bound"
   bool keep_residuals = true;         // copy the data residuals at the solution into the result
+  // Ask the model for the Jacobian with every residual evaluation and serve Ceres's second
+  // request at an accepted point from that (about half the model calls when J is cheap next to
+  // r, as for the torsion model); false: Jacobians only when Ceres asks.
+  bool jacobian_with_residuals = true;
 
   // "" when valid, else "FitOptions.NAME = VALUE: RULE".
   std::string Validate() const;
