@@ -167,6 +167,7 @@ int RunFit(const FitCliOptions& c) {
   }
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
   const analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);
+  if (r.status == "invalid") throw UsageError(r.core.message);
   const std::string json = analysis::ToJson(r, c.files).dump(2) + "\n";
   const std::string table = FitReportTable(r, tests);
   if (c.json == "-") {
@@ -177,7 +178,6 @@ int RunFit(const FitCliOptions& c) {
     if (!c.json.empty()) WriteOutput(c.json, json);
   }
   if (!c.plot.empty()) WriteFitPlot(c.plot, r);
-  if (r.status == "invalid") return 2;
   return r.usable() ? 0 : 1;
 }
 

@@ -121,6 +121,14 @@ TEST(FitCli, UsageErrorsAreExact) {
   EXPECT_EQ(r.err, "twistfit: error: --hertz ties a to the load: do not give --a, --a-sd or --a-bounds with it\n");
 }
 
+TEST(FitCli, AStartOutsideTheBoundsIsAnErrorThatSaysWhichAndWhere) {
+  const auto r = RunTwistfit("fit '" + kSlow + "' --a 5mm --start mu=7");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("mu"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("7"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[0.001, 5]"), std::string::npos) << r.err;
+}
+
 TEST(FitCli, MissingFileIsAnInputError) {
   const auto r = RunTwistfit("fit /nonexistent/test.txt --a 5mm");
   EXPECT_EQ(r.exit_code, 2);

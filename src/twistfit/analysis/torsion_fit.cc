@@ -277,7 +277,9 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
           if (o.a_min) s.lower = *o.a_min;
           if (o.a_max) s.upper = *o.a_max;
         }
-        if (!s.fixed) start = Clamp(start, s.lower, s.upper);
+        // Data starts are pulled inside the bounds; a user's start outside them is the engine's
+        // error to report (it names the parameter, the start and the bounds).
+        if (!s.fixed && !set[k]->start) start = Clamp(start, s.lower, s.upper);
         s.start = start;
         const int idx = static_cast<int>(specs.size());
         specs.push_back(s);
@@ -395,6 +397,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   out.status = fit::ToString(out.core.status);
   if (out.core.status == fit::FitStatus::kInvalidProblem) out.status = "invalid";
   for (const auto& w : out.core.warnings) out.warnings.push_back(w);
+  // Nothing was solved: no parameters to derive anything from.
+  if (out.core.parameters.size() != chosen.layout.names.size()) {
+    if (out.status == "ok") out.status = "invalid";
+    return out;
+  }
 
   // Fitted curve for plots.
   {

@@ -19,8 +19,10 @@
 // Evaluators (selectable by name, one spelling shared by parser and printer):
 //   exact  — series about full stick (in m = k^2) and full slip (in kp^2 with log terms, DLMF
 //            19.12.1-2) integrated term by term, Newton for kp, evaluated in extended precision
-//            (long double) and rounded once: <= 4 ulp in f and kp^3 on x86-64.
-//   fast   — piecewise Chebyshev in x built from `exact` at start-up; <= 4 ulp; for fitting.
+//            (long double) and rounded once. Measured against the mpmath table
+//            (data/reference): <= 0.5 ulp in f, <= 0.4 ulp x (1 + cond) in f'; ~0.6 us.
+//   fast   — 52 piecewise degree-11 interpolants in x built from `exact` at first use (0.5 ms,
+//            thread-safe); <= 1.7 ulp in f, <= 1.4 ulp x (1 + cond) in f'; ~13 ns. For fitting.
 //   lubkin — the seed's Eq. 10 + Eq. 12 literally: GSL K(k), E(k) from the modulus, Newton on
 //            them, GSL QAG quadrature for the two arcsin integrals. Kept to show where it fails
 //            (cancellation near full stick, no convergence for x > ~1.5): not for use.
