@@ -2,6 +2,7 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
@@ -25,7 +26,9 @@ inline std::string ReadFile(const std::string& path) {
 // `args` is appended to the binary's path as shell words.
 inline RunResult RunTwistfit(const std::string& args) {
   static int counter = 0;
-  const std::string err_path = ::testing::TempDir() + "twistfit_err_" + std::to_string(++counter);
+  // ctest runs each test as its own process, several at once: the pid keeps the files apart.
+  const std::string err_path = ::testing::TempDir() + "twistfit_err_" + std::to_string(::getpid()) + "_" +
+                               std::to_string(++counter);
   const std::string cmd = std::string("'") + TWISTFIT_BINARY + "' " + args + " 2>'" + err_path + "'";
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
