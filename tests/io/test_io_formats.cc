@@ -401,5 +401,26 @@ TEST(TriosText, CrLfAndTrailingTabsAndEmptyUnits) {
   EXPECT_EQ(ds.steps[0].columns[2].unit, "");
 }
 
+TEST(RheoCompass, CommaAndSemicolonDelimitedVariants) {
+  // docs/formats.md 2d: "Interval and data points:,<i>,<n>" and ",,[s],..." comma CSV; snpl's ';'.
+  const Dataset c = ReadBuffer(
+      "Test:,T\nResult:,R\nInterval and data points:,1,2\nInterval data:,Point No.,Time,Torque\n,,,\n,,[s],[mN\xC2\xB7m]\n"
+      ",1,0.5,2\n,2,1.5,4\n",
+      "comma.csv");
+  EXPECT_EQ(c.format, "rheocompass");
+  EXPECT_EQ(c.delimiter, ",");
+  ASSERT_EQ(c.steps.size(), 1u);
+  EXPECT_EQ(c.steps[0].rows, 2u);
+  EXPECT_DOUBLE_EQ(c.steps[0].torque_Nm[1], 4e-3);
+  const Dataset s = ReadBuffer(
+      "Test:;T\nResult:;R\nInterval and data points:;1;1\nInterval data:;Point No.;Time;Torque\n;;;\n;;[s];[mN\xC2\xB7m]\n"
+      ";1;0,5;2,5\n",
+      "semi.csv");
+  EXPECT_EQ(s.delimiter, ";");
+  EXPECT_EQ(s.decimal, ",");
+  EXPECT_DOUBLE_EQ(s.steps[0].torque_Nm[0], 2.5e-3);
+  EXPECT_DOUBLE_EQ(s.steps[0].time_s[0], 0.5);
+}
+
 }  // namespace
 }  // namespace twistfit::io

@@ -44,6 +44,8 @@ class LineSource {
  public:
   // `bytes` must outlive the source. `path` is used in error messages.
   LineSource(std::string_view bytes, EncodingInfo enc, std::string path);
+  LineSource(const LineSource&) = delete;  // text_ may view owned_
+  LineSource& operator=(const LineSource&) = delete;
 
   // Next physical line (UTF-8, terminator removed). False at end of input.
   bool Next(std::string_view* line);
