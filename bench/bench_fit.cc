@@ -115,7 +115,7 @@ void Run(benchmark::State& state, IntervalMethod method, int bootstrap_samples =
     last = std::move(r);
   }
   state.counters["iterations"] = last.solver.iterations;
-  state.counters["model_evals"] =
+  state.counters["ceres_evals"] =
       last.solver.residual_evaluations + last.solver.jacobian_evaluations;
 }
 
