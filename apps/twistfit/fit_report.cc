@@ -98,9 +98,14 @@ void WriteFitPlot(const std::string& svg_path, const analysis::TorsionFitResult&
   const std::string tmp_svg = svg_path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream d(data);
-    for (std::size_t i = 0; i < r.fitted.size(); ++i)
-      d << FormatDouble(r.fitted_beta[i]) << ' ' << FormatDouble(r.fitted_torque[i] * 1e3) << ' '
-        << FormatDouble(r.fitted[i] * 1e3) << ' ' << FormatDouble((r.fitted_torque[i] - r.fitted[i]) * 1e3) << '\n';
+    // One block per test (a blank line between), so that curves of a joint fit are not joined.
+    std::size_t i = 0;
+    for (const std::size_t count : r.points_per_test) {
+      for (std::size_t k = 0; k < count && i < r.fitted.size(); ++k, ++i)
+        d << FormatDouble(r.fitted_beta[i]) << ' ' << FormatDouble(r.fitted_torque[i] * 1e3) << ' '
+          << FormatDouble(r.fitted[i] * 1e3) << ' ' << FormatDouble((r.fitted_torque[i] - r.fitted[i]) * 1e3) << '\n';
+      d << '\n';
+    }
     std::ofstream g(script);
     g << "set terminal svg size 900,700 dynamic font 'sans,12'\n"
       << "set output '" << tmp_svg << "'\n"

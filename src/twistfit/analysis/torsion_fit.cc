@@ -228,7 +228,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   const bool static_ramp = max_omega == 0;
 
   TorsionFitResult out;
-  for (const auto& b : branches) out.branches.push_back(b.info);
+  for (const auto& b : branches) {
+    out.branches.push_back(b.info);
+    out.points_per_test.push_back(b.dbeta.size());
+  }
 
   auto run = [&](bool viscous, model::Evaluator ev) {
     Attempt at;

@@ -131,6 +131,7 @@ struct TorsionFitResult {
     double beta0 = 0, torque0 = 0;
   };
   std::vector<Branch> branches;  // one per test
+  std::vector<std::size_t> points_per_test;  // fitted points of each test
   std::vector<double> fitted;    // model torque at the fitted points, concatenated over tests
   std::vector<double> fitted_beta;
   std::vector<double> fitted_torque;
