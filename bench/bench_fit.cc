@@ -9,6 +9,7 @@
 // Run: bench_fit --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -138,12 +139,16 @@ void BM_ModelEval(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_ModelEval)->Args({1000, 0})->Args({1000, 1})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FitWald)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FitProfile)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FitWaldTanh)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FitProfileTanh)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_FitBootstrap200)->Arg(1000)->Unit(benchmark::kMillisecond);
+// Medians are the budget's measure; the minimum is added because the shared 2-core build machine
+// is often loaded several times over, which inflates every other statistic.
+double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+
+BENCHMARK(BM_ModelEval)->Args({1000, 0})->Args({1000, 1})->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_FitWald)->Arg(1000)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_FitProfile)->Arg(1000)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_FitWaldTanh)->Arg(1000)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_FitProfileTanh)->Arg(1000)->Unit(benchmark::kMicrosecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_FitBootstrap200)->Arg(1000)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
 
 }  // namespace
 
