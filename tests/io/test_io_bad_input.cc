@@ -199,7 +199,9 @@ TEST(BadInput, R21_MissingTokensAreNaNNeverZero) {
   EXPECT_TRUE(std::isnan(ds.steps[0].torque_Nm[3]));
   HasWarning(ds, "step 1 (data): 3 missing torque value(s) kept as NaN (column \"torque\"; first lines 2, 4, 5)");
   // A row with no value in any used column is not a data point.
-  EXPECT_EQ(ReadBuffer("time (s),torque (N.m),note\n1,2,a\n,,b\n", "b.csv").steps[0].rows, 1u);
+  const Dataset empty_row = ReadBuffer("time (s),torque (N.m),note\n1,2,a\n,,b\n", "b.csv");
+  EXPECT_EQ(empty_row.steps[0].rows, 1u);
+  HasWarning(empty_row, "step 1 (data): 1 row(s) with no value in any used column skipped");
 }
 // 22
 TEST(BadInput, R22_InfinityAndOverflowFailUnderflowWarns) {

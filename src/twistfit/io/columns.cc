@@ -395,7 +395,7 @@ Step StepBuilder::Finish() {
   }
   if (underflow_) ctx_.Warn(tag + std::to_string(underflow_) + " value(s) below the smallest double, read as 0 or subnormal");
   if (bad_rows_) ctx_.Warn(tag + "skipped " + std::to_string(bad_rows_) + " row(s) with a wrong field count (first lines " + lines(bad_lines_) + ")");
-  (void)dropped_;
+  if (dropped_) ctx_.Warn(tag + std::to_string(dropped_) + " row(s) with no value in any used column skipped");
   const int a = static_cast<int>(Quantity::kAngle), t = static_cast<int>(Quantity::kTime),
             w = static_cast<int>(Quantity::kAngularVelocity);
   if (used_field_[w] < 0 && used_field_[a] >= 0 && used_field_[t] >= 0) {
