@@ -1,9 +1,10 @@
-// The engine behind Fit(): a Ceres adapter (one cost function holding every residual, analytic
-// Jacobian, LM + DENSE_QR), multi-start, prior re-weighting, and the statistics of
-// least_squares.h. Why things are done this way is said where it matters.
+// Fit(): validation, multi-start, prior re-weighting, bound and identifiability statuses, and the
+// statistics of least_squares.h (the Ceres adapter and linear algebra are in solve.cc, the
+// profile and bootstrap intervals in intervals.cc). Why things are done this way is said where
+// it matters.
 #include "twistfit/fit/least_squares.h"
 
-#include <ceres/ceres.h>
+#include <ceres/types.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -11,430 +12,30 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "twistfit/common/format.h"
-#include "twistfit/fit/internal.h"
+#include "twistfit/fit/engine.h"
 
 namespace twistfit::fit {
-namespace {
 
+using internal::Core;
+using internal::Decompose;
+using internal::EvalData;
+using internal::FormatVector;
+using internal::MatrixXd;
+using internal::Num;
+using internal::AugmentedJacobian;
+using internal::Polish;
+using internal::PseudoInverseNormal;
+using internal::RandomStart;
 using internal::Rng;
-using Eigen::MatrixXd;
-using Eigen::VectorXd;
-using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-std::string Num(double v) { return FormatDouble(v); }
-
-// Prior residuals are re-scaled by the data's s until it changes by less than this.
-constexpr double kPriorScaleTolerance = 1e-6;
-constexpr int kMaxPriorPasses = 10;
-// Function and parameter tolerance of refits (profile, bootstrap).
-constexpr double kRefitTolerance = 1e-10;
-// Gauss-Newton polish steps after the main LM solve (see Polish).
-constexpr int kMaxPolishSteps = 3;
-constexpr double kPolishMinGain = 1e-15;  // relative predicted decrease worth an evaluation
-
-// ---------------------------------------------------------------------------------------------
-// Parameter mapping theta <-> solver variable u.
-struct Mapping {
-  std::vector<double> scale;
-  std::vector<Transform> transform;
-
-  double ToU(int j, double theta) const {
-    if (transform[j] == Transform::kLog) return theta > 0 ? std::log(theta) : -kInf;
-    return theta / scale[j];
-  }
-  double FromU(int j, double u) const {
-    return transform[j] == Transform::kLog ? std::exp(u) : u * scale[j];
-  }
-  // d theta / d u at theta.
-  double Slope(int j, double theta) const {
-    return transform[j] == Transform::kLog ? theta : scale[j];
-  }
-};
-
-// Everything the solves share.
-struct Core {
-  Core(const Problem& problem, const FitOptions& options) : pb(problem), opt(options) {}
-  const Problem& pb;
-  const FitOptions& opt;
-  int n = 0;
-  int p = 0;
-  Mapping map;
-  std::vector<int> priors;    // non-fixed parameters with a prior
-  double residual_scale = 1;  // RMS of the data residuals at the start (solver units)
-};
-
-// One Ceres cost function for all residuals (docs/performance.md: one block per point costs
-// ~0.7 ms of overhead per 1000 points). Parameter block: the solver variables of `active`.
-// Rows: n data residuals (+ offsets, for the bootstrap), then one row per prior, all divided by
-// Core::residual_scale so that the solver sees residuals of order one (Ceres's gradient
-// tolerance is absolute). Ceres itself rejects non-finite residuals and Jacobians.
-class AllResiduals final : public ceres::CostFunction {
- public:
-  AllResiduals(const Core& core, const std::vector<int>& active, const std::vector<double>& base,
-               const std::vector<double>* offsets, double prior_weight)
-      : core_(core),
-        active_(active),
-        theta_(base),
-        offsets_(offsets),
-        prior_weight_(prior_weight),
-        inv_scale_(1 / core.residual_scale),
-        eager_(core.opt.jacobian_with_residuals),
-        raw_(static_cast<std::size_t>(core.n), 0.0),
-        acc_r_(static_cast<std::size_t>(core.n), 0.0),
-        jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
-        acc_jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
-        slope_(active.size(), 0.0) {
-    set_num_residuals(core.n + static_cast<int>(core.priors.size()));
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(active.size()));
-  }
-
-  // Ceres evaluates the cost at a candidate and, when it accepts the step, the cost and
-  // Jacobian at the same point again. With FitOptions::jacobian_with_residuals the model
-  // computes the Jacobian every time and the second request is served from the cache.
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const int m = static_cast<int>(active_.size());
-    const int n = core_.n, p = core_.p;
-    const double* u = parameters[0];
-    const bool want_jac = jacobians != nullptr && jacobians[0] != nullptr;
-    const bool hit = want_jac && cache_valid_ && std::equal(u, u + m, cache_u_.begin());
-    if (!hit) {
-      for (int k = 0; k < m; ++k) theta_[active_[k]] = core_.map.FromU(active_[k], u[k]);
-      const bool compute_jac = want_jac || eager_;
-      cache_valid_ = false;
-      if (!core_.pb.model.eval(theta_.data(), raw_.data(), compute_jac ? jac_.data() : nullptr))
-        return false;
-      cache_u_.assign(u, u + m);
-      cache_valid_ = compute_jac;
-    }
-    if (want_jac) {  // an accepted point: keep its data residuals and Jacobian (TakeLast)
-      std::swap(jac_, acc_jac_);
-      std::swap(raw_, acc_r_);
-      acc_theta_ = theta_;
-      acc_valid_ = true;
-      cache_valid_ = false;
-    }
-    const std::vector<double>& raw = want_jac ? acc_r_ : raw_;
-    if (offsets_ != nullptr)
-      for (int i = 0; i < n; ++i) residuals[i] = (raw[i] + (*offsets_)[i]) * inv_scale_;
-    else
-      for (int i = 0; i < n; ++i) residuals[i] = raw[i] * inv_scale_;
-    for (std::size_t q = 0; q < core_.priors.size(); ++q) {
-      const int j = core_.priors[q];
-      const GaussianPrior& pr = *core_.pb.parameters[j].prior;
-      residuals[n + q] = inv_scale_ * prior_weight_ * (theta_[j] - pr.mean) / pr.sd;
-    }
-    if (!want_jac) return true;
-    double* J = jacobians[0];
-    for (int k = 0; k < m; ++k)
-      slope_[k] = inv_scale_ * core_.map.Slope(active_[k], theta_[active_[k]]);
-    for (int i = 0; i < n; ++i) {
-      const double* src = &acc_jac_[static_cast<std::size_t>(i) * p];
-      double* dst = J + static_cast<std::size_t>(i) * m;
-      for (int k = 0; k < m; ++k) dst[k] = src[active_[k]] * slope_[k];
-    }
-    for (std::size_t q = 0; q < core_.priors.size(); ++q) {
-      double* dst = J + (static_cast<std::size_t>(n) + q) * m;
-      const int j = core_.priors[q];
-      for (int k = 0; k < m; ++k)
-        dst[k] = active_[k] == j ? prior_weight_ / core_.pb.parameters[j].prior->sd * slope_[k]
-                                 : 0.0;
-    }
-    return true;
-  }
-
-  // The data residuals and full model Jacobian of the last accepted point, when it is exactly
-  // theta (normally the solution): saves one model evaluation per fit.
-  bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, RowMajorMatrix* J) {
-    if (!acc_valid_ || acc_theta_ != theta) return false;
-    *r = acc_r_;
-    *J = Eigen::Map<const RowMajorMatrix>(acc_jac_.data(), core_.n, core_.p);
-    return true;
-  }
-
- private:
-  const Core& core_;
-  const std::vector<int>& active_;
-  mutable std::vector<double> theta_;
-  const std::vector<double>* offsets_;
-  double prior_weight_;
-  double inv_scale_;
-  bool eager_;
-  mutable std::vector<double> raw_, acc_r_;      // data residuals: latest, last accepted
-  mutable std::vector<double> jac_, acc_jac_;    // model Jacobians, n x p row-major
-  mutable std::vector<double> slope_;
-  mutable std::vector<double> cache_u_;
-  mutable bool cache_valid_ = false;             // jac_ and raw_ are at cache_u_
-  mutable std::vector<double> acc_theta_;
-  mutable bool acc_valid_ = false;
-};
-
-struct SolveOutcome {
-  std::vector<double> theta;  // all parameters
-  double objective = 0;       // data SSE + prior terms (= 2 * Ceres cost)
-  double initial_objective = 0;
-  ceres::TerminationType termination = ceres::FAILURE;
-  std::string message;
-  int iterations = 0;
-  int residual_evaluations = 0;
-  int jacobian_evaluations = 0;
-  bool ok = false;  // the solver produced a usable point (CONVERGENCE or NO_CONVERGENCE)
-  bool have_final = false;  // r and J below are at theta
-  std::vector<double> r;
-  RowMajorMatrix J;
-};
-
-// Refits (profile points, bootstrap replicates) start next to their optimum and only need the
-// objective to ~1e-10: looser tolerances than the main fit.
-enum class SolveKind { kMain, kRefit };
-
-// Solves with the parameters in `active` free (the others held at `start`).
-SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
-                       const std::vector<double>& start, const std::vector<double>* offsets,
-                       double prior_weight, SolveKind kind = SolveKind::kRefit) {
-  SolveOutcome out;
-  out.theta = start;
-  AllResiduals cost(core, active, start, offsets, prior_weight);
-  const int m = static_cast<int>(active.size());
-  std::vector<double> u(static_cast<std::size_t>(m));
-  for (int k = 0; k < m; ++k) u[k] = core.map.ToU(active[k], start[active[k]]);
-  const int rows = cost.num_residuals();
-  std::vector<double> r(static_cast<std::size_t>(rows));
-  if (m == 0) {
-    const double* params[] = {u.data()};
-    out.ok = cost.Evaluate(params, r.data(), nullptr);
-    double s = 0;
-    for (double v : r) s += v * v;
-    out.objective = out.initial_objective = s * core.residual_scale * core.residual_scale;
-    out.termination = ceres::CONVERGENCE;
-    out.message = "nothing to estimate";
-    return out;
-  }
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  problem.AddResidualBlock(&cost, nullptr, u.data());
-  for (int k = 0; k < m; ++k) {
-    const ParameterSpec& ps = core.pb.parameters[active[k]];
-    const double lo = core.map.ToU(active[k], ps.lower);
-    const double hi = core.map.ToU(active[k], ps.upper);
-    if (std::isfinite(lo)) problem.SetParameterLowerBound(u.data(), k, lo);
-    if (std::isfinite(hi)) problem.SetParameterUpperBound(u.data(), k, hi);
-  }
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = core.opt.max_iterations;
-  so.function_tolerance = core.opt.function_tolerance;
-  so.gradient_tolerance = core.opt.gradient_tolerance;
-  so.parameter_tolerance = core.opt.parameter_tolerance;
-  if (kind == SolveKind::kRefit) {
-    so.function_tolerance = std::max(so.function_tolerance, kRefitTolerance);
-    so.parameter_tolerance = std::max(so.parameter_tolerance, kRefitTolerance);
-  }
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  out.termination = summary.termination_type;
-  out.message = summary.message;
-  out.iterations = static_cast<int>(summary.iterations.size());
-  out.residual_evaluations = summary.num_residual_evaluations;
-  out.jacobian_evaluations = summary.num_jacobian_evaluations;
-  const double rs2 = core.residual_scale * core.residual_scale;
-  out.initial_objective = 2 * summary.initial_cost * rs2;
-  out.objective = 2 * summary.final_cost * rs2;
-  out.ok = summary.termination_type == ceres::CONVERGENCE ||
-           summary.termination_type == ceres::NO_CONVERGENCE;
-  for (int k = 0; k < m; ++k) out.theta[active[k]] = core.map.FromU(active[k], u[k]);
-  if (kind == SolveKind::kMain) out.have_final = cost.TakeLast(out.theta, &out.r, &out.J);
-  return out;
-}
-
-// Data residuals (and optionally the full n x p Jacobian) at theta.
-bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<double>& r,
-              RowMajorMatrix* J) {
-  r.assign(static_cast<std::size_t>(core.n), 0.0);
-  if (J != nullptr) J->setZero(core.n, core.p);
-  if (!core.pb.model.eval(theta.data(), r.data(), J != nullptr ? J->data() : nullptr))
-    return false;
-  for (double v : r)
-    if (!std::isfinite(v)) return false;
-  if (J != nullptr && !J->allFinite()) return false;
-  return true;
-}
-
-double SumSq(const std::vector<double>& r) {
-  double s = 0;
-  for (double v : r) s += v * v;
-  return s;
-}
-
-std::string FormatVector(const std::vector<double>& theta, const Problem& pb) {
-  std::ostringstream os;
-  for (std::size_t j = 0; j < theta.size(); ++j)
-    os << (j ? ", " : "") << pb.parameters[j].name << " = " << Num(theta[j]);
-  return os.str();
-}
-
-// A random start for multi-start restart k (see FitOptions::num_starts).
-std::vector<double> RandomStart(const Core& core, const std::vector<double>& start, Rng& rng) {
-  std::vector<double> t = start;
-  for (int j = 0; j < core.p; ++j) {
-    const ParameterSpec& ps = core.pb.parameters[j];
-    if (ps.fixed) continue;
-    double v;
-    if (std::isfinite(ps.lower) && std::isfinite(ps.upper)) {
-      if (ps.transform == Transform::kLog && ps.lower > 0)
-        v = std::exp(std::log(ps.lower) + rng.Uniform() * std::log(ps.upper / ps.lower));
-      else
-        v = ps.lower + rng.Uniform() * (ps.upper - ps.lower);
-    } else if (start[j] != 0) {
-      v = start[j] * std::pow(10.0, rng.Normal());
-    } else {
-      v = rng.Normal() * core.map.scale[j];
-    }
-    t[j] = std::clamp(v, ps.lower, ps.upper);
-  }
-  return t;
-}
-
-// SVD of the column-equilibrated Jacobian J D over the columns `cols` (plus prior rows).
-struct Svd {
-  std::vector<int> cols;
-  VectorXd d;        // D: 1 / column norm (1 for a vanished column)
-  VectorXd sv;       // singular values, descending
-  MatrixXd V;        // right singular vectors (columns)
-  VectorXd col_norm; // the raw column norms
-  double max_sv = 0;
-};
-
-MatrixXd AugmentedJacobian(const Core& core, const RowMajorMatrix& J, const std::vector<int>& cols,
-                           double prior_weight) {
-  const int m = static_cast<int>(cols.size());
-  int extra = 0;
-  for (int j : core.priors)
-    if (std::find(cols.begin(), cols.end(), j) != cols.end()) ++extra;
-  MatrixXd A = MatrixXd::Zero(core.n + extra, m);
-  for (int k = 0; k < m; ++k) A.col(k).head(core.n) = J.col(cols[k]);
-  int row = core.n;
-  for (int j : core.priors) {
-    auto it = std::find(cols.begin(), cols.end(), j);
-    if (it == cols.end()) continue;
-    A(row++, it - cols.begin()) = prior_weight / core.pb.parameters[j].prior->sd;
-  }
-  return A;
-}
-
-Svd Decompose(const MatrixXd& A, const std::vector<int>& cols) {
-  Svd s;
-  s.cols = cols;
-  const int m = static_cast<int>(cols.size());
-  s.col_norm = A.colwise().norm().transpose();
-  const double max_norm = m > 0 ? s.col_norm.maxCoeff() : 0.0;
-  s.d.resize(m);
-  for (int k = 0; k < m; ++k)
-    s.d[k] = (s.col_norm[k] > 1e-300 && s.col_norm[k] > 1e-30 * max_norm) ? 1 / s.col_norm[k]
-                                                                           : 1.0;
-  if (m == 0) return s;
-  const MatrixXd As = A * s.d.asDiagonal();
-  Eigen::JacobiSVD<MatrixXd, Eigen::ColPivHouseholderQRPreconditioner> svd(As,
-                                                                           Eigen::ComputeFullV);
-  s.sv = svd.singularValues();
-  s.V = svd.matrixV();
-  s.max_sv = s.sv.size() > 0 ? s.sv[0] : 0.0;
-  return s;
-}
-
-// (J^T J)^+ restricted to the directions with sv > tol * max (D V S^-2 V^T D).
-MatrixXd PseudoInverseNormal(const Svd& s, double tol) {
-  const int m = static_cast<int>(s.cols.size());
-  MatrixXd Ms = MatrixXd::Zero(m, m);
-  for (int k = 0; k < s.sv.size(); ++k) {
-    if (!(s.sv[k] > tol * s.max_sv) || s.sv[k] <= 0) continue;
-    Ms += s.V.col(k) * s.V.col(k).transpose() / (s.sv[k] * s.sv[k]);
-  }
-  return s.d.asDiagonal() * Ms * s.d.asDiagonal();
-}
-
-// Gauss-Newton polish of the LM solution: undamped steps -(J_u D)^+ r (rank-revealing SVD,
-// column-equilibrated, solver units), each accepted only when it lowers the objective. LM
-// stops on its function tolerance when damped steps stall in a flat valley (NIST ENSO needs
-// |d cost|/cost ~ 1e-15 for 6 digits); near the optimum an undamped step gets the last digits
-// for one model evaluation, which lets the default tolerances stay moderate.
-// `cols`: interior estimated parameters. Updates theta, r, J, objective; returns the steps taken.
-int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
-           std::vector<double>& theta, std::vector<double>& r, RowMajorMatrix& J,
-           double& objective) {
-  const int m = static_cast<int>(cols.size());
-  if (m == 0) return 0;
-  auto prior_terms = [&](const std::vector<double>& th, VectorXd* rows) {
-    double s = 0;
-    if (rows != nullptr) rows->resize(static_cast<Eigen::Index>(core.priors.size()));
-    for (std::size_t q = 0; q < core.priors.size(); ++q) {
-      const int j = core.priors[q];
-      const GaussianPrior& pr = *core.pb.parameters[j].prior;
-      const double v = prior_weight * (th[j] - pr.mean) / pr.sd;
-      if (rows != nullptr) (*rows)[static_cast<Eigen::Index>(q)] = v;
-      s += v * v;
-    }
-    return s;
-  };
-  objective = SumSq(r) + prior_terms(theta, nullptr);  // same arithmetic as the candidates
-  int steps = 0;
-  for (int it = 0; it < kMaxPolishSteps; ++it) {
-    MatrixXd A = AugmentedJacobian(core, J, cols, prior_weight);
-    VectorXd rr(A.rows());
-    for (int i = 0; i < core.n; ++i) rr[i] = r[i];
-    {
-      VectorXd pr;
-      prior_terms(theta, &pr);
-      int row = core.n;
-      for (std::size_t q = 0; q < core.priors.size(); ++q)
-        if (std::find(cols.begin(), cols.end(), core.priors[q]) != cols.end())
-          rr[row++] = pr[static_cast<Eigen::Index>(q)];
-    }
-    for (int k = 0; k < m; ++k) A.col(k) *= core.map.Slope(cols[k], theta[cols[k]]);
-    const Svd svd = Decompose(A, cols);
-    if (svd.sv.size() == 0 || !(svd.sv[svd.sv.size() - 1] > core.opt.rank_tolerance * svd.max_sv))
-      return steps;  // rank deficient: leave it to the identifiability report
-    // delta = -D V S^-1 U^T r = -D V S^-2 V^T D A^T r.
-    const VectorXd g = svd.d.asDiagonal() * (A.transpose() * rr);
-    const VectorXd vg = svd.V.transpose() * g;
-    VectorXd z = vg;
-    for (int k = 0; k < z.size(); ++k) z[k] /= svd.sv[k] * svd.sv[k];
-    // The decrease the linearised model predicts, |U^T r|^2: when it is at rounding level the
-    // step cannot help, and the evaluation is saved.
-    if (!(z.dot(vg) > kPolishMinGain * objective)) return steps;
-    const VectorXd delta = -(svd.d.asDiagonal() * (svd.V * z));
-    std::vector<double> cand = theta;
-    for (int k = 0; k < m; ++k) {
-      const int j = cols[k];
-      const ParameterSpec& ps = core.pb.parameters[j];
-      cand[j] = core.map.FromU(j, core.map.ToU(j, theta[j]) + delta[k]);
-      if (!(cand[j] > ps.lower && cand[j] < ps.upper)) return steps;
-    }
-    if (cand == theta) return steps;
-    std::vector<double> rc;
-    RowMajorMatrix Jc;
-    if (!EvalData(core, cand, rc, &Jc)) return steps;
-    const double obj = SumSq(rc) + prior_terms(cand, nullptr);
-    if (!(obj < objective)) return steps;
-    const double gain = (objective - obj) / objective;
-    theta = std::move(cand);
-    r = std::move(rc);
-    J = std::move(Jc);
-    objective = obj;
-    ++steps;
-    if (gain < kPolishMinGain) break;
-  }
-  return steps;
-}
-
-}  // namespace
+using internal::RowMajorMatrix;
+using internal::Solution;
+using internal::SolveKind;
+using internal::SolveOnce;
+using internal::SolveOutcome;
+using internal::SumSq;
+using internal::Svd;
+using internal::kMaxPriorPasses;
+using internal::kPriorScaleTolerance;
 
 // ---------------------------------------------------------------------------------------------
 const char* ToString(FitStatus s) {
@@ -577,131 +178,6 @@ std::string Problem::Validate() const {
   return "";
 }
 
-// ---------------------------------------------------------------------------------------------
-namespace {
-
-// State of one Fit() call after the main solve; the interval methods work on it.
-struct Solution {
-  std::vector<double> theta;
-  std::vector<double> r;      // data residuals
-  RowMajorMatrix J;           // n x p
-  double objective = 0;       // data SSE + prior terms at theta
-  double prior_weight = 1;
-  std::vector<int> estimated; // free, prior and at-bound parameters
-  std::vector<int> interior;  // estimated and not at a bound
-  std::vector<BoundSide> side;
-};
-
-// The profile of parameter j on one side (dir = +1 / -1): returns the endpoint, or nullopt with
-// a reason. `target` is the allowed rise of the objective.
-struct ProfileEnd {
-  std::optional<double> value;
-  bool at_bound = false;
-  std::string reason;
-};
-
-// `slope[k]` = C_kj / C_jj: the linearised path of the other parameters along the profile
-// (the conditional mean), used to warm-start each refit; zeros when unknown.
-ProfileEnd ProfileSide(const Core& core, const Solution& sol, int j, int dir, double target,
-                       double step0, const std::vector<double>& slope, std::string* warning) {
-  ProfileEnd end;
-  const ParameterSpec& ps = core.pb.parameters[j];
-  std::vector<int> active;
-  for (int k : sol.estimated)
-    if (k != j) active.push_back(k);
-  const double t0 = sol.theta[j];
-  const double bound = dir > 0 ? ps.upper : ps.lower;
-  const double root_target = std::sqrt(target);
-  std::vector<double> warm = sol.theta;
-  // h(delta) = sqrt(S(t0 + dir delta) - S_min): close to linear in delta near the optimum.
-  auto h = [&](double delta, bool* ok) {
-    std::vector<double> st = warm;
-    st[j] = t0 + dir * delta;
-    for (int k : active) {
-      const ParameterSpec& pk = core.pb.parameters[k];
-      st[k] = std::clamp(warm[k] + slope[k] * (st[j] - warm[j]), pk.lower, pk.upper);
-    }
-    SolveOutcome o = SolveOnce(core, active, st, nullptr, sol.prior_weight);
-    *ok = o.ok;
-    if (!o.ok) return 0.0;
-    if (o.objective < sol.objective * (1 - 1e-9) && warning != nullptr && warning->empty())
-      *warning = "profile of '" + ps.name + "' found a lower SSE (" + Num(o.objective) +
-                 " < " + Num(sol.objective) + "): the fit may not be at the global minimum";
-    warm = o.theta;
-    return std::sqrt(std::max(o.objective - sol.objective, 0.0));
-  };
-  const double room = std::isfinite(bound) ? std::abs(bound - t0) : kInf;
-  double lo = 0, hlo = 0;  // bracket: h(lo) < root_target <= h(hi)
-  double delta = std::min(step0, room);
-  double hi = -1, hhi = 0;
-  bool ok = true;
-  for (int it = 0; it < 60; ++it) {
-    const double hv = h(delta, &ok);
-    if (!ok) {
-      end.reason = "refit failed at " + ps.name + " = " + Num(t0 + dir * delta);
-      return end;
-    }
-    if (hv >= root_target) {
-      hi = delta;
-      hhi = hv;
-      break;
-    }
-    if (delta >= room) {  // the bound is inside the interval: one-sided
-      end.value = bound;
-      end.at_bound = true;
-      return end;
-    }
-    // Secant extrapolation from the last two points, at least doubling the step.
-    double next = hv > hlo ? delta + (root_target - hv) * (delta - lo) / (hv - hlo) : 2 * delta;
-    next = std::max(next * 1.1, 2 * delta);
-    lo = delta;
-    hlo = hv;
-    delta = std::min(next, room);
-    if (delta > 1e12 * (std::abs(t0) + core.map.scale[j])) break;
-  }
-  if (hi < 0) {
-    end.reason = "the SSE does not rise enough on this side (unbounded profile)";
-    return end;
-  }
-  // Illinois (modified regula falsi) on h(delta) - root_target within [lo, hi].
-  double flo = hlo - root_target, fhi = hhi - root_target;
-  int side = 0;
-  double x = hi;
-  for (int it = 0; it < 50; ++it) {
-    x = (lo * fhi - hi * flo) / (fhi - flo);
-    if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-    const double fx = h(x, &ok) - root_target;
-    if (!ok) {
-      end.reason = "refit failed at " + ps.name + " = " + Num(t0 + dir * x);
-      return end;
-    }
-    if (std::abs(fx) <= 1e-6 * root_target || (hi - lo) <= 1e-10 * (std::abs(t0) + hi)) break;
-    if ((fx > 0) == (fhi > 0)) {
-      hi = x;
-      fhi = fx;
-      if (side == -1) flo *= 0.5;
-      side = -1;
-    } else {
-      lo = x;
-      flo = fx;
-      if (side == 1) fhi *= 0.5;
-      side = 1;
-    }
-  }
-  end.value = t0 + dir * x;
-  return end;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  // Type 7 (linear interpolation between order statistics, R's default).
-  const double h = (static_cast<double>(v.size()) - 1) * q;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
-
-}  // namespace
 
 FitResult Fit(const Problem& pb, const FitOptions& opt) {
   FitResult res;
@@ -774,16 +250,10 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       continue;
     }
     SolveOutcome o = SolveOnce(core, free_idx, st, nullptr, prior_weight, SolveKind::kMain);
-    if (o.termination == ceres::USER_FAILURE && s == 0 && opt.num_starts == 1) {
-      best = o;
-      best_start = st;
-      break;
-    }
     objectives.push_back(o.ok ? o.objective : kInf);
-    if (o.ok && (!best.ok || o.objective < best.objective)) {
-      best = std::move(o);
-      best_start = st;
-    } else if (!best.ok && best_start.empty()) {
+    // The first solve is kept whatever happened (its failure is the message); later ones
+    // replace it when they are better.
+    if (best_start.empty() || (o.ok && (!best.ok || o.objective < best.objective))) {
       best = std::move(o);
       best_start = st;
     }
@@ -1016,17 +486,19 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       se[ja] = std::sqrt(std::max(c * res.s2 * Cn(a, a), 0.0));
     }
   }
-  // At-bound parameters: marginal standard error from the matrix including them.
-  if (res.dof > 0) {
-    for (int j : sol.estimated) {
-      if (sol.side[j] == BoundSide::kNone) continue;
-      const MatrixXd Ab = AugmentedJacobian(core, sol.J, sol.estimated, sol.prior_weight);
-      const Svd sb = Decompose(Ab, sol.estimated);
-      const double smin = sb.sv.size() > 0 ? sb.sv[sb.sv.size() - 1] : 0.0;
-      if (smin > opt.rank_tolerance * sb.max_sv && smin > 0) {
-        const MatrixXd Cb = PseudoInverseNormal(sb, opt.rank_tolerance);
-        const auto q = std::find(sol.estimated.begin(), sol.estimated.end(), j) - sol.estimated.begin();
-        se[j] = std::sqrt(std::max(c * res.s2 * Cb(q, q), 0.0));
+  // At-bound parameters: marginal standard error from the matrix including them (one
+  // decomposition for all of them).
+  if (res.dof > 0 && sol.interior.size() < sol.estimated.size()) {
+    const MatrixXd Ab = AugmentedJacobian(core, sol.J, sol.estimated, sol.prior_weight);
+    const Svd sb = Decompose(Ab, sol.estimated);
+    const double smin = sb.sv.size() > 0 ? sb.sv[sb.sv.size() - 1] : 0.0;
+    if (smin > opt.rank_tolerance * sb.max_sv && smin > 0) {
+      const MatrixXd Cb = PseudoInverseNormal(sb, opt.rank_tolerance);
+      for (std::size_t q = 0; q < sol.estimated.size(); ++q) {
+        const int j = sol.estimated[q];
+        if (sol.side[j] != BoundSide::kNone)
+          se[j] = std::sqrt(std::max(c * res.s2 * Cb(static_cast<Eigen::Index>(q),
+                                                     static_cast<Eigen::Index>(q)), 0.0));
       }
     }
   }
@@ -1094,129 +566,18 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   }
   const bool can_refine = res.status == FitStatus::kOk && t2 > 0;
 
-  // Profile likelihood.
-  if (can_refine && opt.interval_method == IntervalMethod::kProfile) {
-    for (int j : sol.estimated) {
-      ParameterResult& pr = res.parameters[j];
-      const bool atb = sol.side[j] != BoundSide::kNone;
-      const double q = atb ? t1 * t1 : t2 * t2;
-      const double target = c * res.s2 * q;
-      const double step = pr.standard_error ? std::sqrt(q) * *pr.standard_error
-                                            : 0.1 * core.map.scale[j];
-      std::vector<double> slope(core.p, 0.0);
-      const std::size_t P = static_cast<std::size_t>(core.p);
-      if (!res.covariance.empty() && res.covariance[j * P + j] > 0)
-        for (int k = 0; k < core.p; ++k)
-          slope[k] = res.covariance[k * P + j] / res.covariance[j * P + j];
-      std::string warn;
-      Interval iv{sol.theta[j], sol.theta[j], atb};
-      bool good = true;
-      std::string why;
-      for (int dir : {-1, +1}) {
-        if ((dir < 0 && sol.side[j] == BoundSide::kLower) || (dir > 0 && sol.side[j] == BoundSide::kUpper))
-          continue;
-        ProfileEnd e =
-            ProfileSide(core, sol, j, dir, target, std::max(step, 1e-300), slope, &warn);
-        if (!e.value) {
-          good = false;
-          why = e.reason;
-          break;
-        }
-        (dir < 0 ? iv.lower : iv.upper) = *e.value;
-        if (e.at_bound) iv.one_sided = true;
-      }
-      if (!warn.empty()) res.warnings.push_back(warn);
-      if (good) {
-        pr.ci = iv;
-        pr.ci_method = IntervalKind::kProfile;
-      } else {
-        res.warnings.push_back("profile interval of '" + pr.name + "' failed (" + why + ")" +
-                               (pr.ci ? ": the Wald interval is reported" : ""));
-      }
-    }
-  }
 
-  // Bootstrap.
-  if (can_refine && opt.interval_method == IntervalMethod::kBootstrap) {
-    const bool block = opt.bootstrap_kind == BootstrapKind::kBlock ||
-                       (opt.bootstrap_kind == BootstrapKind::kAuto && rd.autocorrelated);
-    const int n = core.n;
-    int L = 1;
-    if (block) {
-      if (opt.block_length > 0) {
-        L = opt.block_length;
-      } else {
-        // Carlstein (1986) for AR(1): L = (2 rho / (1 - rho^2))^(2/3) n^(1/3).
-        const double rr = std::clamp(rho, 0.0, 0.99);
-        const double base = rr > 0 ? std::pow(2 * rr / (1 - rr * rr), 2.0 / 3.0) : 1.0;
-        L = static_cast<int>(std::lround(base * std::cbrt(static_cast<double>(n))));
-      }
-      L = std::clamp(L, 1, std::max(1, n / 2));
-      rd.block_length = L;
-    }
-    // Centred residuals, inflated by sqrt(n / dof) for the variance lost to fitting.
-    double mean = 0;
-    for (double v : sol.r) mean += v;
-    mean /= n;
-    const double infl = std::sqrt(static_cast<double>(n) / res.dof);
-    std::vector<double> e(n);
-    for (int i = 0; i < n; ++i) e[i] = (sol.r[i] - mean) * infl;
-    std::vector<int> seg = pb.segment_starts;
-    if (seg.empty() || seg[0] != 0) seg.insert(seg.begin(), 0);
-    seg.push_back(n);
-    Rng brng(opt.seed ^ 0xb0075742ULL);
-    std::vector<std::vector<double>> draws(core.p);
-    std::vector<double> off(n);
-    int failed = 0;
-    for (int b = 0; b < opt.bootstrap_samples; ++b) {
-      if (!block) {
-        for (int i = 0; i < n; ++i) off[i] = e[brng.Below(static_cast<std::uint64_t>(n))] - sol.r[i];
-      } else {
-        for (std::size_t s = 0; s + 1 < seg.size(); ++s) {
-          const int a0 = seg[s], a1 = seg[s + 1], len = a1 - a0;
-          const int Ls = std::min(L, len);
-          int i = a0;
-          while (i < a1) {
-            const int st = a0 + static_cast<int>(brng.Below(static_cast<std::uint64_t>(len - Ls + 1)));
-            for (int k = 0; k < Ls && i < a1; ++k, ++i) off[i] = e[st + k] - sol.r[i];
-          }
-        }
-      }
-      SolveOutcome o = SolveOnce(core, sol.estimated, sol.theta, &off, sol.prior_weight);
-      if (!o.ok) {
-        ++failed;
-        continue;
-      }
-      for (int j : sol.estimated) draws[j].push_back(o.theta[j]);
-    }
-    const int good = opt.bootstrap_samples - failed;
-    if (failed > 0)
-      res.warnings.push_back(std::to_string(failed) + " of " + std::to_string(opt.bootstrap_samples) +
-                             " bootstrap refits failed and were left out");
-    if (good >= 20) {
-      if (block) rd.correction = "block_bootstrap";
-      else if (rd.correction == "effective_sample_size") rd.correction = "none";
-      for (int j : sol.estimated) {
-        ParameterResult& pr = res.parameters[j];
-        const std::vector<double>& d = draws[j];
-        double m = 0, v = 0;
-        for (double x : d) m += x;
-        m /= static_cast<double>(d.size());
-        for (double x : d) v += (x - m) * (x - m);
-        pr.bootstrap_sd = std::sqrt(v / (static_cast<double>(d.size()) - 1));
-        if (sol.side[j] == BoundSide::kLower)
-          pr.ci = Interval{sol.theta[j], Quantile(d, level), true};
-        else if (sol.side[j] == BoundSide::kUpper)
-          pr.ci = Interval{Quantile(d, 1 - level), sol.theta[j], true};
-        else
-          pr.ci = Interval{Quantile(d, 0.5 - 0.5 * level), Quantile(d, 0.5 + 0.5 * level), false};
-        pr.ci_method = block ? IntervalKind::kBootstrapBlock : IntervalKind::kBootstrapResidual;
-        if (!pr.note.empty() && in_null[j]) pr.ci.reset();
-      }
-    } else {
-      res.warnings.push_back("too few successful bootstrap refits: Wald intervals are reported");
-    }
-  }
+  internal::IntervalContext ctx;
+  ctx.c = c;
+  ctx.t1 = t1;
+  ctx.t2 = t2;
+  ctx.level = level;
+  ctx.rho = rho;
+  ctx.in_null = in_null;
+  if (can_refine && opt.interval_method == IntervalMethod::kProfile)
+    internal::ProfileIntervals(core, sol, ctx, res);
+  if (can_refine && opt.interval_method == IntervalMethod::kBootstrap)
+    internal::BootstrapIntervals(core, sol, ctx, res);
   return res;
 }
 

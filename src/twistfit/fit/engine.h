@@ -1,0 +1,155 @@
+// twistfit/fit/engine.h — internals of the fit layer shared by its .cc files (not for callers).
+// Ceres types appear here and in the .cc files only; the public headers stay free of them.
+#pragma once
+
+#include <ceres/types.h>
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twistfit/common/format.h"
+#include "twistfit/fit/internal.h"
+#include "twistfit/fit/least_squares.h"
+
+namespace twistfit::fit::internal {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+inline std::string Num(double v) { return FormatDouble(v); }
+
+// Prior residuals are re-scaled by the data's s until it changes by less than this.
+inline constexpr double kPriorScaleTolerance = 1e-6;
+inline constexpr int kMaxPriorPasses = 10;
+// Function and parameter tolerance of refits (profile, bootstrap).
+inline constexpr double kRefitTolerance = 1e-10;
+// Gauss-Newton polish steps after the main LM solve (see Polish).
+inline constexpr int kMaxPolishSteps = 3;
+inline constexpr double kPolishMinGain = 1e-15;  // relative predicted decrease worth an evaluation
+
+// Parameter mapping theta <-> solver variable u.
+struct Mapping {
+  std::vector<double> scale;
+  std::vector<Transform> transform;
+
+  double ToU(int j, double theta) const {
+    if (transform[j] == Transform::kLog) return theta > 0 ? std::log(theta) : -kInf;
+    return theta / scale[j];
+  }
+  double FromU(int j, double u) const {
+    return transform[j] == Transform::kLog ? std::exp(u) : u * scale[j];
+  }
+  // d theta / d u at theta.
+  double Slope(int j, double theta) const {
+    return transform[j] == Transform::kLog ? theta : scale[j];
+  }
+};
+
+// Everything the solves share.
+struct Core {
+  Core(const Problem& problem, const FitOptions& options) : pb(problem), opt(options) {}
+  const Problem& pb;
+  const FitOptions& opt;
+  int n = 0;
+  int p = 0;
+  Mapping map;
+  std::vector<int> priors;    // non-fixed parameters with a prior
+  double residual_scale = 1;  // RMS of the data residuals at the start (solver units)
+};
+
+
+struct SolveOutcome {
+  std::vector<double> theta;  // all parameters
+  double objective = 0;       // data SSE + prior terms (= 2 * Ceres cost)
+  double initial_objective = 0;
+  ceres::TerminationType termination = ceres::FAILURE;
+  std::string message;
+  int iterations = 0;
+  int residual_evaluations = 0;
+  int jacobian_evaluations = 0;
+  bool ok = false;  // the solver produced a usable point (CONVERGENCE or NO_CONVERGENCE)
+  bool have_final = false;  // r and J below are at theta
+  std::vector<double> r;
+  RowMajorMatrix J;
+};
+
+// Refits (profile points, bootstrap replicates) start next to their optimum and only need the
+// objective to ~1e-10: looser tolerances than the main fit.
+enum class SolveKind { kMain, kRefit };
+
+// Solves with the parameters in `active` free (the others held at `start`); `offsets` (may be
+// null) are added to the data residuals (bootstrap). Ceres LM, DENSE_QR, one cost function.
+SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
+                       const std::vector<double>& start, const std::vector<double>* offsets,
+                       double prior_weight, SolveKind kind = SolveKind::kRefit);
+
+// Data residuals (and optionally the full n x p Jacobian) at theta; false when not finite.
+bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<double>& r,
+              RowMajorMatrix* J);
+
+double SumSq(const std::vector<double>& r);
+
+// "a = 1, b = 2" for messages.
+std::string FormatVector(const std::vector<double>& theta, const Problem& pb);
+
+// A random start for a multi-start restart (see FitOptions::num_starts).
+std::vector<double> RandomStart(const Core& core, const std::vector<double>& start, Rng& rng);
+
+// SVD of the column-equilibrated Jacobian J D over the columns `cols` (plus prior rows).
+struct Svd {
+  std::vector<int> cols;
+  VectorXd d;        // D: 1 / column norm (1 for a vanished column)
+  VectorXd sv;       // singular values, descending
+  MatrixXd V;        // right singular vectors (columns)
+  VectorXd col_norm; // the raw column norms
+  double max_sv = 0;
+};
+
+
+// The Jacobian of the data residuals w.r.t. theta over `cols`, plus one row per prior on them.
+MatrixXd AugmentedJacobian(const Core& core, const RowMajorMatrix& J, const std::vector<int>& cols,
+                           double prior_weight);
+Svd Decompose(const MatrixXd& A, const std::vector<int>& cols);
+// (J^T J)^+ restricted to the directions with sv > tol * max (D V S^-2 V^T D).
+MatrixXd PseudoInverseNormal(const Svd& s, double tol);
+
+// Gauss-Newton polish of the LM solution (see solve.cc); returns the steps taken.
+int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
+           std::vector<double>& theta, std::vector<double>& r, RowMajorMatrix& J,
+           double& objective);
+
+// State of one Fit() call after the main solve; the interval methods work on it.
+struct Solution {
+  std::vector<double> theta;
+  std::vector<double> r;      // data residuals
+  RowMajorMatrix J;           // n x p
+  double objective = 0;       // data SSE + prior terms at theta
+  double prior_weight = 1;
+  std::vector<int> estimated; // free, prior and at-bound parameters
+  std::vector<int> interior;  // estimated and not at a bound
+  std::vector<BoundSide> side;
+};
+
+
+// What the interval methods need from Fit(): the covariance factor c, the t quantiles (two-
+// and one-sided), the level, rho, and which parameters are in a near-null direction.
+struct IntervalContext {
+  double c = 1;
+  double t1 = -1;
+  double t2 = -1;
+  double level = 0.95;
+  double rho = 0;
+  std::vector<bool> in_null;
+};
+
+// Profile-likelihood intervals (replace the Wald ones where they succeed; warnings otherwise).
+void ProfileIntervals(const Core& core, const Solution& sol, const IntervalContext& ctx,
+                      FitResult& res);
+// Residual / moving-block bootstrap percentile intervals.
+void BootstrapIntervals(const Core& core, const Solution& sol, const IntervalContext& ctx,
+                        FitResult& res);
+
+}  // namespace twistfit::fit::internal
