@@ -33,12 +33,6 @@ bool IsInvalidLabel(std::string_view cell) {
   return cell.find("(invalid") != std::string_view::npos || cell.find("(ungültig") != std::string_view::npos;
 }
 
-std::vector<std::string> Strings(const std::vector<std::string_view>& v) {
-  std::vector<std::string> out;
-  for (auto f : v) out.emplace_back(TrimView(f));
-  return out;
-}
-
 }  // namespace
 
 void ReadRheoCompass(ReadContext& ctx) {
@@ -87,9 +81,9 @@ void ReadRheoCompass(ReadContext& ctx) {
         declared = -1;
         if (!rows.Next()) ctx.Fail(names_line + 1, 0, "expected a row of column names after \"Interval:\", found the end of the file");
         names_line = rows.line_number();
-        names = Strings(rows.fields());
+        names = TrimmedCopies(rows.fields());
       } else {
-        names = Strings(rows.fields());
+        names = TrimmedCopies(rows.fields());
         names[0].clear();  // the keyword cell: data rows leave this column empty
       }
       while (!names.empty() && names.back().empty()) names.pop_back();  // TAB padding
@@ -97,7 +91,7 @@ void ReadRheoCompass(ReadContext& ctx) {
       if (!rows.Next()) ctx.Fail(names_line + 1, 0, "expected a qualifier row under the column names, found the end of the file");
       if (!rows.Next()) ctx.Fail(names_line + 2, 0, "expected a row of units under the column names, found the end of the file");
       const std::uint64_t units_line = rows.line_number();
-      std::vector<std::string> units = Strings(rows.fields());
+      std::vector<std::string> units = TrimmedCopies(rows.fields());
       int point_field = -1;
       for (std::size_t i = 0; i < names.size(); ++i)
         if (IsPointNoName(names[i])) { point_field = static_cast<int>(i); break; }

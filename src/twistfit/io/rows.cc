@@ -12,6 +12,12 @@ std::string_view TrimView(std::string_view s) {
   return s;
 }
 
+std::vector<std::string> TrimmedCopies(const std::vector<std::string_view>& fields, std::size_t from) {
+  std::vector<std::string> out;
+  for (std::size_t i = from; i < fields.size(); ++i) out.emplace_back(TrimView(fields[i]));
+  return out;
+}
+
 void SplitSimple(std::string_view line, char delim, std::vector<std::string_view>* out) {
   // A byte loop beats memchr here: data fields are a few bytes long.
   out->clear();

@@ -54,4 +54,7 @@ void SplitSimple(std::string_view line, char delim, std::vector<std::string_view
 // Removes spaces and TABs at both ends.
 std::string_view TrimView(std::string_view s);
 
+// Trimmed copies of fields[from..] (header rows outlive the row reader's buffers).
+std::vector<std::string> TrimmedCopies(const std::vector<std::string_view>& fields, std::size_t from = 0);
+
 }  // namespace twistfit::io

@@ -17,12 +17,6 @@ bool IsStepMarker(std::string_view line, bool exact_case_lims) {
   return low == "[step]" && t.substr(6).find_first_not_of(",\t ") == std::string_view::npos;
 }
 
-std::vector<std::string> Strings(const std::vector<std::string_view>& v, std::size_t from = 0) {
-  std::vector<std::string> out;
-  for (std::size_t i = from; i < v.size(); ++i) out.emplace_back(TrimView(v[i]));
-  return out;
-}
-
 }  // namespace
 
 void ReadTriosText(ReadContext& ctx) {
@@ -42,11 +36,11 @@ void ReadTriosText(ReadContext& ctx) {
     if (TrimView(rows.field(0)) == "Number of points" && !rows.Next())
       ctx.Fail(rows.line_number(), 0, "expected a row of column names, found the end of the file");
     const std::uint64_t names_line = rows.line_number();
-    std::vector<std::string> names = Strings(rows.fields());
+    std::vector<std::string> names = TrimmedCopies(rows.fields());
     if (rows.blank()) ctx.Fail(names_line, 0, "expected a row of column names after the step name, found an empty line");
     if (!rows.Next()) ctx.Fail(names_line + 1, 0, "expected a row of units, found the end of the file");
     const std::uint64_t units_line = rows.line_number();
-    std::vector<std::string> units = Strings(rows.fields());
+    std::vector<std::string> units = TrimmedCopies(rows.fields());
     ++index;
     StepBuilder b(ctx, index, name, names_line);
     // The units row may end early when the last units are empty.
@@ -118,11 +112,11 @@ void ReadTriosLims(ReadContext& ctx) {
       declared = std::atol(std::string(TrimView(rows.field(1))).c_str());
     } else if (key == "Variables") {
       names_line = rows.line_number();
-      names = Strings(rows.fields());
+      names = TrimmedCopies(rows.fields());
       names[0] = "Variables";  // the label column
     } else if (key == "Units") {
       if (names.empty()) ctx.Fail(rows.line_number(), 1, "expected a \"Variables\" row before \"Units\", found \"Units\"");
-      std::vector<std::string> units = Strings(rows.fields());
+      std::vector<std::string> units = TrimmedCopies(rows.fields());
       units[0].clear();
       ++index;
       if (name.empty()) name = "step " + std::to_string(index);
