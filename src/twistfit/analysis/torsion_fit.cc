@@ -85,11 +85,18 @@ double HertzRadius(const HertzTie& h, double P, double G) {
   return h.Estar > 0 ? std::cbrt(3 * P * h.R / (4 * h.Estar)) : std::cbrt(3 * P * h.R * (1 - h.nu) / (8 * G));
 }
 
+// The residuals and Jacobian of all tests. Per test, the dimensionless twists of all points are
+// formed first and the master curve is evaluated in one batch call (the `fast` evaluator's batch
+// path pipelines); the moment and its gradient (torsion.h, MomentGradient) follow inline.
+// Scratch buffers are members: one Evaluation serves one fit, called from one thread.
 struct Evaluation {
   const std::vector<Branch>* branches;
   const Layout* layout;
   std::optional<HertzTie> hertz;
   model::Evaluator ev;
+  mutable std::vector<double> x, a;
+  mutable std::vector<model::MasterPoint> mp;
+
   bool Eval(const double* th, double* r, double* J, int np) const {
     std::size_t row = 0;
     for (std::size_t t = 0; t < branches->size(); ++t) {
@@ -100,28 +107,39 @@ struct Evaluation {
         idx[k] = layout->index[k][t];
         v[k] = idx[k] >= 0 ? th[idx[k]] : 0;
       }
-      const bool masing = b.info.kind == "masing";
       const int i0 = layout->torque0[t];
       const double M0 = i0 >= 0 ? th[i0] : 0.0;
-      for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
-        model::Params p{v[0], v[1], v[2], v[3]};
-        if (hertz) p.a = HertzRadius(*hertz, b.P[i], p.G);
-        const double fac = masing ? 2.0 : 1.0;  // Masing: the loading curve with 2 mu
-        model::Params pm = p;
-        pm.mu = fac * p.mu;
-        model::MomentGradient g;
-        const model::Moment m = model::TwistMoment(pm, b.P[i], b.dbeta[i], b.omega[i], ev, J ? &g : nullptr);
-        const double pred = M0 + m.total;
+      const double fac = b.info.kind == "masing" ? 2.0 : 1.0;  // Masing: the loading curve with 2 mu
+      const double mu = fac * v[0], G = v[1], eta = v[2];
+      const std::size_t n = b.dbeta.size();
+      x.resize(n);
+      a.resize(n);
+      mp.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        a[i] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
+        x[i] = (G * a[i]) * (a[i] * b.dbeta[i]) / (mu * b.P[i]);
+      }
+      model::EvaluateMaster(ev, x, mp);
+      const bool a_of_G = hertz && hertz->Estar <= 0;
+      for (std::size_t i = 0; i < n; ++i, ++row) {
+        const double ai = a[i], P = b.P[i], w = b.omega[i];
+        const model::MasterPoint& m = mp[i];
+        const double a3 = ai * ai * ai, muPa = mu * P * ai, ev3 = eta * w * a3;
+        const double pred = M0 + muPa * m.f + ev3 * m.dfdx;
         if (!std::isfinite(pred)) return false;
         r[row] = b.torque[i] - pred;
-        if (J) {
-          double* Jr = J + row * np;
-          double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
-          if (hertz && hertz->Estar <= 0) d[1] += g.d_a * (-p.a / (3 * p.G));  // a = a(G): da/dG = -a/(3G)
-          for (int k = 0; k < 4; ++k)
-            if (idx[k] >= 0) Jr[idx[k]] = -d[k];
-          if (i0 >= 0) Jr[i0] = -1;
-        }
+        if (!J) continue;
+        const double xf1 = x[i] * m.dfdx, xf2 = x[i] * m.d2fdx2;
+        double d[4];
+        d[0] = fac * (P * ai * (m.f - xf1) - ev3 * xf2 / mu);
+        d[1] = (muPa * xf1 + ev3 * xf2) / G;
+        d[2] = w * a3 * m.dfdx;
+        d[3] = mu * P * (m.f + 2 * xf1) + eta * w * ai * ai * (3 * m.dfdx + 2 * xf2);
+        if (a_of_G) d[1] += d[3] * (-ai / (3 * G));  // a = a(G): da/dG = -a/(3G)
+        double* Jr = J + row * np;
+        for (int k = 0; k < 4; ++k)
+          if (idx[k] >= 0) Jr[idx[k]] = -d[k];
+        if (i0 >= 0) Jr[i0] = -1;
       }
     }
     return true;
@@ -214,6 +232,17 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   if (o.a_prior_sd && !o.a_prior_mean) throw UsageError("--a-sd needs --a (the measured contact radius)");
   std::vector<Branch> branches;
   for (const auto& t : tests) branches.push_back(SelectBranch(t));
+  {  // a user's start must lie within the bounds that apply (given or physical defaults)
+    const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
+    for (int k = 0; k < 4; ++k) {
+      if (!given[k]->start) continue;
+      const Bounds d = DefaultBounds(kBase[k]);
+      const double lo = given[k]->lower.value_or(d.lower), hi = given[k]->upper.value_or(d.upper);
+      if (!(*given[k]->start >= lo && *given[k]->start <= hi))
+        throw UsageError(std::string("parameter '") + kBase[k] + "': start " + FormatDouble(*given[k]->start) +
+                         " is outside its bounds [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]");
+    }
+  }
 
   const ParameterSetting* set[4] = {&o.mu, &o.G, &o.eta, &o.a};
   const bool a_identifiable = a_given || o.hertz.has_value() || o.a.fixed;
@@ -233,7 +262,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     out.points_per_test.push_back(b.dbeta.size());
   }
 
-  auto run = [&](bool viscous, model::Evaluator ev) {
+  // The default physical bounds are enforced by a second solve only when the first, on the
+  // open log scale, leaves them (or fails): finite bounds make Ceres add a projected line
+  // search with an extra Jacobian per iteration (least_squares.h).
+  auto run_once = [&](bool viscous, model::Evaluator ev, bool default_bounds) {
     Attempt at;
     Layout& L = at.layout;
     std::vector<fit::ParameterSpec> specs;
@@ -249,8 +281,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         fit::ParameterSpec s;
         s.name = per ? base + "_" + std::to_string(c + 1) : base;
         const Bounds d = DefaultBounds(base);
-        s.lower = set[k]->lower.value_or(d.lower);
-        s.upper = set[k]->upper.value_or(d.upper);
+        s.lower = set[k]->lower.value_or(default_bounds ? d.lower : 0.0);
+        s.upper = set[k]->upper.value_or(default_bounds ? d.upper : fit::kInf);
         s.transform = fit::Transform::kLog;
         double start = set[k]->start.value_or(start_of[k]);
         if (per && !set[k]->start) {  // each test's own data start
@@ -280,9 +312,9 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
           if (o.a_min) s.lower = *o.a_min;
           if (o.a_max) s.upper = *o.a_max;
         }
-        // Data starts are pulled inside the bounds; a user's start outside them is the engine's
-        // error to report (it names the parameter, the start and the bounds).
-        if (!s.fixed && !set[k]->start) start = Clamp(start, s.lower, s.upper);
+        // Data starts are pulled inside the physical bounds; a user's start outside the bounds
+        // is the engine's error to report (it names the parameter, the start and the bounds).
+        if (!s.fixed && !set[k]->start) start = Clamp(start, set[k]->lower.value_or(d.lower), set[k]->upper.value_or(d.upper));
         s.start = start;
         const int idx = static_cast<int>(specs.size());
         specs.push_back(s);
@@ -312,13 +344,27 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       for (const double y : b.torque) prob.observations.push_back(y);
     }
     const int np = static_cast<int>(specs.size());
-    auto eval = std::make_shared<Evaluation>(Evaluation{&branches, &at.layout, o.hertz, ev});
+    auto eval = std::make_shared<Evaluation>(Evaluation{&branches, &at.layout, o.hertz, ev, {}, {}, {}});
     prob.model.num_params = np;
     prob.model.num_residuals = n;
     prob.model.eval = [eval, np](const double* th, double* r, double* J) { return eval->Eval(th, r, J, np); };
     // Fixed user values outside the bounds are the engine's to report.
     at.res = fit::Fit(prob, o.engine);
     return at;
+  };
+  auto run = [&](bool viscous, model::Evaluator ev) {
+    Attempt at = run_once(viscous, ev, false);
+    bool inside = at.res.usable();
+    for (std::size_t j = 0; inside && j < at.res.parameters.size(); ++j) {
+      const std::string& name = at.res.parameters[j].name;
+      const std::string base = name.substr(0, name.find('_'));
+      if (base == "torque0") continue;
+      const Bounds d = DefaultBounds(base);
+      const double v = at.res.parameters[j].value;
+      inside = at.res.parameters[j].status == fit::ParameterStatus::kFixed || (v >= d.lower && v <= d.upper);
+    }
+    if (inside || at.res.status == fit::FitStatus::kInvalidProblem) return at;
+    return run_once(viscous, ev, true);
   };
 
   const model::Evaluator ev = o.evaluator.value_or(model::Evaluator::kFast);
@@ -357,7 +403,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
 
   // The series where it is as good as the exact curve (only when the user did not choose).
   auto predictions = [&](const Attempt& at, model::Evaluator e) {
-    Evaluation eval{&branches, &at.layout, o.hertz, e};
+    Evaluation eval{&branches, &at.layout, o.hertz, e, {}, {}, {}};
     std::vector<double> r(static_cast<std::size_t>(at.res.n));
     std::vector<double> th;
     for (const auto& p : at.res.parameters) th.push_back(p.value);
@@ -365,11 +411,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     return r;
   };
   if (!o.evaluator && chosen.res.usable()) {
-    const auto rf = predictions(chosen, model::Evaluator::kFast);
-    const auto rs = predictions(chosen, model::Evaluator::kSeries);
-    double dev = 0;
-    for (std::size_t i = 0; i < rf.size(); ++i) dev = std::max(dev, std::fabs(rf[i] - rs[i]));
-    // x <= 33/128 everywhere <=> the series' stick radius exists (checked through the model).
+    // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
     bool valid = true;
     for (std::size_t t = 0; t < branches.size() && valid; ++t) {
       const auto& b = branches[t];
@@ -380,6 +422,12 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         const double x = std::fabs(model::DimensionlessTwist(p, b.P[i], b.dbeta[i])) / (b.info.kind == "masing" ? 2 : 1);
         valid = x <= model::kSeriesValidMaxX;
       }
+    }
+    double dev = 0;
+    if (valid) {
+      const auto rf = predictions(chosen, model::Evaluator::kFast);
+      const auto rs = predictions(chosen, model::Evaluator::kSeries);
+      for (std::size_t i = 0; i < rf.size(); ++i) dev = std::max(dev, std::fabs(rf[i] - rs[i]));
     }
     if (valid && dev < 0.1 * chosen.res.sigma) {
       Attempt s = run(out.model_name == "viscoelastic", model::Evaluator::kSeries);
@@ -406,9 +454,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     return out;
   }
 
-  // Fitted curve for plots.
+  // Fitted curve for plots: observation minus residual (the engine keeps the residuals).
   {
-    const auto r = predictions(chosen, out.evaluator);
+    const auto r = out.core.residuals.size() == static_cast<std::size_t>(out.core.n) ? out.core.residuals
+                                                                                   : predictions(chosen, out.evaluator);
     std::size_t row = 0;
     for (const auto& b : branches)
       for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
@@ -441,7 +490,12 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     }
   };
   const bool have_cov = static_cast<int>(out.core.covariance.size()) == npar * npar;
-  const double tq = fit::StudentTQuantile(0.5 + out.core.confidence_level / 2, std::max(1, out.core.dof));
+  // The degrees of freedom the parameters' Wald intervals use: under the AR(1) correction they
+  // are floor(n_eff) - p (least_squares.h), else n - p.
+  int dof = out.core.dof;
+  if (out.core.residual_diagnostics.correction == "effective_sample_size")
+    dof = static_cast<int>(std::floor(out.core.residual_diagnostics.effective_n)) - out.core.p;
+  const double tq = fit::StudentTQuantile(0.5 + out.core.confidence_level / 2, std::max(1, dof));
   DerivedQuantity* dq[3] = {&out.torque_max, &out.stiffness0, &out.time_constant};
   for (int w = 0; w < 3; ++w) {
     DerivedQuantity& q = *dq[w];
@@ -455,19 +509,30 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       continue;
     }
     std::vector<double> grad(npar, 0.0);
+    std::string at_bound;
     for (int j = 0; j < npar; ++j) {
       if (out.core.parameters[j].status == fit::ParameterStatus::kFixed) continue;
       auto hi = theta, lo = theta;
       const double h = 1e-6 * std::fabs(theta[j]);
       hi[j] += h, lo[j] -= h;
       grad[j] = (derived(w, hi) - derived(w, lo)) / (2 * h);
+      if (grad[j] != 0 && out.core.parameters[j].status == fit::ParameterStatus::kAtBound)
+        at_bound = out.core.parameters[j].name;
+    }
+    if (!at_bound.empty()) {
+      // Its covariance row is zero: a delta-method interval would ignore its uncertainty.
+      q.note = "depends on " + at_bound + ", which is at its bound: no interval (see that parameter's)";
+      continue;
     }
     double var = 0;
     for (int i = 0; i < npar; ++i)
       for (int j = 0; j < npar; ++j) var += grad[i] * out.core.covariance[i * npar + j] * grad[j];
-    if (var > 0 && std::isfinite(var)) {
+    if (var > 0 && std::isfinite(var) && q.value > 0) {
+      // Delta method on the log scale: the quantities are positive, so the interval is too
+      // (value * exp(-+t se/value); the same as value -+ t se to first order).
       q.standard_error = std::sqrt(var);
-      q.ci = fit::Interval{q.value - tq * *q.standard_error, q.value + tq * *q.standard_error, false};
+      const double rel = tq * *q.standard_error / q.value;
+      q.ci = fit::Interval{q.value * std::exp(-rel), q.value * std::exp(rel), false};
     } else {
       q.note = "not determined by the data (zero variance direction)";
     }

@@ -40,8 +40,11 @@
 //   simpler model that explains the data equally well), and the fit is repeated with it.
 //
 // DERIVED QUANTITIES: torque_max_Nm (with P = the mean normal force), stiffness0_Nm_per_rad,
-//   time_constant_s, with delta-method intervals from the engine's covariance (Student t with the
-//   engine's dof), or, when mu, G, eta are not identifiable, from the fit at a_ref.
+//   time_constant_s, with delta-method intervals on the log scale (value * exp(-+t se/value),
+//   positive like the quantities) from the engine's covariance, Student t with the degrees of
+//   freedom the parameters' Wald intervals use (floor(n_eff) - p under the AR(1) correction),
+//   whatever --ci says; when mu, G, eta are not identifiable, from the fit at a_ref. A quantity
+//   that depends on a parameter at its bound gets no interval and a note.
 //
 // Thread-safety: FitTorsion is a pure function of (tests, options).
 #pragma once
