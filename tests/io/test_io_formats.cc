@@ -422,5 +422,21 @@ TEST(RheoCompass, CommaAndSemicolonDelimitedVariants) {
   EXPECT_DOUBLE_EQ(s.steps[0].time_s[0], 0.5);
 }
 
+TEST(TriosText, LargeMappedFileReleasesConsumedPagesAndReadsEveryRow) {
+  // > 8 MB, so the reader hands consumed pages back while it reads (encoding.h); every row and
+  // the values at the very end must still be right.
+  std::string text = "Filename\tbig\n[step]\nStress relaxation - 1\nTorque\tDisplacement\tStep time\n\xC2\xB5N.m\trad\ts\n";
+  const int n = 700000;  // about 14 MB
+  for (int i = 0; i < n; ++i) text += std::to_string(i) + "\t" + std::to_string(i % 1000) + "e-6\t" + std::to_string(i) + "\n";
+  const std::string path = testing::WriteTemp("big_trios.txt", text);
+  const Dataset ds = ReadFile(path);
+  ASSERT_EQ(ds.steps.size(), 1u);
+  ASSERT_EQ(ds.steps[0].rows, static_cast<std::size_t>(n));
+  EXPECT_DOUBLE_EQ(ds.steps[0].torque_Nm.back(), (n - 1) * 1e-6);
+  EXPECT_DOUBLE_EQ(ds.steps[0].angle_rad.back(), ((n - 1) % 1000) * 1e-6);
+  EXPECT_DOUBLE_EQ(ds.steps[0].time_s.back(), n - 1);
+  EXPECT_NEAR(ds.steps[0].angular_velocity_rad_s[600500], 1e-6, 1e-12);  // d(i % 1000 * 1e-6 rad)/d(i s), away from a wrap
+}
+
 }  // namespace
 }  // namespace twistfit::io

@@ -1,5 +1,8 @@
 #include "twistfit/io/encoding.h"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstring>
 
@@ -158,45 +161,54 @@ bool LineSource::AtEnd() const {
   return true;
 }
 
+std::size_t LineSource::FindFrom(char c, std::size_t* cached, std::size_t* scanned_to) {
+  // Searches at most a window ahead, so that an LF-only file is not scanned (and faulted in)
+  // to its end for a '\r' it does not contain. npos: none in [pos_, *scanned_to), which reaches
+  // past the longest allowed line (or the end of the text).
+  constexpr std::size_t kWindow = 4 * kMaxLineBytes;
+  const std::size_t n = text_.size();
+  if (*cached != std::string_view::npos && *cached >= pos_) return *cached;
+  if (*cached == std::string_view::npos && *scanned_to >= std::min(n, pos_ + kMaxLineBytes + 2)) return *cached;
+  const std::size_t from = *cached == std::string_view::npos ? std::max(pos_, *scanned_to) : pos_;
+  const std::size_t to = std::min(n, pos_ + kWindow);
+  const void* p = from < to ? std::memchr(text_.data() + from, c, to - from) : nullptr;
+  *cached = p ? static_cast<std::size_t>(static_cast<const char*>(p) - text_.data()) : std::string_view::npos;
+  *scanned_to = to;
+  return *cached;
+}
+
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const char* base = text_.data();
   const std::size_t n = text_.size();
-  if (!nl_valid_ || (next_nl_ != std::string_view::npos && next_nl_ < pos_)) {
-    const void* nl = std::memchr(base + pos_, '\n', n - pos_);
-    next_nl_ = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - base) : std::string_view::npos;
-    nl_valid_ = true;
-  }
-  std::size_t end = next_nl_ == std::string_view::npos ? n : next_nl_;
-  std::size_t next = next_nl_ == std::string_view::npos ? n : next_nl_ + 1;
-  bool crlf = false;
-  if (!cr_valid_ || (next_cr_ != std::string_view::npos && next_cr_ < pos_)) {
-    const void* c = std::memchr(base + pos_, '\r', n - pos_);
-    next_cr_ = c ? static_cast<std::size_t>(static_cast<const char*>(c) - base) : std::string_view::npos;
-    cr_valid_ = true;
-  }
-  const char* cr = next_cr_ != std::string_view::npos && next_cr_ < end ? base + next_cr_ : nullptr;
-  if (cr) {
-    const std::size_t r = static_cast<std::size_t>(cr - base);
-    if (r + 1 == end && end < n) {
-      crlf = true;
-      end = r;
+  constexpr std::size_t npos = std::string_view::npos;
+  const std::size_t nl = FindFrom('\n', &next_nl_, &nl_scanned_);
+  std::size_t end = nl == npos ? std::min(n, nl_scanned_) : nl;
+  std::size_t next = nl == npos ? end : nl + 1;
+  const std::size_t cr = FindFrom('\r', &next_cr_, &cr_scanned_);
+  if (cr != npos && cr < end) {
+    if (cr + 1 == end && nl != npos) {
+      seen_crlf_ = 1;  // CRLF
     } else {
-      end = r;  // lone CR (or a CR ending the input)
-      next = r + 1;
-      ++seen_cr_;
-      seen_cr_ = std::min(seen_cr_, 1);
+      seen_cr_ = 1;  // a lone CR ends this line
+      next = cr + 1;
     }
-  }
-  if (!cr || crlf) {
-    if (next_nl_ != std::string_view::npos && end <= next_nl_) {
-      if (crlf) seen_crlf_ = 1; else seen_lf_ = 1;
-    }
+    end = cr;
+  } else if (nl != npos) {
+    seen_lf_ = 1;
   }
   ++line_no_;
   if (end - pos_ > kMaxLineBytes) {
     throw InputError({path_, line_no_, 0}, "expected lines of at most " + std::to_string(kMaxLineBytes) +
                                                " bytes, found a longer line (binary file or runaway field?)");
+  }
+  if (release_ && pos_ - released_ > (std::size_t{8} << 20)) {
+    static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const auto addr = reinterpret_cast<std::uintptr_t>(base);
+    const std::uintptr_t from = (addr + released_ + page - 1) / page * page;
+    const std::uintptr_t to = (addr + pos_) / page * page;  // the current line stays mapped
+    if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_DONTNEED);
+    released_ = pos_;
   }
   std::string_view raw(base + pos_, end - pos_);
   pos_ = next;

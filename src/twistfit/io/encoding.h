@@ -44,6 +44,10 @@ class LineSource {
  public:
   // `bytes` must outlive the source. `path` is used in error messages.
   LineSource(std::string_view bytes, EncodingInfo enc, std::string path);
+  // For a memory-mapped, read-only `bytes`: hand consumed pages back to the kernel every few MB
+  // (madvise MADV_DONTNEED), so resident memory follows the current position, not the file.
+  // Safe because readers copy what they keep (header rows) and never look back.
+  void set_release_consumed(bool v) { release_ = v && owned_.empty(); }
   LineSource(const LineSource&) = delete;  // text_ may view owned_
   LineSource& operator=(const LineSource&) = delete;
 
@@ -58,15 +62,17 @@ class LineSource {
   bool AtEnd() const;
 
  private:
+  std::size_t FindFrom(char c, std::size_t* cached, std::size_t* scanned_to);
   std::string_view text_;   // UTF-8 or cp1252 text (after the BOM / after transcoding)
   std::string owned_;       // UTF-16 transcoded to UTF-8
   std::string scratch_;     // one cp1252 line transcoded
   bool cp1252_ = false;
+  bool release_ = false;
+  std::size_t released_ = 0;  // bytes of text_ already handed back
   std::size_t pos_ = 0;
-  std::size_t next_nl_ = 0;  // cached position of the next '\n' at or after pos_ (npos: none)
-  bool nl_valid_ = false;
-  std::size_t next_cr_ = 0;  // cached position of the next '\r' at or after pos_ (npos: none)
-  bool cr_valid_ = false;
+  // Next '\n' / '\r' at or after pos_ (npos: none before *_scanned_), see FindFrom.
+  std::size_t next_nl_ = std::string_view::npos, nl_scanned_ = 0;
+  std::size_t next_cr_ = std::string_view::npos, cr_scanned_ = 0;
   std::uint64_t line_no_ = 0;
   int seen_lf_ = 0, seen_crlf_ = 0, seen_cr_ = 0;
   std::string path_;

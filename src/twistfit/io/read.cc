@@ -134,12 +134,21 @@ std::vector<std::vector<std::string>> SampleRows(const ReadContext& ctx, char de
 
 std::string_view FormatNames() { return "trios-text, trios-csv, trios-lims, rheocompass, rspace, rheowin, csv"; }
 
+namespace {
+Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, bool mapped);
+}  // namespace
+
 Dataset ReadFile(const std::string& path, const ReadOptions& options) {
   MappedFile f(path);
-  return ReadBuffer(f.bytes(), path, options);
+  return Read(f.bytes(), path, options, /*mapped=*/true);
 }
 
 Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, const ReadOptions& options) {
+  return Read(bytes, display_path, options, /*mapped=*/false);
+}
+
+namespace {
+Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, bool mapped) {
   if (!options.format.empty()) {
     bool ok = false;
     for (auto f : kFormats) ok = ok || f == options.format;
@@ -157,6 +166,7 @@ Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, cons
   ds.encoding = std::string(EncodingName(enc.encoding));
   ds.format = options.format.empty() ? DetectFormat(bytes, enc, display_path) : options.format;
   LineSource src(bytes, enc, display_path);
+  src.set_release_consumed(mapped);
   ReadContext ctx(options, ds, src, bytes, enc);
   try {
     if (ds.format == "trios-text" || ds.format == "trios-csv") {
@@ -200,6 +210,7 @@ Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, cons
   }
   return ds;
 }
+}  // namespace
 
 const Step* FindStep(const Dataset& ds, std::string_view selector) {
   for (const auto& s : ds.steps)
