@@ -75,8 +75,14 @@ Table Build() {
           tk[i] = tkp1[i];
         }
       }
-      for (int k = 0; k < kN; ++k)
-        (q < 2 ? t.piece[p].lo[k] : t.piece[p].hi[k])[q % 2] = static_cast<double>(mono[k]);
+      // Plain element stores: a subscript on a conditional of two vector lvalues lost the
+      // store to hi[k][0] under -fsanitize=address with GCC 12.
+      for (int k = 0; k < kN; ++k) {
+        V2& lane = q < 2 ? t.piece[p].lo[k] : t.piece[p].hi[k];
+        double tmp[2] = {lane[0], lane[1]};
+        tmp[q % 2] = static_cast<double>(mono[k]);
+        lane = V2{tmp[0], tmp[1]};
+      }
     }
   }
   return t;
