@@ -520,19 +520,38 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         at_bound = out.core.parameters[j].name;
     }
     if (!at_bound.empty()) {
-      // Its covariance row is zero: a delta-method interval would ignore its uncertainty.
-      q.note = "depends on " + at_bound + ", which is at its bound: no interval (see that parameter's)";
+      // Its covariance row is zero, so a delta-method interval would ignore the uncertainty that
+      // matters most. Map that parameter's own (one-sided) interval through the quantity instead,
+      // the other parameters at their estimates.
+      int jb = -1;
+      for (int j = 0; j < npar; ++j)
+        if (out.core.parameters[j].name == at_bound) jb = j;
+      const auto& pb = out.core.parameters[jb];
+      if (pb.ci) {
+        auto lo = theta, hi = theta;
+        lo[jb] = pb.ci->lower, hi[jb] = pb.ci->upper;
+        const double a = derived(w, lo), b = derived(w, hi);
+        q.ci = fit::Interval{std::min(a, b), std::max(a, b), true};
+        q.note = at_bound + " is at its bound: interval mapped from its one-sided interval, the other parameters at their estimates";
+      } else {
+        q.note = "depends on " + at_bound + ", which is at its bound and has no interval";
+      }
       continue;
     }
     double var = 0;
     for (int i = 0; i < npar; ++i)
       for (int j = 0; j < npar; ++j) var += grad[i] * out.core.covariance[i * npar + j] * grad[j];
-    if (var > 0 && std::isfinite(var) && q.value > 0) {
-      // Delta method on the log scale: the quantities are positive, so the interval is too
-      // (value * exp(-+t se/value); the same as value -+ t se to first order).
+    if (var > 0 && std::isfinite(var)) {
+      // Delta method, symmetric: eta enters the model linearly, so tau = eta/G is close to
+      // normal even when poorly determined (a log-scale interval under-covered there: coverage
+      // study). The quantities are positive: a lower end below 0 is cut at 0 and flagged.
       q.standard_error = std::sqrt(var);
-      const double rel = tq * *q.standard_error / q.value;
-      q.ci = fit::Interval{q.value * std::exp(-rel), q.value * std::exp(rel), false};
+      q.ci = fit::Interval{q.value - tq * *q.standard_error, q.value + tq * *q.standard_error, false};
+      if (q.ci->lower < 0) {
+        q.ci->lower = 0;
+        q.ci->one_sided = true;
+        q.note = "lower end cut at 0 (the quantity is positive)";
+      }
     } else {
       q.note = "not determined by the data (zero variance direction)";
     }

@@ -40,11 +40,11 @@
 //   simpler model that explains the data equally well), and the fit is repeated with it.
 //
 // DERIVED QUANTITIES: torque_max_Nm (with P = the mean normal force), stiffness0_Nm_per_rad,
-//   time_constant_s, with delta-method intervals on the log scale (value * exp(-+t se/value),
-//   positive like the quantities) from the engine's covariance, Student t with the degrees of
-//   freedom the parameters' Wald intervals use (floor(n_eff) - p under the AR(1) correction),
-//   whatever --ci says; when mu, G, eta are not identifiable, from the fit at a_ref. A quantity
-//   that depends on a parameter at its bound gets no interval and a note.
+//   time_constant_s, with delta-method intervals (value -+ t se, the lower end cut at 0) from the
+//   engine's covariance, Student t with the degrees of freedom the parameters' Wald intervals use
+//   (floor(n_eff) - p under the AR(1) correction), whatever --ci says; when mu, G, eta are not
+//   identifiable, from the fit at a_ref. A quantity that depends on a parameter at its bound
+//   gets that parameter's one-sided interval mapped through it (others at their estimates).
 //
 // Thread-safety: FitTorsion is a pure function of (tests, options).
 #pragma once

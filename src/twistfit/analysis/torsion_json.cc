@@ -19,6 +19,7 @@ Json Derived(const DerivedQuantity& q, const char* method) {
   if (q.standard_error) j["stderr"] = *q.standard_error;
   if (q.ci) {
     j["ci95"] = {q.ci->lower, q.ci->upper};
+    if (q.ci->one_sided) j["ci_one_sided"] = true;
     j["ci_method"] = method;
   }
   if (!q.note.empty()) j["note"] = q.note;
