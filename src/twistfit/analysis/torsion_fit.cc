@@ -19,6 +19,7 @@ constexpr const char* kBase[4] = {"mu", "G", "eta", "a"};
 struct Branch {
   TorsionFitResult::Branch info;
   std::vector<double> dbeta, torque, omega, P;
+  std::vector<double> inv_P;  // 1/P, formed once: the residuals are evaluated many times
 };
 
 Branch SelectBranch(const TorsionTest& t) {
@@ -70,6 +71,7 @@ Branch SelectBranch(const TorsionTest& t) {
   br.info.kind = std::fabs(br.info.torque0) >= 0.05 * range && towards_opposite ? "masing" : "virgin";
   if (br.info.kind == "virgin") br.info.torque0 = 0;
   if (br.dbeta.size() < 5) throw UsageError(t.source + ": the loading branch has fewer than 5 points");
+  for (const double P : br.P) br.inv_P.push_back(1 / P);
   return br;
 }
 
@@ -115,9 +117,10 @@ struct Evaluation {
       x.resize(n);
       a.resize(n);
       mp.resize(n);
+      const double inv_mu = 1 / mu, inv_G = 1 / G;
       for (std::size_t i = 0; i < n; ++i) {
         a[i] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
-        x[i] = (G * a[i]) * (a[i] * b.dbeta[i]) / (mu * b.P[i]);
+        x[i] = (G * a[i]) * (a[i] * b.dbeta[i]) * (inv_mu * b.inv_P[i]);
       }
       model::EvaluateMaster(ev, x, mp);
       const bool a_of_G = hertz && hertz->Estar <= 0;
@@ -131,11 +134,11 @@ struct Evaluation {
         if (!J) continue;
         const double xf1 = x[i] * m.dfdx, xf2 = x[i] * m.d2fdx2;
         double d[4];
-        d[0] = fac * (P * ai * (m.f - xf1) - ev3 * xf2 / mu);
-        d[1] = (muPa * xf1 + ev3 * xf2) / G;
+        d[0] = fac * (P * ai * (m.f - xf1) - ev3 * xf2 * inv_mu);
+        d[1] = (muPa * xf1 + ev3 * xf2) * inv_G;
         d[2] = w * a3 * m.dfdx;
         d[3] = mu * P * (m.f + 2 * xf1) + eta * w * ai * ai * (3 * m.dfdx + 2 * xf2);
-        if (a_of_G) d[1] += d[3] * (-ai / (3 * G));  // a = a(G): da/dG = -a/(3G)
+        if (a_of_G) d[1] -= d[3] * ai * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
         double* Jr = J + row * np;
         for (int k = 0; k < 4; ++k)
           if (idx[k] >= 0) Jr[idx[k]] = -d[k];
