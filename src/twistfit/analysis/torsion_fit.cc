@@ -26,7 +26,8 @@ Branch SelectBranch(const TorsionTest& t) {
   const std::size_t n = t.beta_rad.size();
   std::vector<std::size_t> ok;  // points with every channel finite
   for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]))
+    if (std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]) &&
+        (t.omega_rad_s.empty() || std::isfinite(t.omega_rad_s[i])))
       ok.push_back(i);
   if (ok.size() < 5)
     throw UsageError(t.source + ": fewer than 5 points with twist, torque and normal force");
@@ -58,8 +59,7 @@ Branch SelectBranch(const TorsionTest& t) {
     const std::size_t i = ok[k];
     br.dbeta.push_back(t.beta_rad[i] - b0);
     br.torque.push_back(t.torque_Nm[i]);
-    const double w = t.omega_rad_s.empty() ? 0.0 : t.omega_rad_s[i];
-    br.omega.push_back(std::isfinite(w) ? w : 0.0);
+    br.omega.push_back(t.omega_rad_s.empty() ? 0.0 : t.omega_rad_s[i]);
     br.P.push_back(t.P_N[i]);
     range = std::max(range, std::fabs(t.torque_Nm[i] - br.info.torque0));
   }
