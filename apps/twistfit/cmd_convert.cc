@@ -6,15 +6,12 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "read_options.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
 #include "twistfit/io/reader.h"
 
 namespace twistfit::cli {
-
-void AddReadOptions(CLI::App* sub, io::ReadOptions* r, std::string* delimiter, std::string* decimal);
-void FinishReadOptions(io::ReadOptions* r, const std::string& delimiter, const std::string& decimal);
-void PrintWarnings(const io::Dataset& ds);
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "fit_report.h"
+#include "read_options.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/common/error.h"
@@ -33,6 +34,7 @@ struct FitCliOptions {
   unsigned long long seed = 20240601;
   double level = 0.95;
   io::ReadOptions read;
+  std::string delimiter, decimal;
 };
 
 Dimension DimensionOf(const std::string& name) {
@@ -155,14 +157,16 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
 
 int RunFit(const FitCliOptions& c) {
   const analysis::TorsionFitOptions o = BuildOptions(c);
+  io::ReadOptions read = c.read;
+  FinishReadOptions(&read, c.delimiter, c.decimal);
   const std::optional<double> P = c.P.si_if_given();
   if (P && !(*P > 0)) throw UsageError("--P: must be positive");
   std::vector<analysis::TorsionTest> tests;
   for (const auto& file : c.files) {
-    io::ReadOptions ro = c.read;
+    io::ReadOptions ro = read;
     ro.step = c.step;
     const io::Dataset ds = io::ReadFile(file, ro);
-    for (const auto& w : ds.warnings) std::fprintf(stderr, "twistfit fit: %s: %s\n", file.c_str(), w.c_str());
+    PrintWarnings(ds);
     for (auto& t : analysis::TestsFromDataset(ds, c.step, P)) tests.push_back(std::move(t));
   }
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
@@ -206,12 +210,7 @@ void SetupFit(CLI::App& app, int* exit_code) {
   sub->add_option("--shared", opt->shared, "Joint fit: parameters shared by all files (the rest per file)");
   sub->add_option("--json", opt->json, "Write the JSON report here ('-' = stdout)");
   sub->add_option("--plot", opt->plot, "Draw data, fit and residuals to this SVG (gnuplot)");
-  sub->add_option("--format", opt->read.format, "Force the input format");
-  sub->add_option("--torque-column", opt->read.torque_column, "Torque column name or #K");
-  sub->add_option("--angle-column", opt->read.angle_column, "Twist-angle column name or #K");
-  sub->add_option("--velocity-column", opt->read.velocity_column, "Angular-velocity column name or #K");
-  sub->add_option("--normal-force-column", opt->read.normal_force_column, "Normal-force column name or #K");
-  sub->add_option("--time-column", opt->read.time_column, "Time column name or #K");
+  AddReadOptions(sub, &opt->read, &opt->delimiter, &opt->decimal);
   sub->callback([opt, exit_code] { *exit_code = RunFit(*opt); });
 }
 
