@@ -397,8 +397,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       chosen = std::move(el);
       out.model_name = "elastic";
       out.model_reason = el.res.aicc && ve.res.aicc
-                             ? "the viscoelastic model lowers AICc by only " + FormatDouble(std::round(d * 100) / 100) +
-                                   " (<= 2): the simpler elastic model explains the data"
+                             ? "the viscoelastic model changes AICc by " + FormatDouble(-std::round(d * 100) / 100) +
+                                   " (a decrease of more than 2 is needed): the simpler elastic model explains the data"
                              : "the viscoelastic fit did not converge";
     }
   }
