@@ -124,21 +124,17 @@ struct Evaluation {
       }
       model::EvaluateMaster(ev, x, mp);
       const bool a_of_G = hertz && hertz->Estar <= 0;
+      model::Params pm{mu, G, eta, 0};
       for (std::size_t i = 0; i < n; ++i, ++row) {
-        const double ai = a[i], P = b.P[i], w = b.omega[i];
-        const model::MasterPoint& m = mp[i];
-        const double a3 = ai * ai * ai, muPa = mu * P * ai, ev3 = eta * w * a3;
-        const double pred = M0 + muPa * m.f + ev3 * m.dfdx;
+        pm.a = a[i];
+        model::MomentGradient g;
+        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[i], b.omega[i], mp[i], J ? &g : nullptr);
+        const double pred = M0 + m.total;
         if (!std::isfinite(pred)) return false;
         r[row] = b.torque[i] - pred;
         if (!J) continue;
-        const double xf1 = x[i] * m.dfdx, xf2 = x[i] * m.d2fdx2;
-        double d[4];
-        d[0] = fac * (P * ai * (m.f - xf1) - ev3 * xf2 * inv_mu);
-        d[1] = (muPa * xf1 + ev3 * xf2) * inv_G;
-        d[2] = w * a3 * m.dfdx;
-        d[3] = mu * P * (m.f + 2 * xf1) + eta * w * ai * ai * (3 * m.dfdx + 2 * xf2);
-        if (a_of_G) d[1] -= d[3] * ai * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
+        double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
+        if (a_of_G) d[1] -= d[3] * a[i] * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
         double* Jr = J + row * np;
         for (int k = 0; k < 4; ++k)
           if (idx[k] >= 0) Jr[idx[k]] = -d[k];

@@ -31,20 +31,10 @@ std::optional<Evaluator> EvaluatorFromName(std::string_view name) {
 }
 
 MasterPoint EvaluateMaster(Evaluator e, double x) {
-  if (std::isnan(x)) {
-    constexpr double n = std::numeric_limits<double>::quiet_NaN();
-    return {n, n, n, n, false};
-  }
-  const bool neg = std::signbit(x);
-  const double ax = std::fabs(x);
-  MasterPoint p = std::isinf(ax) ? MasterPoint{e == Evaluator::kSeries ? 2.0 / 3 : kFullSlipF, 0, 0, 0,
-                                               e != Evaluator::kSeries}
-                                 : EvaluateNonNegative(e, ax);
-  if (neg) {  // f and f'' are odd in x (and -0 gives -0); f' and kp are even
-    p.f = -p.f;
-    p.d2fdx2 = -p.d2fdx2;
-  }
-  return p;
+  // The series saturates at 2/3 (and is outside its validity there); the others reach 3 pi/16.
+  const MasterPoint at_inf = e == Evaluator::kSeries ? MasterPoint{2.0 / 3, 0, 0, 0, false}
+                                                     : MasterPoint{kFullSlipF, 0, 0, 0, true};
+  return internal::WithSymmetry(x, at_inf, [e](double ax) { return EvaluateNonNegative(e, ax); });
 }
 
 void EvaluateMaster(Evaluator e, std::span<const double> x, std::span<MasterPoint> out) {

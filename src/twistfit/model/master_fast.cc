@@ -139,21 +139,8 @@ namespace twistfit::model::internal {
 MasterPoint FastMaster(double x) { return FastMasterInline(x); }
 
 void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i];
-    if (std::isnan(xi)) {
-      constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
-      out[i] = {kNan, kNan, kNan, kNan, false};
-      continue;
-    }
-    const double ax = std::fabs(xi);
-    MasterPoint p = std::isinf(ax) ? MasterPoint{kFullSlipF, 0, 0, 0, true} : FastMasterInline(ax);
-    if (std::signbit(xi)) {
-      p.f = -p.f;
-      p.d2fdx2 = -p.d2fdx2;
-    }
-    out[i] = p;
-  }
+  constexpr MasterPoint kAtInfinity{kFullSlipF, 0, 0, 0, true};
+  for (std::size_t i = 0; i < n; ++i) out[i] = WithSymmetry(x[i], kAtInfinity, FastMasterInline);
 }
 
 }  // namespace twistfit::model::internal

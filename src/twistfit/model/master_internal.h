@@ -2,6 +2,9 @@
 // master_curve.cc handles sign, -0, inf and NaN).
 #pragma once
 
+#include <cmath>
+#include <limits>
+
 #include "twistfit/model/master_curve.h"
 
 namespace twistfit::model::internal {
@@ -13,6 +16,23 @@ MasterPoint FastMaster(double x);
 void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n);
 MasterPoint LubkinMaster(double x);
 MasterPoint SeriesMaster(double x);
+
+// Everything but the evaluator itself: NaN in gives NaN out, +-inf gives `at_infinity`, and the
+// symmetry f(-x) = -f(x), f''(-x) = -f''(x) (f' and kp even; -0 gives -0). `eval` takes x >= 0.
+template <class NonNegative>
+inline MasterPoint WithSymmetry(double x, const MasterPoint& at_infinity, NonNegative eval) {
+  if (std::isnan(x)) {
+    constexpr double n = std::numeric_limits<double>::quiet_NaN();
+    return {n, n, n, n, false};
+  }
+  const double ax = std::fabs(x);
+  MasterPoint p = std::isinf(ax) ? at_infinity : eval(ax);
+  if (std::signbit(x)) {
+    p.f = -p.f;
+    p.d2fdx2 = -p.d2fdx2;
+  }
+  return p;
+}
 
 // The exact curve in extended precision for x >= 0: out = {f, f', f'', kp}. Used to build the
 // `fast` tables; on x86-64 long double has a 64-bit significand (eps 5.4e-20).

@@ -45,6 +45,32 @@ struct MomentGradient {
 // Dimensionless twist x = G a^2 beta / (mu P).
 double DimensionlessTwist(const Params& p, double P, double beta);
 
+// The moment (and, when grad != nullptr, its gradient) at dimensionless twist x from the master
+// curve's point mp = EvaluateMaster(e, x): the formulas above, for callers that evaluate the
+// master curve in batches (the fit). Inline so that 1/mu and 1/G leave a caller's loop.
+inline Moment MomentFromMaster(const Params& p, double P, double x, double omega, const MasterPoint& mp,
+                               MomentGradient* grad) {
+  Moment m;
+  const double a3 = p.a * p.a * p.a;
+  const double muPa = p.mu * P * p.a;
+  const double ev = p.eta * omega * a3;
+  m.elastic = muPa * mp.f;
+  m.stiffness = p.G * a3 * mp.dfdx;
+  m.viscous = ev * mp.dfdx;
+  m.total = m.elastic + m.viscous;
+  m.stick_ratio = mp.kp;
+  m.valid = mp.valid;
+  if (grad) {
+    const double xf1 = x * mp.dfdx, xf2 = x * mp.d2fdx2;
+    const double inv_mu = 1 / p.mu, inv_G = 1 / p.G;
+    grad->d_mu = P * p.a * (mp.f - xf1) - ev * xf2 * inv_mu;
+    grad->d_G = (muPa * xf1 + ev * xf2) * inv_G;
+    grad->d_eta = omega * a3 * mp.dfdx;
+    grad->d_a = p.mu * P * (mp.f + 2 * xf1) + p.eta * omega * p.a * p.a * (3 * mp.dfdx + 2 * xf2);
+  }
+  return m;
+}
+
 Moment TwistMoment(const Params& p, double P, double beta, double omega,
                    Evaluator e = kDefaultEvaluator);
 Moment TwistMoment(const Params& p, double P, double beta, double omega, Evaluator e,
