@@ -73,11 +73,10 @@ Problem MakeProblem(const Curve& c, Shape shape = Shape::kAlgebraic) {
       G(shape, z, &g, &dg);
       r[i] = c.torque[i] - (m * g + visc * c.omega[i] + d);
       if (J != nullptr) {
-        double* row = J + 4 * i;
-        row[0] = -(g - z * dg);  // d/dm [m g(k b / m)]
-        row[1] = -(c.beta[i] * dg);
-        row[2] = -c.omega[i];
-        row[3] = -1;
+        J[i] = -(g - z * dg);  // d/dm [m g(k b / m)]; column-major
+        J[n + i] = -(c.beta[i] * dg);
+        J[2 * n + i] = -c.omega[i];
+        J[3 * n + i] = -1;
       }
     }
     return true;

@@ -111,7 +111,7 @@ void BM_ModelResidualsJacobian(benchmark::State& state) {
       const model::Moment m =
           model::TwistMoment(kTruth, kP, t.beta_rad[i], t.omega_rad_s[i], model::Evaluator::kFast, &g);
       r[i] = t.torque_Nm[i] - m.total;
-      J[4 * i] = -g.d_mu, J[4 * i + 1] = -g.d_G, J[4 * i + 2] = -g.d_eta, J[4 * i + 3] = -g.d_a;
+      J[i] = -g.d_mu, J[kPoints + i] = -g.d_G, J[2 * kPoints + i] = -g.d_eta, J[3 * kPoints + i] = -g.d_a;
     }
     benchmark::DoNotOptimize(r.data());
     benchmark::DoNotOptimize(J.data());

@@ -40,8 +40,8 @@ Problem Line(const std::vector<double>& x, const std::vector<double>& y) {
     for (std::size_t i = 0; i < x.size(); ++i) {
       r[i] = y[i] - t[0] - t[1] * x[i];
       if (J) {
-        J[2 * i] = -1;
-        J[2 * i + 1] = -x[i];
+        J[i] = -1;
+        J[x.size() + i] = -x[i];
       }
     }
     return true;
@@ -65,9 +65,9 @@ Problem Decay(const std::vector<double>& x, const std::vector<double>& y) {
       const double e = std::exp(-t[1] * x[i]);
       r[i] = y[i] - t[0] * e - t[2];
       if (J) {
-        J[3 * i] = -e;
-        J[3 * i + 1] = t[0] * x[i] * e;
-        J[3 * i + 2] = -1;
+        J[i] = -e;
+        J[x.size() + i] = t[0] * x[i] * e;
+        J[2 * x.size() + i] = -1;
       }
     }
     return true;
@@ -204,7 +204,7 @@ TEST(Fit, WeightsEnterR2AndScaleTheResiduals) {
     base(t, r, J);
     for (std::size_t i = 0; i < m; ++i) {
       r[i] *= 2;
-      if (J) J[2 * i] *= 2, J[2 * i + 1] *= 2;
+      if (J) J[i] *= 2, J[m + i] *= 2;
     }
     return true;
   };
@@ -301,7 +301,7 @@ TEST(Fit, NonIdentifiableCombinationIsNamed) {
   pb.model.eval = [d](const double* t, double* r, double* J) {
     for (int i = 0; i < 20; ++i) {
       r[i] = d.y[i] - t[0] * t[1] * d.x[i] - t[2];
-      if (J) J[3 * i] = -t[1] * d.x[i], J[3 * i + 1] = -t[0] * d.x[i], J[3 * i + 2] = -1;
+      if (J) J[i] = -t[1] * d.x[i], J[20 + i] = -t[0] * d.x[i], J[40 + i] = -1;
     }
     return true;
   };
@@ -536,7 +536,7 @@ TEST(CheckJacobian, AcceptsTheRightDerivativeAndFlagsAWrongOne) {
   auto base = pb.model.eval;
   pb.model.eval = [base](const double* t, double* r, double* J) {
     base(t, r, J);
-    if (J) J[3 * 4 + 1] *= 1.5;  // a wrong d r_4 / d k
+    if (J) J[30 + 4] *= 1.5;  // a wrong d r_4 / d k (column 1, row 4 of 30)
     return true;
   };
   const JacobianCheck bad = CheckJacobian(pb.model, {2.0, 1.3, 0.5});
@@ -600,22 +600,6 @@ TEST(EdgeCases, IterationLimitIsNotConverged) {
   EXPECT_EQ(r.status, FitStatus::kNotConverged) << r.message;
   EXPECT_FALSE(r.usable());
   EXPECT_NE(r.message.find("without converging"), std::string::npos) << r.message;
-}
-
-}  // namespace
-}  // namespace twistfit::fit
-
-namespace twistfit::fit {
-namespace {
-
-TEST(Fit, JacobianCachingDoesNotChangeTheAnswer) {
-  const Data d = DecayData(50, 0.03, 22);
-  const Problem pb = Decay(d.x, d.y);
-  FitOptions opt;
-  opt.interval_method = IntervalMethod::kProfile;
-  const std::string eager = ToJson(Fit(pb, opt)).dump();
-  opt.jacobian_with_residuals = false;
-  EXPECT_EQ(ToJson(Fit(pb, opt)).dump(), eager);
 }
 
 }  // namespace

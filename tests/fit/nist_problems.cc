@@ -247,7 +247,7 @@ Problem MakeProblem(const NistProblem& np, int start) {
     for (int j = 0; j < p; ++j) bj[j] = Jet(b[j], j);
     for (int i = 0; i < data->n; ++i) {
       const Jet f = entry.fj(bj, data->x[i].data());
-      for (int j = 0; j < p; ++j) jac[i * p + j] = -f.v[j];
+      for (int j = 0; j < p; ++j) jac[j * data->n + i] = -f.v[j];
     }
     return true;
   };

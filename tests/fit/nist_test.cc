@@ -32,6 +32,8 @@ struct Score {
   FitStatus status = FitStatus::kInvalidProblem;
   int iterations = 0;
   double cond = 0;
+  int evaluations = 0;   // residual evaluations of the winning solve
+  int householder = 0;   // of them, compressed by Householder QR (the rest by Cholesky)
 };
 
 // NIST certifies the classical standard deviations s sqrt((J^T J)^-1_jj), which assume
@@ -50,6 +52,8 @@ Score Solve(const NistProblem& np, int start, FitResult* out) {
   s.status = r.status;
   s.iterations = r.solver.iterations;
   s.cond = r.identifiability.condition_number;
+  s.evaluations = r.solver.residual_evaluations;
+  s.householder = r.solver.householder_evaluations;
   std::vector<double> b(np.p), sd(np.p, 0);
   for (int j = 0; j < np.p; ++j) {
     b[j] = r.parameters[j].value;
@@ -74,11 +78,11 @@ class Nist : public ::testing::Test {
 };
 
 TEST_F(Nist, AllProblemsBothStarts) {
-  std::printf("%-9s %5s %-16s %7s %7s %7s %6s %9s\n", "problem", "start", "status", "LRE(b)",
-              "LRE(sd)", "LRE(rss)", "iter", "cond(JD)");
+  std::printf("%-9s %5s %-16s %7s %7s %7s %6s %9s %9s\n", "problem", "start", "status", "LRE(b)",
+              "LRE(sd)", "LRE(rss)", "iter", "cond(JD)", "evals/QR");
   double worst_param[3] = {11, 11, 11}, worst_sd[3] = {11, 11, 11};
   std::string worst_param_name[3], worst_sd_name[3];
-  int ok_count = 0;
+  int ok_count = 0, evaluations = 0, householder = 0;
   for (const std::string& name : ProblemNames()) {
     std::string err;
     const auto np = ReadProblem(Dir(), name, &err);
@@ -86,8 +90,11 @@ TEST_F(Nist, AllProblemsBothStarts) {
     for (int start : {1, 2}) {
       FitResult r;
       const Score s = Solve(*np, start, &r);
-      std::printf("%-9s %5d %-16s %7.2f %7.2f %7.2f %6d %9.2e\n", name.c_str(), start,
-                  ToString(s.status), s.param, s.sd, s.rss, s.iterations, s.cond);
+      std::printf("%-9s %5d %-16s %7.2f %7.2f %7.2f %6d %9.2e %5d/%-4d\n", name.c_str(), start,
+                  ToString(s.status), s.param, s.sd, s.rss, s.iterations, s.cond, s.evaluations,
+                  s.householder);
+      evaluations += s.evaluations;
+      householder += s.householder;
       const bool expect_failure = name == "BoxBOD" && start == 1;
       if (expect_failure) {
         EXPECT_EQ(s.status, FitStatus::kNotConverged)
@@ -121,6 +128,12 @@ TEST_F(Nist, AllProblemsBothStarts) {
               worst_sd_name[1].c_str(), worst_sd[2], worst_sd_name[2].c_str());
   std::printf("good fits: %d of 54 solves (53 expected)\n", ok_count);
   EXPECT_EQ(ok_count, 53);
+  // The cost function compresses the residuals by Cholesky when the Gram matrix is provably
+  // well-conditioned, else by Householder QR (least_squares.h): both paths must have carried
+  // part of these certified results.
+  std::printf("evaluations: %d, of them by Householder QR: %d\n", evaluations, householder);
+  EXPECT_GT(householder, 0);
+  EXPECT_LT(householder, evaluations);
 }
 
 // Multi-start is an honest way out of BoxBOD's far start: the best of several seeded starts.

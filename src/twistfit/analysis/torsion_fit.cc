@@ -99,7 +99,8 @@ struct Evaluation {
   mutable std::vector<double> x, a;
   mutable std::vector<model::MasterPoint> mp;
 
-  bool Eval(const double* th, double* r, double* J, int np) const {
+  // J: column-major, leading dimension `rows` (the engine's Model contract).
+  bool Eval(const double* th, double* r, double* J, std::size_t rows) const {
     std::size_t row = 0;
     for (std::size_t t = 0; t < branches->size(); ++t) {
       const Branch& b = (*branches)[t];
@@ -135,10 +136,9 @@ struct Evaluation {
         if (!J) continue;
         double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
         if (a_of_G) d[1] -= d[3] * a[i] * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
-        double* Jr = J + row * np;
         for (int k = 0; k < 4; ++k)
-          if (idx[k] >= 0) Jr[idx[k]] = -d[k];
-        if (i0 >= 0) Jr[i0] = -1;
+          if (idx[k] >= 0) J[idx[k] * rows + row] = -d[k];
+        if (i0 >= 0) J[i0 * rows + row] = -1;
       }
     }
     return true;
@@ -346,7 +346,9 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     auto eval = std::make_shared<Evaluation>(Evaluation{&branches, &at.layout, o.hertz, ev, {}, {}, {}});
     prob.model.num_params = np;
     prob.model.num_residuals = n;
-    prob.model.eval = [eval, np](const double* th, double* r, double* J) { return eval->Eval(th, r, J, np); };
+    prob.model.eval = [eval, n](const double* th, double* r, double* J) {
+      return eval->Eval(th, r, J, static_cast<std::size_t>(n));
+    };
     // Fixed user values outside the bounds are the engine's to report.
     at.res = fit::Fit(prob, o.engine);
     return at;
@@ -406,7 +408,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     std::vector<double> r(static_cast<std::size_t>(at.res.n));
     std::vector<double> th;
     for (const auto& p : at.res.parameters) th.push_back(p.value);
-    eval.Eval(th.data(), r.data(), nullptr, static_cast<int>(th.size()));
+    eval.Eval(th.data(), r.data(), nullptr, r.size());
     return r;
   };
   if (!o.evaluator && chosen.res.usable()) {

@@ -17,7 +17,6 @@ namespace twistfit::fit::internal {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 inline std::string Num(double v) { return FormatDouble(v); }
 
@@ -26,9 +25,15 @@ inline constexpr double kPriorScaleTolerance = 1e-6;
 inline constexpr int kMaxPriorPasses = 10;
 // Function and parameter tolerance of refits (profile, bootstrap).
 inline constexpr double kRefitTolerance = 1e-10;
+// The compressed cost function (solve.cc) forms R from the Cholesky factor of the equilibrated
+// Gram matrix when a bound on its condition number is at most this (relative error of R^T R
+// ~ 1e6 eps ~ 2e-10), else from a Householder QR.
+inline constexpr double kCholeskyMaxCond = 1e6;
 // Gauss-Newton polish steps after the main LM solve (see Polish).
 inline constexpr int kMaxPolishSteps = 3;
-inline constexpr double kPolishMinGain = 1e-15;  // relative predicted decrease worth an evaluation
+inline constexpr double kPolishMinGain = 1e-15;  // relative decrease the objective resolves
+inline constexpr double kPolishBlindMaxCond = 1e3;  // cond(J D) for a step below that (see Polish)
+inline constexpr double kPolishRoundoff = 16 * 2.220446049250313e-16;  // objective's rounding
 
 // Parameter mapping theta <-> solver variable u.
 struct Mapping {
@@ -70,10 +75,11 @@ struct SolveOutcome {
   int iterations = 0;
   int residual_evaluations = 0;
   int jacobian_evaluations = 0;
+  int householder_evaluations = 0;
   bool ok = false;  // the solver produced a usable point (CONVERGENCE or NO_CONVERGENCE)
   bool have_final = false;  // r and J below are at theta
   std::vector<double> r;
-  RowMajorMatrix J;
+  MatrixXd J;
 };
 
 // Refits (profile points, bootstrap replicates) start next to their optimum and only need the
@@ -88,7 +94,7 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
 
 // Data residuals (and optionally the full n x p Jacobian) at theta; false when not finite.
 bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<double>& r,
-              RowMajorMatrix* J);
+              MatrixXd* J);
 
 double SumSq(const std::vector<double>& r);
 
@@ -110,7 +116,7 @@ struct Svd {
 
 
 // The Jacobian of the data residuals w.r.t. theta over `cols`, plus one row per prior on them.
-MatrixXd AugmentedJacobian(const Core& core, const RowMajorMatrix& J, const std::vector<int>& cols,
+MatrixXd AugmentedJacobian(const Core& core, const MatrixXd& J, const std::vector<int>& cols,
                            double prior_weight);
 Svd Decompose(const MatrixXd& A, const std::vector<int>& cols);
 // (J^T J)^+ restricted to the directions with sv > tol * max (D V S^-2 V^T D).
@@ -118,14 +124,14 @@ MatrixXd PseudoInverseNormal(const Svd& s, double tol);
 
 // Gauss-Newton polish of the LM solution (see solve.cc); returns the steps taken.
 int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
-           std::vector<double>& theta, std::vector<double>& r, RowMajorMatrix& J,
+           std::vector<double>& theta, std::vector<double>& r, MatrixXd& J,
            double& objective);
 
 // State of one Fit() call after the main solve; the interval methods work on it.
 struct Solution {
   std::vector<double> theta;
   std::vector<double> r;      // data residuals
-  RowMajorMatrix J;           // n x p
+  MatrixXd J;           // n x p
   double objective = 0;       // data SSE + prior terms at theta
   double prior_weight = 1;
   std::vector<int> estimated; // free, prior and at-bound parameters

@@ -92,6 +92,7 @@ J ToJsonImpl(const FitResult& r) {
   j["solver"] = {{"termination", s.termination},       {"message", s.message},
                  {"iterations", s.iterations},         {"starts", s.starts},
                  {"starts_agreeing", s.starts_agreeing}, {"prior_passes", s.prior_passes}, {"polish_steps", s.polish_steps},
+                 {"householder_evaluations", s.householder_evaluations},
                  {"initial_objective", Number(s.initial_objective)},
                  {"gradient_max_norm", Number(s.gradient_max_norm)}};
   return j;

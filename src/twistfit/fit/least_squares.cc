@@ -27,7 +27,6 @@ using internal::Polish;
 using internal::PseudoInverseNormal;
 using internal::RandomStart;
 using internal::Rng;
-using internal::RowMajorMatrix;
 using internal::Solution;
 using internal::SolveKind;
 using internal::SolveOnce;
@@ -300,6 +299,7 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   res.solver.iterations = best.iterations;
   res.solver.residual_evaluations = best.residual_evaluations;
   res.solver.jacobian_evaluations = best.jacobian_evaluations;
+  res.solver.householder_evaluations = best.householder_evaluations;
 
   // The solution.
   Solution sol;
@@ -446,10 +446,10 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   // An asymptote: a parameter whose own column vanished although it was not negligible at the
   // winning start (the solver drifted to where the model ignores it, e.g. exp(-b x), b -> inf).
   if (!idf.null_directions.empty()) {
-    RowMajorMatrix J0;
+    MatrixXd J0;
     std::vector<double> rstart;
     if (EvalData(core, best_start, rstart, &J0)) {
-      auto rel_norm = [&](const RowMajorMatrix& J, const std::vector<double>& th, int j) {
+      auto rel_norm = [&](const MatrixXd& J, const std::vector<double>& th, int j) {
         double mx = 0;
         for (int k : sol.interior)
           mx = std::max(mx, J.col(k).norm() * core.map.Slope(k, th[k]));

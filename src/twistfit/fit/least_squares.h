@@ -28,7 +28,12 @@
 //
 // THE SOLVER
 //   Ceres Levenberg-Marquardt, DENSE_QR, one CostFunction holding every residual (no per-point
-//   residual blocks), fixed parameters not exposed to Ceres. Defaults stop on the parameter
+//   residual blocks), fixed parameters not exposed to Ceres. The cost function hands Ceres the
+//   residuals in compressed form (m + 1 rows for m free parameters: the same cost, gradient,
+//   Gauss-Newton matrix and LM model, so the same iterates; solve.cc says why), which makes
+//   Ceres's per-iteration work independent of n; the model's Jacobian is computed with every
+//   residual evaluation. The compression uses the Cholesky factor of the equilibrated Gram
+//   matrix when its condition number is provably <= 1e6, else a Householder QR. Defaults stop on the parameter
 //   tolerance (1e-10 relative step); the function tolerance is set below rounding and the
 //   gradient tolerance off, because Ceres measures the gradient through the projection
 //   x - P(x - g), which is quantised at ulp(x) and stops ill-conditioned problems early
@@ -109,8 +114,9 @@ struct Model {
   int num_residuals = 0;  // n: data residuals (priors are added by the engine)
   // eval(params, residuals, jacobian): params has num_params values (physical units, every
   // parameter including fixed ones); write num_residuals residuals; when jacobian != nullptr
-  // also write d r_i / d theta_j at jacobian[i * num_params + j] (row-major n x p; columns of
-  // fixed parameters may be left untouched). Return false when the residuals cannot be
+  // also write d r_i / d theta_j at jacobian[j * num_residuals + i] (column-major n x p: each
+  // parameter's column is contiguous, which is how the engine consumes it; columns of fixed
+  // parameters may be left untouched). Return false when the residuals cannot be
   // evaluated at params (the solver then shortens its step). Must be deterministic.
   std::function<bool(const double* params, double* residuals, double* jacobian)> eval;
 };
@@ -184,10 +190,6 @@ struct FitOptions {
   double rank_tolerance = 1e-9;       // relative singular value of J D counted as zero
   double bound_tolerance = 1e-8;      // |u - u_bound| <= tol * max(1, |u_bound|) is "at bound"
   bool keep_residuals = true;         // copy the data residuals at the solution into the result
-  // Ask the model for the Jacobian with every residual evaluation and serve Ceres's second
-  // request at an accepted point from that (about half the model calls when J is cheap next to
-  // r, as for the torsion model); false: Jacobians only when Ceres asks.
-  bool jacobian_with_residuals = true;
 
   // "" when valid, else "FitOptions.NAME = VALUE: RULE".
   std::string Validate() const;
@@ -264,6 +266,9 @@ struct SolverReport {
   int starts_agreeing = 0;  // solves whose SSE is within 1e-6 (relative) of the best
   int prior_passes = 0;     // passes re-estimating the prior scale (0 when there are no priors)
   int polish_steps = 0;     // accepted Gauss-Newton steps after LM (see least_squares.cc)
+  // Evaluations of the winning solve whose Jacobian was too ill-conditioned for the Cholesky
+  // compression and took the Householder QR instead (see THE SOLVER; solve.cc).
+  int householder_evaluations = 0;
   double initial_objective = 0;  // data SSE + prior terms at the winning start
   double gradient_max_norm = 0;  // |J_u^T r|_inf at the solution, solver units
 };

@@ -15,10 +15,26 @@ namespace twistfit::fit::internal {
 namespace {
 
 // One Ceres cost function for all residuals (docs/performance.md: one block per point costs
-// ~0.7 ms of overhead per 1000 points). Parameter block: the solver variables of `active`.
-// Rows: n data residuals (+ offsets, for the bootstrap), then one row per prior, all divided by
-// Core::residual_scale so that the solver sees residuals of order one (Ceres's gradient
-// tolerance is absolute). Ceres itself rejects non-finite residuals and Jacobians.
+// ~0.7 ms of overhead per 1000 points), presented to Ceres in compressed form.
+//
+// Rows of the full problem: s = the n data residuals (+ offsets, for the bootstrap), then one
+// row per prior, all divided by Core::residual_scale so that the solver sees residuals of order
+// one (Ceres's gradient tolerance is absolute); A = ds/du, rows x m, over the solver variables u
+// of `active`. With any R such that R^T R = A^T A (R upper triangular, m x m) Ceres is given the
+// m + 1 residuals and Jacobian
+//     z = [ R^-T A^T s ;  sqrt(s^T s - |R^-T A^T s|^2) ],    [ R ; 0 ].
+// [R; 0] is not the derivative of z, but everything Ceres forms from it is that of the full
+// problem: ||z||^2 = ||s||^2, the gradient [R; 0]^T z = A^T s, the Gauss-Newton matrix
+// R^T R = A^T A, the LM linear model ||z + [R; 0] du||^2 = ||s + A du||^2 for every du, and the
+// column norms (Jacobi scaling) are those of A. So the iterates are those of the full problem,
+// while Ceres's per-iteration work (validity checks, Jacobian copies and scaling, its own QR)
+// runs on m + 1 rows instead of n + priors.
+// R comes from the Cholesky factor of the column-equilibrated Gram matrix D A^T A D (one pass
+// of dot products over the model's contiguous Jacobian columns) when a rigorous bound says
+// cond(D A^T A D) <= kCholeskyMaxCond, so that R^T R carries a relative error below ~1e-10;
+// otherwise (NIST's hard problems) from the Householder QR of A, A = Q [R; 0], with
+// z = [(Q^T s)_1..m ; ||(Q^T s)_m+1..||], which is backward stable at any conditioning.
+// Non-finite residuals or Jacobian entries make the evaluation fail (Ceres shortens the step).
 class AllResiduals final : public ceres::CostFunction {
  public:
   AllResiduals(const Core& core, const std::vector<int>& active, const std::vector<double>& base,
@@ -29,93 +45,162 @@ class AllResiduals final : public ceres::CostFunction {
         offsets_(offsets),
         prior_weight_(prior_weight),
         inv_scale_(1 / core.residual_scale),
-        eager_(core.opt.jacobian_with_residuals),
+        m_(static_cast<int>(active.size())),
+        rows_(core.n + static_cast<int>(core.priors.size())),
         raw_(static_cast<std::size_t>(core.n), 0.0),
         acc_r_(static_cast<std::size_t>(core.n), 0.0),
         jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
         acc_jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
-        slope_(active.size(), 0.0) {
-    set_num_residuals(core.n + static_cast<int>(core.priors.size()));
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(active.size()));
+        slope_(active.size(), 0.0),
+        s_(rows_),
+        R_(MatrixXd::Zero(m_, m_)),
+        z_(m_ + 1) {
+    set_num_residuals(m_ + 1);
+    mutable_parameter_block_sizes()->push_back(m_);
   }
 
   // Ceres evaluates the cost at a candidate and, when it accepts the step, the cost and
-  // Jacobian at the same point again. With FitOptions::jacobian_with_residuals the model
-  // computes the Jacobian every time and the second request is served from the cache.
+  // Jacobian at the same point again: every evaluation computes the model Jacobian (the
+  // compression needs it) and the second request is served from it.
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    const int m = static_cast<int>(active_.size());
-    const int n = core_.n, p = core_.p;
     const double* u = parameters[0];
     const bool want_jac = jacobians != nullptr && jacobians[0] != nullptr;
-    const bool hit = want_jac && cache_valid_ && std::equal(u, u + m, cache_u_.begin());
-    if (!hit) {
-      for (int k = 0; k < m; ++k) theta_[active_[k]] = core_.map.FromU(active_[k], u[k]);
-      const bool compute_jac = want_jac || eager_;
-      cache_valid_ = false;
-      if (!core_.pb.model.eval(theta_.data(), raw_.data(), compute_jac ? jac_.data() : nullptr))
-        return false;
-      cache_u_.assign(u, u + m);
-      cache_valid_ = compute_jac;
-    }
-    if (want_jac) {  // an accepted point: keep its data residuals and Jacobian (TakeLast)
+    const bool hit = valid_ && std::equal(u, u + m_, cache_u_.begin());
+    if (!hit && !Compute(u)) return false;
+    if (want_jac && !accepted_here_) {  // an accepted point: keep its data (TakeLast)
       std::swap(jac_, acc_jac_);
       std::swap(raw_, acc_r_);
       acc_theta_ = theta_;
       acc_valid_ = true;
-      cache_valid_ = false;
+      accepted_here_ = true;
     }
-    const std::vector<double>& raw = want_jac ? acc_r_ : raw_;
-    if (offsets_ != nullptr)
-      for (int i = 0; i < n; ++i) residuals[i] = (raw[i] + (*offsets_)[i]) * inv_scale_;
-    else
-      for (int i = 0; i < n; ++i) residuals[i] = raw[i] * inv_scale_;
-    for (std::size_t q = 0; q < core_.priors.size(); ++q) {
-      const int j = core_.priors[q];
-      const GaussianPrior& pr = *core_.pb.parameters[j].prior;
-      residuals[n + q] = inv_scale_ * prior_weight_ * (theta_[j] - pr.mean) / pr.sd;
-    }
+    for (int i = 0; i <= m_; ++i) residuals[i] = z_[i];
     if (!want_jac) return true;
-    double* J = jacobians[0];
-    for (int k = 0; k < m; ++k)
-      slope_[k] = inv_scale_ * core_.map.Slope(active_[k], theta_[active_[k]]);
-    for (int i = 0; i < n; ++i) {
-      const double* src = &acc_jac_[static_cast<std::size_t>(i) * p];
-      double* dst = J + static_cast<std::size_t>(i) * m;
-      for (int k = 0; k < m; ++k) dst[k] = src[active_[k]] * slope_[k];
-    }
-    for (std::size_t q = 0; q < core_.priors.size(); ++q) {
-      double* dst = J + (static_cast<std::size_t>(n) + q) * m;
-      const int j = core_.priors[q];
-      for (int k = 0; k < m; ++k)
-        dst[k] = active_[k] == j ? prior_weight_ / core_.pb.parameters[j].prior->sd * slope_[k]
-                                 : 0.0;
-    }
+    double* J = jacobians[0];  // (m + 1) x m, row-major
+    for (int i = 0; i <= m_; ++i)
+      for (int k = 0; k < m_; ++k) J[i * m_ + k] = i < m_ && k >= i ? R_(i, k) : 0.0;
     return true;
   }
 
   // The data residuals and full model Jacobian of the last accepted point, when it is exactly
   // theta (normally the solution): saves one model evaluation per fit.
-  bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, RowMajorMatrix* J) {
+  bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, MatrixXd* J) {
     if (!acc_valid_ || acc_theta_ != theta) return false;
     *r = acc_r_;
-    *J = Eigen::Map<const RowMajorMatrix>(acc_jac_.data(), core_.n, core_.p);
+    *J = Eigen::Map<const MatrixXd>(acc_jac_.data(), core_.n, core_.p);
     return true;
   }
 
+  int householder_evaluations() const { return householder_; }
+
  private:
+  // The model at u, the rows s, R and z; false if not evaluable.
+  bool Compute(const double* u) const {
+    const int n = core_.n;
+    valid_ = false;
+    for (int k = 0; k < m_; ++k) theta_[active_[k]] = core_.map.FromU(active_[k], u[k]);
+    if (!core_.pb.model.eval(theta_.data(), raw_.data(), jac_.data())) return false;
+    for (int k = 0; k < m_; ++k)
+      slope_[k] = inv_scale_ * core_.map.Slope(active_[k], theta_[active_[k]]);
+    for (int i = 0; i < n; ++i)
+      s_[i] = (raw_[i] + (offsets_ != nullptr ? (*offsets_)[i] : 0.0)) * inv_scale_;
+    for (std::size_t q = 0; q < core_.priors.size(); ++q) {
+      const int j = core_.priors[q];
+      const GaussianPrior& pr = *core_.pb.parameters[j].prior;
+      s_[n + static_cast<Eigen::Index>(q)] = inv_scale_ * prior_weight_ * (theta_[j] - pr.mean) / pr.sd;
+    }
+    if (!(CholeskyCompress() || HouseholderCompress())) return false;
+    if (!z_.allFinite() || !R_.allFinite()) return false;
+    cache_u_.assign(u, u + m_);
+    valid_ = true;
+    accepted_here_ = false;
+    return true;
+  }
+
+  // Column k of A over the data rows, unscaled (A = column * slope_[k]).
+  Eigen::Map<const VectorXd> DataColumn(int k) const {
+    return {jac_.data() + static_cast<std::size_t>(active_[k]) * core_.n, core_.n};
+  }
+  // The prior row's entry of A in column k for prior q.
+  double PriorEntry(std::size_t q, int k) const {
+    const int j = core_.priors[q];
+    return active_[k] == j ? prior_weight_ / core_.pb.parameters[j].prior->sd * slope_[k] : 0.0;
+  }
+
+  bool CholeskyCompress() const {
+    const int n = core_.n;
+    const auto sd = s_.head(n);
+    MatrixXd G(m_, m_);
+    VectorXd g(m_);
+    for (int k = 0; k < m_; ++k) {
+      const auto ck = DataColumn(k);
+      g[k] = slope_[k] * ck.dot(sd);
+      for (int l = 0; l <= k; ++l) G(k, l) = G(l, k) = slope_[k] * slope_[l] * ck.dot(DataColumn(l));
+    }
+    for (std::size_t q = 0; q < core_.priors.size(); ++q)
+      for (int k = 0; k < m_; ++k) {
+        const double ak = PriorEntry(q, k);
+        g[k] += ak * s_[n + static_cast<Eigen::Index>(q)];
+        for (int l = 0; l < m_; ++l) G(k, l) += ak * PriorEntry(q, l);
+      }
+    VectorXd d(m_);
+    for (int k = 0; k < m_; ++k) {
+      if (!(G(k, k) > 0) || !std::isfinite(G(k, k))) return false;
+      d[k] = 1 / std::sqrt(G(k, k));
+    }
+    const MatrixXd Gs = d.asDiagonal() * G * d.asDiagonal();
+    Eigen::LLT<MatrixXd> llt(Gs);
+    if (llt.info() != Eigen::Success) return false;
+    // cond(Gs) <= ||Gs||_F ||Gs^-1||_F <= m ||L^-1||_F^2 (unit diagonal, |entries| <= 1).
+    const MatrixXd Linv = llt.matrixL().solve(MatrixXd::Identity(m_, m_));
+    if (!(m_ * Linv.squaredNorm() <= kCholeskyMaxCond)) return false;
+    // R = L^T D^-1, z_top = L^-1 D g.
+    R_ = MatrixXd(llt.matrixU()) * d.cwiseInverse().asDiagonal();
+    const VectorXd zt = Linv * (d.asDiagonal() * g);
+    const double ss = s_.squaredNorm();
+    z_.head(m_) = zt;
+    z_[m_] = std::sqrt(std::max(ss - zt.squaredNorm(), 0.0));
+    return true;
+  }
+
+  bool HouseholderCompress() const {
+    const int n = core_.n;
+    ++householder_;
+    MatrixXd A(rows_, m_);
+    for (int k = 0; k < m_; ++k) {
+      A.col(k).head(n) = DataColumn(k) * slope_[k];
+      for (std::size_t q = 0; q < core_.priors.size(); ++q) A(n + static_cast<Eigen::Index>(q), k) = PriorEntry(q, k);
+    }
+    Eigen::HouseholderQR<MatrixXd> qr(A);
+    VectorXd qts = s_;
+    qts.applyOnTheLeft(qr.householderQ().adjoint());  // Q^T s
+    const int k = std::min(rows_, m_);
+    R_.setZero();
+    R_.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+    z_.setZero();
+    z_.head(k) = qts.head(k);
+    z_[m_] = rows_ > k ? qts.tail(rows_ - k).norm() : 0.0;
+    return true;
+  }
+
   const Core& core_;
   const std::vector<int>& active_;
   mutable std::vector<double> theta_;
   const std::vector<double>* offsets_;
   double prior_weight_;
   double inv_scale_;
-  bool eager_;
+  int m_, rows_;
   mutable std::vector<double> raw_, acc_r_;      // data residuals: latest, last accepted
-  mutable std::vector<double> jac_, acc_jac_;    // model Jacobians, n x p row-major
+  mutable std::vector<double> jac_, acc_jac_;    // model Jacobians, n x p column-major
   mutable std::vector<double> slope_;
+  mutable VectorXd s_;                           // the rows (solver units)
+  mutable MatrixXd R_;                           // m x m upper triangular
+  mutable VectorXd z_;                           // what Ceres sees
+  mutable int householder_ = 0;
   mutable std::vector<double> cache_u_;
-  mutable bool cache_valid_ = false;             // jac_ and raw_ are at cache_u_
+  mutable bool valid_ = false;                   // z_, R_, raw_ and jac_ are at cache_u_
+  mutable bool accepted_here_ = false;           // raw_/jac_ already moved to acc_ for cache_u_
   mutable std::vector<double> acc_theta_;
   mutable bool acc_valid_ = false;
 };
@@ -184,13 +269,14 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
   out.ok = summary.termination_type == ceres::CONVERGENCE ||
            summary.termination_type == ceres::NO_CONVERGENCE;
   for (int k = 0; k < m; ++k) out.theta[active[k]] = core.map.FromU(active[k], u[k]);
+  out.householder_evaluations = cost.householder_evaluations();
   if (kind == SolveKind::kMain) out.have_final = cost.TakeLast(out.theta, &out.r, &out.J);
   return out;
 }
 
 // Data residuals (and optionally the full n x p Jacobian) at theta.
 bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<double>& r,
-              RowMajorMatrix* J) {
+              MatrixXd* J) {
   r.assign(static_cast<std::size_t>(core.n), 0.0);
   if (J != nullptr) J->setZero(core.n, core.p);
   if (!core.pb.model.eval(theta.data(), r.data(), J != nullptr ? J->data() : nullptr))
@@ -236,7 +322,7 @@ std::vector<double> RandomStart(const Core& core, const std::vector<double>& sta
   return t;
 }
 
-MatrixXd AugmentedJacobian(const Core& core, const RowMajorMatrix& J, const std::vector<int>& cols,
+MatrixXd AugmentedJacobian(const Core& core, const MatrixXd& J, const std::vector<int>& cols,
                            double prior_weight) {
   const int m = static_cast<int>(cols.size());
   int extra = 0;
@@ -291,7 +377,7 @@ MatrixXd PseudoInverseNormal(const Svd& s, double tol) {
 // for one model evaluation, which lets the default tolerances stay moderate.
 // `cols`: interior estimated parameters. Updates theta, r, J, objective; returns the steps taken.
 int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
-           std::vector<double>& theta, std::vector<double>& r, RowMajorMatrix& J,
+           std::vector<double>& theta, std::vector<double>& r, MatrixXd& J,
            double& objective) {
   const int m = static_cast<int>(cols.size());
   if (m == 0) return 0;
@@ -330,9 +416,16 @@ int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
     const VectorXd vg = svd.V.transpose() * g;
     VectorXd z = vg;
     for (int k = 0; k < z.size(); ++k) z[k] /= svd.sv[k] * svd.sv[k];
-    // The decrease the linearised model predicts, |U^T r|^2: when it is at rounding level the
-    // step cannot help, and the evaluation is saved.
-    if (!(z.dot(vg) > kPolishMinGain * objective)) return steps;
+    // The decrease the linearised model predicts, |U^T r|^2. Below kPolishMinGain the objective
+    // cannot tell a better point from a worse one, yet the step still removes the remaining
+    // error of a well-conditioned problem (NIST ENSO: LM stops 3e-7 off, predicted gain 5e-16):
+    // such a "blind" step is taken once, only when cond(J D) <= kPolishBlindMaxCond (the
+    // gradient's rounding then moves the parameters far less than the step corrects), and kept
+    // unless the objective rises beyond its rounding.
+    const double predicted = z.dot(vg);
+    const bool blind = !(predicted > kPolishMinGain * objective);
+    if (!(predicted > 0)) return steps;
+    if (blind && !(svd.max_sv <= kPolishBlindMaxCond * svd.sv[svd.sv.size() - 1])) return steps;
     const VectorXd delta = -(svd.d.asDiagonal() * (svd.V * z));
     std::vector<double> cand = theta;
     for (int k = 0; k < m; ++k) {
@@ -343,17 +436,17 @@ int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
     }
     if (cand == theta) return steps;
     std::vector<double> rc;
-    RowMajorMatrix Jc;
+    MatrixXd Jc;
     if (!EvalData(core, cand, rc, &Jc)) return steps;
     const double obj = SumSq(rc) + prior_terms(cand, nullptr);
-    if (!(obj < objective)) return steps;
+    if (blind ? !(obj <= objective * (1 + kPolishRoundoff)) : !(obj < objective)) return steps;
     const double gain = (objective - obj) / objective;
     theta = std::move(cand);
     r = std::move(rc);
     J = std::move(Jc);
     objective = obj;
     ++steps;
-    if (gain < kPolishMinGain) break;
+    if (blind || gain < kPolishMinGain) break;
   }
   return steps;
 }

@@ -69,7 +69,7 @@ JacobianCheck CheckJacobian(const Model& model, const std::vector<double>& param
     for (int i = 0; i < n; ++i) {
       const double fd = (rp[i] - rm[i]) / (2 * h);
       fd_max = std::max(fd_max, std::abs(fd));
-      const double e = std::abs(J[static_cast<std::size_t>(i) * p + j] - fd);
+      const double e = std::abs(J[static_cast<std::size_t>(j) * n + i] - fd);
       if (e > err_max) err_max = e, row = i;
     }
     const double rel = fd_max > 0 ? err_max / fd_max : (err_max > 0 ? err_max : 0.0);
