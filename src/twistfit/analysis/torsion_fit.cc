@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <span>
 
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
@@ -50,6 +51,7 @@ Branch SelectBranch(const TorsionTest& t) {
     }
   }
   Branch br;
+  for (auto* v : {&br.dbeta, &br.torque, &br.omega, &br.P, &br.inv_P}) v->reserve(ext + 1);
   br.info.first = ok[0];
   br.info.last = ok[ext];
   br.info.beta0 = b0;
@@ -87,17 +89,17 @@ double HertzRadius(const HertzTie& h, double P, double G) {
   return h.Estar > 0 ? std::cbrt(3 * P * h.R / (4 * h.Estar)) : std::cbrt(3 * P * h.R * (1 - h.nu) / (8 * G));
 }
 
-// The residuals and Jacobian of all tests. Per test, the dimensionless twists of all points are
-// formed first and the master curve is evaluated in one batch call (the `fast` evaluator's batch
-// path pipelines); the moment and its gradient (torsion.h, MomentGradient) follow inline.
-// Scratch buffers are members: one Evaluation serves one fit, called from one thread.
+// The residuals and Jacobian of all tests. Points go in chunks of kChunk: the dimensionless
+// twists of a chunk are formed first and the master curve is evaluated in one batch call (the
+// `fast` evaluator's batch path pipelines); the moment and its gradient (torsion.h,
+// MomentGradient) follow inline. The chunk's scratch lives on the stack (4.5 kB per 128 points):
+// no heap traffic per evaluation, and it stays in L1.
 struct Evaluation {
+  static constexpr std::size_t kChunk = 128;
   const std::vector<Branch>* branches;
   const Layout* layout;
   std::optional<HertzTie> hertz;
   model::Evaluator ev;
-  mutable std::vector<double> x, a;
-  mutable std::vector<model::MasterPoint> mp;
 
   // J: column-major, leading dimension `rows` (the engine's Model contract).
   bool Eval(const double* th, double* r, double* J, std::size_t rows) const {
@@ -115,30 +117,34 @@ struct Evaluation {
       const double fac = b.info.kind == "masing" ? 2.0 : 1.0;  // Masing: the loading curve with 2 mu
       const double mu = fac * v[0], G = v[1], eta = v[2];
       const std::size_t n = b.dbeta.size();
-      x.resize(n);
-      a.resize(n);
-      mp.resize(n);
       const double inv_mu = 1 / mu, inv_G = 1 / G;
-      for (std::size_t i = 0; i < n; ++i) {
-        a[i] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
-        x[i] = (G * a[i]) * (a[i] * b.dbeta[i]) * (inv_mu * b.inv_P[i]);
-      }
-      model::EvaluateMaster(ev, x, mp);
       const bool a_of_G = hertz && hertz->Estar <= 0;
       model::Params pm{mu, G, eta, 0};
-      for (std::size_t i = 0; i < n; ++i, ++row) {
-        pm.a = a[i];
-        model::MomentGradient g;
-        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[i], b.omega[i], mp[i], J ? &g : nullptr);
-        const double pred = M0 + m.total;
-        if (!std::isfinite(pred)) return false;
-        r[row] = b.torque[i] - pred;
-        if (!J) continue;
-        double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
-        if (a_of_G) d[1] -= d[3] * a[i] * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
-        for (int k = 0; k < 4; ++k)
-          if (idx[k] >= 0) J[idx[k] * rows + row] = -d[k];
-        if (i0 >= 0) J[i0 * rows + row] = -1;
+      double x[kChunk], a[kChunk];
+      model::MasterPoint mp[kChunk];
+      for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
+        const std::size_t len = std::min(kChunk, n - c0);
+        for (std::size_t q = 0; q < len; ++q) {
+          const std::size_t i = c0 + q;
+          a[q] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
+          x[q] = (G * a[q]) * (a[q] * b.dbeta[i]) * (inv_mu * b.inv_P[i]);
+        }
+        model::EvaluateMaster(ev, std::span<const double>(x, len), std::span<model::MasterPoint>(mp, len));
+        for (std::size_t q = 0; q < len; ++q, ++row) {
+          const std::size_t i = c0 + q;
+          pm.a = a[q];
+          model::MomentGradient g;
+          const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], J ? &g : nullptr);
+          const double pred = M0 + m.total;
+          if (!std::isfinite(pred)) return false;
+          r[row] = b.torque[i] - pred;
+          if (!J) continue;
+          double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
+          if (a_of_G) d[1] -= d[3] * a[q] * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
+          for (int k = 0; k < 4; ++k)
+            if (idx[k] >= 0) J[idx[k] * rows + row] = -d[k];
+          if (i0 >= 0) J[i0 * rows + row] = -1;
+        }
       }
     }
     return true;
@@ -343,7 +349,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       for (const double y : b.torque) prob.observations.push_back(y);
     }
     const int np = static_cast<int>(specs.size());
-    auto eval = std::make_shared<Evaluation>(Evaluation{&branches, &at.layout, o.hertz, ev, {}, {}, {}});
+    auto eval = std::make_shared<Evaluation>(Evaluation{&branches, &at.layout, o.hertz, ev});
     prob.model.num_params = np;
     prob.model.num_residuals = n;
     prob.model.eval = [eval, n](const double* th, double* r, double* J) {
@@ -404,7 +410,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
 
   // The series where it is as good as the exact curve (only when the user did not choose).
   auto predictions = [&](const Attempt& at, model::Evaluator e) {
-    Evaluation eval{&branches, &at.layout, o.hertz, e, {}, {}, {}};
+    Evaluation eval{&branches, &at.layout, o.hertz, e};
     std::vector<double> r(static_cast<std::size_t>(at.res.n));
     std::vector<double> th;
     for (const auto& p : at.res.parameters) th.push_back(p.value);
@@ -457,8 +463,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
 
   // Fitted curve for plots: observation minus residual (the engine keeps the residuals).
   {
-    const auto r = out.core.residuals.size() == static_cast<std::size_t>(out.core.n) ? out.core.residuals
-                                                                                   : predictions(chosen, out.evaluator);
+    const bool kept = out.core.residuals.size() == static_cast<std::size_t>(out.core.n);
+    const std::vector<double> recomputed = kept ? std::vector<double>{} : predictions(chosen, out.evaluator);
+    const std::vector<double>& r = kept ? out.core.residuals : recomputed;
+    for (auto* v : {&out.fitted_beta, &out.fitted_torque, &out.fitted}) v->reserve(r.size());
     std::size_t row = 0;
     for (const auto& b : branches)
       for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {

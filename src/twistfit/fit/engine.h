@@ -118,7 +118,7 @@ struct Svd {
 // The Jacobian of the data residuals w.r.t. theta over `cols`, plus one row per prior on them.
 MatrixXd AugmentedJacobian(const Core& core, const MatrixXd& J, const std::vector<int>& cols,
                            double prior_weight);
-Svd Decompose(const MatrixXd& A, const std::vector<int>& cols);
+Svd Decompose(MatrixXd A, const std::vector<int>& cols);  // A is consumed
 // (J^T J)^+ restricted to the directions with sv > tol * max (D V S^-2 V^T D).
 MatrixXd PseudoInverseNormal(const Svd& s, double tol);
 

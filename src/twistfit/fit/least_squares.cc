@@ -414,8 +414,7 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
 
   // Identifiability and covariance.
   Identifiability& idf = res.identifiability;
-  const MatrixXd A = AugmentedJacobian(core, sol.J, sol.interior, sol.prior_weight);
-  const Svd svd = Decompose(A, sol.interior);
+  const Svd svd = Decompose(AugmentedJacobian(core, sol.J, sol.interior, sol.prior_weight), sol.interior);
   std::vector<bool> in_null(core.p, false);
   bool asymptote = false;
   std::string asymptote_msg;
@@ -489,8 +488,7 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
   // At-bound parameters: marginal standard error from the matrix including them (one
   // decomposition for all of them).
   if (res.dof > 0 && sol.interior.size() < sol.estimated.size()) {
-    const MatrixXd Ab = AugmentedJacobian(core, sol.J, sol.estimated, sol.prior_weight);
-    const Svd sb = Decompose(Ab, sol.estimated);
+    const Svd sb = Decompose(AugmentedJacobian(core, sol.J, sol.estimated, sol.prior_weight), sol.estimated);
     const double smin = sb.sv.size() > 0 ? sb.sv[sb.sv.size() - 1] : 0.0;
     if (smin > opt.rank_tolerance * sb.max_sv && smin > 0) {
       const MatrixXd Cb = PseudoInverseNormal(sb, opt.rank_tolerance);

@@ -49,8 +49,8 @@ class AllResiduals final : public ceres::CostFunction {
         rows_(core.n + static_cast<int>(core.priors.size())),
         raw_(static_cast<std::size_t>(core.n), 0.0),
         acc_r_(static_cast<std::size_t>(core.n), 0.0),
-        jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
-        acc_jac_(static_cast<std::size_t>(core.n) * core.p, 0.0),
+        jac_(MatrixXd::Zero(core.n, core.p)),
+        acc_jac_(MatrixXd::Zero(core.n, core.p)),
         slope_(active.size(), 0.0),
         s_(rows_),
         R_(MatrixXd::Zero(m_, m_)),
@@ -69,7 +69,7 @@ class AllResiduals final : public ceres::CostFunction {
     const bool hit = valid_ && std::equal(u, u + m_, cache_u_.begin());
     if (!hit && !Compute(u)) return false;
     if (want_jac && !accepted_here_) {  // an accepted point: keep its data (TakeLast)
-      std::swap(jac_, acc_jac_);
+      jac_.swap(acc_jac_);
       std::swap(raw_, acc_r_);
       acc_theta_ = theta_;
       acc_valid_ = true;
@@ -87,8 +87,9 @@ class AllResiduals final : public ceres::CostFunction {
   // theta (normally the solution): saves one model evaluation per fit.
   bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, MatrixXd* J) {
     if (!acc_valid_ || acc_theta_ != theta) return false;
-    *r = acc_r_;
-    *J = Eigen::Map<const MatrixXd>(acc_jac_.data(), core_.n, core_.p);
+    *r = std::move(acc_r_);
+    *J = std::move(acc_jac_);
+    acc_valid_ = false;
     return true;
   }
 
@@ -120,7 +121,7 @@ class AllResiduals final : public ceres::CostFunction {
 
   // Column k of A over the data rows, unscaled (A = column * slope_[k]).
   Eigen::Map<const VectorXd> DataColumn(int k) const {
-    return {jac_.data() + static_cast<std::size_t>(active_[k]) * core_.n, core_.n};
+    return {jac_.col(active_[k]).data(), core_.n};
   }
   // The prior row's entry of A in column k for prior q.
   double PriorEntry(std::size_t q, int k) const {
@@ -192,7 +193,7 @@ class AllResiduals final : public ceres::CostFunction {
   double inv_scale_;
   int m_, rows_;
   mutable std::vector<double> raw_, acc_r_;      // data residuals: latest, last accepted
-  mutable std::vector<double> jac_, acc_jac_;    // model Jacobians, n x p column-major
+  mutable MatrixXd jac_, acc_jac_;               // model Jacobians, n x p
   mutable std::vector<double> slope_;
   mutable VectorXd s_;                           // the rows (solver units)
   mutable MatrixXd R_;                           // m x m upper triangular
@@ -339,7 +340,7 @@ MatrixXd AugmentedJacobian(const Core& core, const MatrixXd& J, const std::vecto
   return A;
 }
 
-Svd Decompose(const MatrixXd& A, const std::vector<int>& cols) {
+Svd Decompose(MatrixXd A, const std::vector<int>& cols) {
   Svd s;
   s.cols = cols;
   const int m = static_cast<int>(cols.size());
@@ -350,8 +351,18 @@ Svd Decompose(const MatrixXd& A, const std::vector<int>& cols) {
     s.d[k] = (s.col_norm[k] > 1e-300 && s.col_norm[k] > 1e-30 * max_norm) ? 1 / s.col_norm[k]
                                                                            : 1.0;
   if (m == 0) return s;
-  const MatrixXd As = A * s.d.asDiagonal();
-  Eigen::JacobiSVD<MatrixXd, Eigen::ColPivHouseholderQRPreconditioner> svd(As,
+  for (int k = 0; k < m; ++k) A.col(k) *= s.d[k];
+  // A D = Q [R; 0] P^T (pivoted Householder, in place): R P^T has the singular values and right
+  // singular vectors of A D, and the Jacobi SVD then runs on m x m instead of rows x m.
+  MatrixXd small;
+  if (A.rows() > m) {
+    Eigen::ColPivHouseholderQR<Eigen::Ref<MatrixXd>> qr(A);
+    small = MatrixXd(qr.matrixR().topRows(m).triangularView<Eigen::Upper>()) *
+            qr.colsPermutation().transpose();
+  } else {
+    small = std::move(A);
+  }
+  Eigen::JacobiSVD<MatrixXd, Eigen::ColPivHouseholderQRPreconditioner> svd(small,
                                                                            Eigen::ComputeFullV);
   s.sv = svd.singularValues();
   s.V = svd.matrixV();
@@ -408,11 +419,12 @@ int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
           rr[row++] = pr[static_cast<Eigen::Index>(q)];
     }
     for (int k = 0; k < m; ++k) A.col(k) *= core.map.Slope(cols[k], theta[cols[k]]);
-    const Svd svd = Decompose(A, cols);
+    const VectorXd atr = A.transpose() * rr;
+    const Svd svd = Decompose(std::move(A), cols);
     if (svd.sv.size() == 0 || !(svd.sv[svd.sv.size() - 1] > core.opt.rank_tolerance * svd.max_sv))
       return steps;  // rank deficient: leave it to the identifiability report
     // delta = -D V S^-1 U^T r = -D V S^-2 V^T D A^T r.
-    const VectorXd g = svd.d.asDiagonal() * (A.transpose() * rr);
+    const VectorXd g = svd.d.asDiagonal() * atr;
     const VectorXd vg = svd.V.transpose() * g;
     VectorXd z = vg;
     for (int k = 0; k < z.size(); ++k) z[k] /= svd.sv[k] * svd.sv[k];
