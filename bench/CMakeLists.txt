@@ -1,4 +1,4 @@
-# Google Benchmark targets; run with scripts/bench.sh (writes JSON under out/).
+# Google Benchmark targets; scripts/bench.sh builds and runs them and prints the medians.
 file(GLOB TWISTFIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cc)
 foreach(src ${TWISTFIT_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
@@ -12,5 +12,7 @@ foreach(src ${TWISTFIT_BENCH_SOURCES})
   endif()
   if(TARGET twistfit::analysis)
     target_link_libraries(${name} PRIVATE twistfit::analysis)
+    # the synthetic tests of the test suite (tests/analysis/synthetic.h)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/analysis)
   endif()
 endforeach()

@@ -5,7 +5,7 @@
 // of docs/performance.md) or tanh (~14 ns/point, libm; the scalar end). Analytic Jacobian, one
 // cost function for all residuals (the fit layer's contract). Budgets (issue 4, portable
 // build): Wald <= 300 us median, profile <= 5 ms. BM_ModelEval gives the model's own cost per
-// evaluation; a fit makes ~15 of them (SolverReport::residual/jacobian_evaluations + 3).
+// evaluation; a fit makes ~8 of them (the start, SolverReport::residual_evaluations, the polish).
 // Run: bench_fit --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

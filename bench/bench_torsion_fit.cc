@@ -21,6 +21,7 @@
 #include <random>
 #include <vector>
 
+#include "synthetic.h"  // tests/analysis
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/model/torsion.h"
 
@@ -30,36 +31,15 @@ namespace analysis = twistfit::analysis;
 namespace fit = twistfit::fit;
 namespace model = twistfit::model;
 
-const model::Params kTruth{0.27, 3.42e6, 6658.0, 5e-3};
-constexpr double kP = 20.05;
+using twistfit::testing::kP;
+using twistfit::testing::kTruth;
 constexpr int kPoints = 1000;
 
+// The test suite's generators (tests/analysis/synthetic.h), 1 % noise of the plateau.
 analysis::TorsionTest MakeTest(bool oscillation) {
-  std::mt19937_64 rng(20261213);
-  std::normal_distribution<double> z(0.0, 1.0);
   const double sigma = 0.01 * model::FullSlipTorque(kTruth.mu, kP, kTruth.a);
-  const double w = 2 * std::numbers::pi;  // 1 Hz
-  analysis::TorsionTest t;
-  t.source = oscillation ? "synthetic oscillation" : "synthetic ramp";
-  for (int i = 0; i < kPoints; ++i) {
-    const double u = static_cast<double>(i) / (kPoints - 1);
-    double time, beta, omega;
-    if (oscillation) {
-      time = 0.25 * u;
-      beta = 0.3 * std::sin(w * time);
-      omega = 0.3 * w * std::cos(w * time);
-    } else {
-      beta = 0.3 * u;
-      omega = 0.2;
-      time = beta / omega;
-    }
-    t.time_s.push_back(time);
-    t.beta_rad.push_back(beta);
-    t.omega_rad_s.push_back(omega);
-    t.P_N.push_back(kP);
-    t.torque_Nm.push_back(model::TwistMoment(kTruth, kP, beta, omega, model::Evaluator::kExact).total + sigma * z(rng));
-  }
-  return t;
+  return oscillation ? twistfit::testing::QuarterPeriod(kTruth, 0.3, 1.0, kPoints, sigma, 20261213)
+                     : twistfit::testing::Ramp(kTruth, 0.2, 0.3, kPoints, sigma, 20261213);
 }
 
 analysis::TorsionFitOptions Options(analysis::ModelChoice m, fit::IntervalMethod im) {

@@ -1,8 +1,6 @@
 // twistfit — contact parameters of fruit from rotational rheometer logs.
 // Thin main: parse, dispatch to one subcommand, map errors to exit codes (docs/cli.md):
 // 0 success, 1 the job ran but some of it failed, 2 bad usage or unreadable input.
-#include <malloc.h>
-
 #include <cstdio>
 #include <exception>
 
@@ -12,11 +10,6 @@
 #include "twistfit/common/error.h"
 
 int main(int argc, char** argv) {
-  // Keep freed memory in the process: every Ceres solve frees its buffers, and glibc's default
-  // trimming hands the heap back to the kernel after each one, so the next solve faults it back
-  // in (measured: kernel time above user time in profile-likelihood fits).
-  mallopt(M_TRIM_THRESHOLD, 64 << 20);
-  mallopt(M_TOP_PAD, 16 << 20);
   CLI::App app{"twistfit: torsion of fruit in contact -> DEM contact parameters"};
   app.set_version_flag("--version", "twistfit " TWISTFIT_VERSION);
   app.require_subcommand(1);

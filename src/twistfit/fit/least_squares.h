@@ -29,19 +29,22 @@
 // THE SOLVER
 //   Ceres Levenberg-Marquardt, DENSE_QR, one CostFunction holding every residual (no per-point
 //   residual blocks), fixed parameters not exposed to Ceres. The cost function hands Ceres the
-//   residuals in compressed form (m + 1 rows for m free parameters: the same cost, gradient,
-//   Gauss-Newton matrix and LM model, so the same iterates; solve.cc says why), which makes
-//   Ceres's per-iteration work independent of n; the model's Jacobian is computed with every
-//   residual evaluation. The compression uses the Cholesky factor of the equilibrated Gram
-//   matrix when its condition number is provably <= 1e6, else a Householder QR. Defaults stop on the parameter
-//   tolerance (1e-10 relative step); the function tolerance is set below rounding and the
-//   gradient tolerance off, because Ceres measures the gradient through the projection
+//   residuals compressed to m + 1 rows for m free parameters, with the same cost, gradient,
+//   Gauss-Newton matrix and LM linear model as the full problem, so the same iterates (solve.cc
+//   says why); Ceres's per-iteration work is then independent of n. The compression uses the
+//   Cholesky factor of the column-equilibrated Gram matrix when its condition number is
+//   provably <= 1e6, else a Householder QR (SolverReport::householder_evaluations counts them);
+//   the model's Jacobian is computed with every residual evaluation. Defaults stop on the
+//   parameter tolerance (1e-10 relative step); the function tolerance is set below rounding and
+//   the gradient tolerance off, because Ceres measures the gradient through the projection
 //   x - P(x - g), which is quantised at ulp(x) and stops ill-conditioned problems early
 //   (NIST Lanczos1). After LM, up to 3 undamped Gauss-Newton steps (rank-revealing SVD) are
-//   taken while they lower the objective ("polish"; NIST ENSO gains a digit). The data
-//   residuals and Jacobian of Ceres's last Jacobian evaluation are reused when it was at the
-//   solution. Refits (profile points, bootstrap replicates) use 1e-10 function and parameter
-//   tolerances and warm starts.
+//   taken while they lower the objective ("polish"). When the decrease the step predicts is
+//   below what the objective resolves (1e-15 relative) and cond(J D) <= 1e3, one such step is
+//   still taken, kept unless the objective rises beyond its rounding: LM stops 3e-7 short on
+//   NIST ENSO, whose objective cannot see the difference. The data residuals and Jacobian of
+//   Ceres's last Jacobian evaluation are reused when it was at the solution. Refits (profile
+//   points, bootstrap replicates) use 1e-10 function and parameter tolerances and warm starts.
 //
 // THE STATISTICS (all from the data residuals at the solution theta^)
 //   n = num_residuals, p = number of estimated parameters (free + prior + at_bound),
