@@ -82,15 +82,25 @@ struct SolveOutcome {
   MatrixXd J;
 };
 
+// The model evaluated at theta: data residuals and the n x p Jacobian.
+struct Evaluated {
+  std::vector<double> theta;
+  std::vector<double> r;
+  MatrixXd J;
+};
+
 // Refits (profile points, bootstrap replicates) start next to their optimum and only need the
 // objective to ~1e-10: looser tolerances than the main fit.
 enum class SolveKind { kMain, kRefit };
 
 // Solves with the parameters in `active` free (the others held at `start`); `offsets` (may be
 // null) are added to the data residuals (bootstrap). Ceres LM, DENSE_QR, one cost function.
+// `known` (may be null): the model already evaluated at some point, taken over (its vectors are
+// swapped out) instead of evaluating it again if the solver asks for exactly that point.
 SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
                        const std::vector<double>& start, const std::vector<double>* offsets,
-                       double prior_weight, SolveKind kind = SolveKind::kRefit);
+                       double prior_weight, SolveKind kind = SolveKind::kRefit,
+                       Evaluated* known = nullptr);
 
 // Data residuals (and optionally the full n x p Jacobian) at theta; false when not finite.
 bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<double>& r,

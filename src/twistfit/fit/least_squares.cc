@@ -219,12 +219,16 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
                                          : ParameterStatus::kFree;
   }
 
-  // The start must be evaluable.
-  std::vector<double> r0;
-  if (!EvalData(core, start, r0, nullptr)) {
+  // The start must be evaluable. It is evaluated, with the Jacobian, where the first solve will
+  // (theta -> solver variable -> theta may move a value by an ulp), which then reuses it.
+  internal::Evaluated at_start;
+  at_start.theta = start;
+  for (int j : free_idx) at_start.theta[j] = core.map.FromU(j, core.map.ToU(j, start[j]));
+  std::vector<double>& r0 = at_start.r;
+  if (!EvalData(core, at_start.theta, r0, &at_start.J)) {
     res.status = FitStatus::kEvaluationFailed;
     res.message = "the model cannot be evaluated at the start (" + FormatVector(start, pb) +
-                  "): non-finite residuals or eval returned false";
+                  "): non-finite residuals or Jacobian, or eval returned false";
     return res;
   }
   const int p_est = static_cast<int>(free_idx.size());
@@ -248,7 +252,8 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
       objectives.push_back(kInf);
       continue;
     }
-    SolveOutcome o = SolveOnce(core, free_idx, st, nullptr, prior_weight, SolveKind::kMain);
+    SolveOutcome o = SolveOnce(core, free_idx, st, nullptr, prior_weight, SolveKind::kMain,
+                               s == 0 ? &at_start : nullptr);
     objectives.push_back(o.ok ? o.objective : kInf);
     // The first solve is kept whatever happened (its failure is the message); later ones
     // replace it when they are better.

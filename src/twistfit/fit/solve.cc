@@ -38,8 +38,9 @@ namespace {
 class AllResiduals final : public ceres::CostFunction {
  public:
   AllResiduals(const Core& core, const std::vector<int>& active, const std::vector<double>& base,
-               const std::vector<double>* offsets, double prior_weight)
+               const std::vector<double>* offsets, double prior_weight, Evaluated* known)
       : core_(core),
+        known_(known),
         active_(active),
         theta_(base),
         offsets_(offsets),
@@ -83,9 +84,16 @@ class AllResiduals final : public ceres::CostFunction {
     return true;
   }
 
-  // The data residuals and full model Jacobian of the last accepted point, when it is exactly
-  // theta (normally the solution): saves one model evaluation per fit.
+  // The data residuals and full model Jacobian at theta (normally the solution), when the last
+  // evaluation or the last accepted point is exactly there: saves one model evaluation per fit.
+  // (Ceres may end on a step it evaluated but never asked the Jacobian of.)
   bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, MatrixXd* J) {
+    if (valid_ && !accepted_here_ && theta_ == theta) {
+      *r = std::move(raw_);
+      *J = std::move(jac_);
+      valid_ = false;
+      return true;
+    }
     if (!acc_valid_ || acc_theta_ != theta) return false;
     *r = std::move(acc_r_);
     *J = std::move(acc_jac_);
@@ -101,7 +109,13 @@ class AllResiduals final : public ceres::CostFunction {
     const int n = core_.n;
     valid_ = false;
     for (int k = 0; k < m_; ++k) theta_[active_[k]] = core_.map.FromU(active_[k], u[k]);
-    if (!core_.pb.model.eval(theta_.data(), raw_.data(), jac_.data())) return false;
+    if (known_ != nullptr && known_->theta == theta_) {  // taken over, not copied
+      raw_.swap(known_->r);
+      jac_.swap(known_->J);
+      known_ = nullptr;
+    } else if (!core_.pb.model.eval(theta_.data(), raw_.data(), jac_.data())) {
+      return false;
+    }
     for (int k = 0; k < m_; ++k)
       slope_[k] = inv_scale_ * core_.map.Slope(active_[k], theta_[active_[k]]);
     for (int i = 0; i < n; ++i)
@@ -186,6 +200,7 @@ class AllResiduals final : public ceres::CostFunction {
   }
 
   const Core& core_;
+  mutable Evaluated* known_;                     // taken over once, then null
   const std::vector<int>& active_;
   mutable std::vector<double> theta_;
   const std::vector<double>* offsets_;
@@ -212,10 +227,10 @@ class AllResiduals final : public ceres::CostFunction {
 // Solves with the parameters in `active` free (the others held at `start`).
 SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
                        const std::vector<double>& start, const std::vector<double>* offsets,
-                       double prior_weight, SolveKind kind) {
+                       double prior_weight, SolveKind kind, Evaluated* known) {
   SolveOutcome out;
   out.theta = start;
-  AllResiduals cost(core, active, start, offsets, prior_weight);
+  AllResiduals cost(core, active, start, offsets, prior_weight, known);
   const int m = static_cast<int>(active.size());
   std::vector<double> u(static_cast<std::size_t>(m));
   for (int k = 0; k < m; ++k) u[k] = core.map.ToU(active[k], start[active[k]]);
@@ -431,13 +446,15 @@ int Polish(const Core& core, const std::vector<int>& cols, double prior_weight,
     // The decrease the linearised model predicts, |U^T r|^2. Below kPolishMinGain the objective
     // cannot tell a better point from a worse one, yet the step still removes the remaining
     // error of a well-conditioned problem (NIST ENSO: LM stops 3e-7 off, predicted gain 5e-16):
-    // such a "blind" step is taken once, only when cond(J D) <= kPolishBlindMaxCond (the
-    // gradient's rounding then moves the parameters far less than the step corrects), and kept
-    // unless the objective rises beyond its rounding.
+    // such a "blind" step is taken as the first step only, when cond(J D) <= kPolishBlindMaxCond
+    // (the gradient's rounding then moves the parameters far less than the step corrects), and
+    // kept unless the objective rises beyond its rounding.
     const double predicted = z.dot(vg);
     const bool blind = !(predicted > kPolishMinGain * objective);
     if (!(predicted > 0)) return steps;
-    if (blind && !(svd.max_sv <= kPolishBlindMaxCond * svd.sv[svd.sv.size() - 1])) return steps;
+    // (After a step that did resolve a gain, the remaining error is quadratically small.)
+    if (blind && (it > 0 || !(svd.max_sv <= kPolishBlindMaxCond * svd.sv[svd.sv.size() - 1])))
+      return steps;
     const VectorXd delta = -(svd.d.asDiagonal() * (svd.V * z));
     std::vector<double> cand = theta;
     for (int k = 0; k < m; ++k) {
