@@ -9,6 +9,7 @@
 //   torsion_fit/auto        model kAuto (elastic + viscoelastic fits, AICc), Wald: for reference
 //   torsion_fit/wald_fast   as wald with options.evaluator = fast (skips the series check)
 //   torsion_fit/oscillation 1000-point quarter-period oscillation, forced viscoelastic, Wald
+//   torsion_fit/wald_points/N  the Wald fit with N = 500, 2000, 5000 points (heap policy, below)
 //   model/residuals_jacobian one evaluation of the 1000 moments with their gradient (fast
 //                           evaluator): the model's share of each solver iteration
 // Counters: the winning solve's iterations, residual and Jacobian evaluations (Ceres's counts).
@@ -17,12 +18,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+#include <string>
 #include <random>
 #include <vector>
 
 #include "synthetic.h"  // tests/analysis
 #include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/common/heap.h"
 #include "twistfit/model/torsion.h"
 
 namespace {
@@ -36,10 +40,10 @@ using twistfit::testing::kTruth;
 constexpr int kPoints = 1000;
 
 // The test suite's generators (tests/analysis/synthetic.h), 1 % noise of the plateau.
-analysis::TorsionTest MakeTest(bool oscillation) {
+analysis::TorsionTest MakeTest(bool oscillation, int points = kPoints) {
   const double sigma = 0.01 * model::FullSlipTorque(kTruth.mu, kP, kTruth.a);
-  return oscillation ? twistfit::testing::QuarterPeriod(kTruth, 0.3, 1.0, kPoints, sigma, 20261213)
-                     : twistfit::testing::Ramp(kTruth, 0.2, 0.3, kPoints, sigma, 20261213);
+  return oscillation ? twistfit::testing::QuarterPeriod(kTruth, 0.3, 1.0, points, sigma, 20261213)
+                     : twistfit::testing::Ramp(kTruth, 0.2, 0.3, points, sigma, 20261213);
 }
 
 analysis::TorsionFitOptions Options(analysis::ModelChoice m, fit::IntervalMethod im) {
@@ -65,6 +69,11 @@ void RunFit(benchmark::State& state, const analysis::TorsionTest& test, const an
 
 void BM_Wald(benchmark::State& state) {
   RunFit(state, MakeTest(false), Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kWald));
+}
+// The Wald fit of a ramp with state.range(0) points (the heap policy matters more as n grows).
+void BM_WaldPoints(benchmark::State& state) {
+  RunFit(state, MakeTest(false, static_cast<int>(state.range(0))),
+         Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kWald));
 }
 void BM_Profile(benchmark::State& state) {
   RunFit(state, MakeTest(false), Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kProfile));
@@ -102,10 +111,21 @@ void BM_ModelResidualsJacobian(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Wald)->Name("torsion_fit/wald")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WaldPoints)->Name("torsion_fit/wald_points")->Arg(500)->Arg(2000)->Arg(5000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Profile)->Name("torsion_fit/profile")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Auto)->Name("torsion_fit/auto")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WaldFast)->Name("torsion_fit/wald_fast")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Oscillation)->Name("torsion_fit/oscillation")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ModelResidualsJacobian)->Name("model/residuals_jacobian")->Unit(benchmark::kMicrosecond);
 
-BENCHMARK_MAIN();
+// TWISTFIT_BENCH_KEEP_HEAP=1: run with the heap policy of twistfit's main (common/heap.h);
+// otherwise glibc's default malloc (what a library user gets).
+int main(int argc, char** argv) {
+  if (const char* k = std::getenv("TWISTFIT_BENCH_KEEP_HEAP"); k != nullptr && std::string(k) == "1")
+    twistfit::KeepFreedMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -8,8 +8,10 @@
 
 #include "commands.h"
 #include "twistfit/common/error.h"
+#include "twistfit/common/heap.h"
 
 int main(int argc, char** argv) {
+  twistfit::KeepFreedMemory();  // heap.h: a fit's working set would otherwise be refaulted per fit
   CLI::App app{"twistfit: torsion of fruit in contact -> DEM contact parameters"};
   app.set_version_flag("--version", "twistfit " TWISTFIT_VERSION);
   app.require_subcommand(1);

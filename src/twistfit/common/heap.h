@@ -1,0 +1,21 @@
+// twistfit/common/heap.h — process-wide heap policy for programs that run many fits.
+//
+// KeepFreedMemory(): tells glibc's malloc to keep freed memory in the process instead of handing
+// the top of the heap back to the kernel after every large free (M_TRIM_THRESHOLD 64 MiB,
+// M_TOP_PAD 16 MiB, M_MMAP_THRESHOLD 32 MiB, the largest glibc allows). A fit allocates and frees
+// a working set of about 0.3 kB per data point; with the default policy glibc trims it away at
+// the end of a fit and the next fit faults it back in page by page. Measured with
+// bench_torsion_fit (viscoelastic Wald fits one after another, 2-vCPU VM): 197 / 368 / 879 us
+// per fit at 1000 / 2000 / 5000 points with this policy, 235 / 757 / 2050 us without.
+//
+// A program-level decision, not a library one: call it once at the start of main (twistfit's
+// main does; benchmarks do when TWISTFIT_BENCH_KEEP_HEAP=1). The libraries never call it. A
+// no-op where the C library is not glibc. Thread-safe in the sense of mallopt (call it before
+// starting threads).
+#pragma once
+
+namespace twistfit {
+
+void KeepFreedMemory();
+
+}  // namespace twistfit
