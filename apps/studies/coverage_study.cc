@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/common/heap.h"
 #include "twistfit/model/torsion.h"
 
 namespace {
@@ -299,6 +300,7 @@ bool ParseArgs(int argc, char** argv, Config* c) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  twistfit::KeepFreedMemory();  // many fits in a row (twistfit/common/heap.h)
   Config c;
   if (!ParseArgs(argc, argv, &c)) {
     Usage();
