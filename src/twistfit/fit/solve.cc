@@ -86,7 +86,8 @@ class AllResiduals final : public ceres::CostFunction {
 
   // The data residuals and full model Jacobian at theta (normally the solution), when the last
   // evaluation or the last accepted point is exactly there: saves one model evaluation per fit.
-  // (Ceres may end on a step it evaluated but never asked the Jacobian of.)
+  // (Ceres may end on a step it evaluated but never asked the Jacobian of.) Call it once, after
+  // the solve: it gives the buffers away.
   bool TakeLast(const std::vector<double>& theta, std::vector<double>* r, MatrixXd* J) {
     if (valid_ && !accepted_here_ && theta_ == theta) {
       *r = std::move(raw_);
