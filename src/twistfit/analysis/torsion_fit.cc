@@ -349,11 +349,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       for (const double y : b.torque) prob.observations.push_back(y);
     }
     const int np = static_cast<int>(specs.size());
-    auto eval = std::make_shared<Evaluation>(Evaluation{&branches, &at.layout, o.hertz, ev});
     prob.model.num_params = np;
     prob.model.num_residuals = n;
-    prob.model.eval = [eval, n](const double* th, double* r, double* J) {
-      return eval->Eval(th, r, J, static_cast<std::size_t>(n));
+    prob.model.eval = [eval = Evaluation{&branches, &at.layout, o.hertz, ev}, n](const double* th, double* r,
+                                                                                double* J) {
+      return eval.Eval(th, r, J, static_cast<std::size_t>(n));
     };
     // Fixed user values outside the bounds are the engine's to report.
     at.res = fit::Fit(prob, o.engine);
