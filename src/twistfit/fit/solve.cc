@@ -183,20 +183,22 @@ class AllResiduals final : public ceres::CostFunction {
   bool HouseholderCompress() const {
     const int n = core_.n;
     ++householder_;
-    MatrixXd A(rows_, m_);
+    // The buffers are members, sized at the first fallback and reused after it.
+    A_.resize(rows_, m_);
     for (int k = 0; k < m_; ++k) {
-      A.col(k).head(n) = DataColumn(k) * slope_[k];
-      for (std::size_t q = 0; q < core_.priors.size(); ++q) A(n + static_cast<Eigen::Index>(q), k) = PriorEntry(q, k);
+      A_.col(k).head(n) = DataColumn(k) * slope_[k];
+      for (std::size_t q = 0; q < core_.priors.size(); ++q)
+        A_(n + static_cast<Eigen::Index>(q), k) = PriorEntry(q, k);
     }
-    Eigen::HouseholderQR<MatrixXd> qr(A);
-    VectorXd qts = s_;
-    qts.applyOnTheLeft(qr.householderQ().adjoint());  // Q^T s
+    qr_.compute(A_);
+    qts_ = s_;
+    qts_.applyOnTheLeft(qr_.householderQ().adjoint());  // Q^T s
     const int k = std::min(rows_, m_);
     R_.setZero();
-    R_.topRows(k) = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+    R_.topRows(k) = qr_.matrixQR().topRows(k).triangularView<Eigen::Upper>();
     z_.setZero();
-    z_.head(k) = qts.head(k);
-    z_[m_] = rows_ > k ? qts.tail(rows_ - k).norm() : 0.0;
+    z_.head(k) = qts_.head(k);
+    z_[m_] = rows_ > k ? qts_.tail(rows_ - k).norm() : 0.0;
     return true;
   }
 
@@ -215,6 +217,9 @@ class AllResiduals final : public ceres::CostFunction {
   mutable MatrixXd R_;                           // m x m upper triangular
   mutable VectorXd z_;                           // what Ceres sees
   mutable int householder_ = 0;
+  mutable MatrixXd A_;                           // the Householder fallback: A, its QR, Q^T s
+  mutable Eigen::HouseholderQR<MatrixXd> qr_;
+  mutable VectorXd qts_;
   mutable std::vector<double> cache_u_;
   mutable bool valid_ = false;                   // z_, R_, raw_ and jac_ are at cache_u_
   mutable bool accepted_here_ = false;           // raw_/jac_ already moved to acc_ for cache_u_
