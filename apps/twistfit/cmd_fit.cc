@@ -10,6 +10,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "fit_plot.h"
 #include "fit_report.h"
 #include "read_options.h"
 #include "twistfit/analysis/test_data.h"
