@@ -4,3 +4,10 @@ if(TARGET twistfit::analysis)
   target_link_libraries(twistfit_coverage_study PRIVATE twistfit::analysis twistfit::model Threads::Threads
                         twistfit_warnings)
 endif()
+if(TARGET twistfit::analysis)
+  # Uses the test suite's scene generators (tests/analysis/synthetic.h), header-only.
+  add_executable(twistfit_stability_map stability_map.cc)
+  target_include_directories(twistfit_stability_map PRIVATE ${PROJECT_SOURCE_DIR}/tests/analysis)
+  target_link_libraries(twistfit_stability_map PRIVATE twistfit::analysis twistfit::model Threads::Threads
+                        twistfit_warnings)
+endif()
