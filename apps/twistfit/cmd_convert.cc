@@ -63,9 +63,8 @@ int RunConvert(ConvertOptions& o) {
 
 }  // namespace
 
-void SetupConvert(CLI::App& app, int* exit_code) {
+void SetupConvert(CLI::App* sub, int* exit_code) {
   auto o = std::make_shared<ConvertOptions>();
-  CLI::App* sub = app.add_subcommand("convert", "Write a tidy SI table (CSV) from a rheometer export");
   sub->add_option("FILE", o->file, "Rheometer export")->required();
   sub->add_option("--step", o->read.step, "Step number (1-based, file order) or exact name; default: every step with torque");
   sub->add_option("-o,--output", o->out, "Output CSV (default: stdout); written atomically");

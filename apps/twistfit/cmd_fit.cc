@@ -187,9 +187,8 @@ int RunFit(const FitCliOptions& c) {
 
 }  // namespace
 
-void SetupFit(CLI::App& app, int* exit_code) {
+void SetupFit(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<FitCliOptions>();
-  CLI::App* sub = app.add_subcommand("fit", "Fit mu, G, eta and a to torque-twist data, with confidence intervals");
   sub->add_option("files", opt->files, "Rheometer exports (several: a joint fit)")->required();
   sub->add_option("--step", opt->step, "Step to fit: number or exact name (default: every step with angle and torque)");
   sub->add_option("--P", opt->P.text, "Normal force, overriding the file's channel (e.g. 20N)");

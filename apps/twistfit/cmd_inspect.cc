@@ -120,9 +120,8 @@ int RunInspect(InspectOptions& o) {
 
 }  // namespace
 
-void SetupInspect(CLI::App& app, int* exit_code) {
+void SetupInspect(CLI::App* sub, int* exit_code) {
   auto o = std::make_shared<InspectOptions>();
-  CLI::App* sub = app.add_subcommand("inspect", "Show what the reader sees in a rheometer export: format, steps, columns, units");
   sub->add_option("FILE", o->file, "Rheometer export")->required();
   sub->add_flag("--json", o->json, "Machine-readable JSON on stdout");
   AddReadOptions(sub, &o->read, &o->delimiter, &o->decimal);

@@ -115,9 +115,8 @@ int RunPredict(const PredictOptions& o) {
 
 }  // namespace
 
-void SetupPredict(CLI::App& app, int* exit_code) {
+void SetupPredict(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<PredictOptions>();
-  CLI::App* sub = app.add_subcommand("predict", "Torque against twist from the model (CSV on stdout)");
   sub->add_option("--mu", opt->mu.text, "Friction coefficient")->required();
   sub->add_option("--G", opt->G.text, "Effective shear modulus of the pair (e.g. 3.42MPa)")->required();
   sub->add_option("--eta", opt->eta.text, "Effective viscosity (e.g. 6658Pa.s)")->capture_default_str();
