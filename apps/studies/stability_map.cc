@@ -34,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "fit_verdict.h"  // tests/analysis
 #include "stability_cells.h"
 #include "twistfit/common/atomic_file.h"
 #include "twistfit/common/heap.h"
@@ -46,10 +47,9 @@ using twistfit::analysis::TorsionFitResult;
 namespace st = twistfit::studies;
 namespace ts = twistfit::testing;
 
-constexpr int kNumQ = 3;
-const char* kQName[kNumQ] = {"mu", "G", "eta"};
+constexpr int kNumQ = ts::Verdict::kNumQ;
+const char* const* kQName = ts::Verdict::kName;
 const double kQTruth[kNumQ] = {ts::kTruth.mu, ts::kTruth.G, ts::kTruth.eta};
-enum Cover : signed char { kNoInterval = -1, kMiss = 0, kCovered = 1 };
 
 struct Config {
   int replicates = 24, clean_replicates = 300;
@@ -61,16 +61,10 @@ struct Config {
 };
 
 struct Record {
-  std::string status;  // the fit's status, or "error" when FitTorsion threw
-  std::string first_warning;
-  std::vector<std::string> warnings;  // kept for --detail
+  ts::Verdict v;                      // status "error" when FitTorsion threw
+  std::vector<std::string> warnings;  // kept for --detail (the exception's text for "error")
   std::string branches;               // the fitted branches' kinds, "+"-joined
-  bool warned = false, silent = false, ok_wrong = false;
-  double est[kNumQ] = {NAN, NAN, NAN};
-  double lo[kNumQ] = {NAN, NAN, NAN}, hi[kNumQ] = {NAN, NAN, NAN};
-  signed char cover[kNumQ] = {kNoInterval, kNoInterval, kNoInterval};
-  bool far_miss[kNumQ] = {false, false, false};
-  double used = 1;  // fraction of the points fitted
+  bool silent = false, ok_wrong = false;
   unsigned seed = 0;
 };
 
@@ -99,37 +93,16 @@ Record FitOne(const st::Cell& cell, unsigned seed) {
   try {
     r = FitTorsion(tests, o);
   } catch (const std::exception& e) {
-    rec.status = "error";
-    rec.first_warning = e.what();
+    rec.v.status = "error";
     rec.warnings = {e.what()};
     return rec;
   }
-  rec.status = r.status;
-  rec.warned = !r.warnings.empty();
-  if (rec.warned) rec.first_warning = r.warnings.front();
+  rec.v = ts::Judge(r, tests, ts::kTruth);
   rec.warnings = r.warnings;
   for (const auto& b : r.branches) rec.branches += (rec.branches.empty() ? "" : "+") + b.kind;
-  std::size_t total = 0, used = 0;
-  for (const auto& t : tests) total += t.beta_rad.size();
-  for (std::size_t k : r.points_per_test) used += k;
-  rec.used = total > 0 ? static_cast<double>(used) / static_cast<double>(total) : 0;
-  bool far = false;
-  for (int q = 0; q < kNumQ; ++q) {
-    const twistfit::fit::ParameterResult* p = nullptr;
-    for (const auto& pr : r.core.parameters)
-      if (pr.name == kQName[q]) p = &pr;
-    if (!p) continue;
-    rec.est[q] = p->value;
-    if (!p->ci) continue;
-    const double lo = p->ci->lower, hi = p->ci->upper, w = hi - lo, t = kQTruth[q];
-    rec.lo[q] = lo, rec.hi[q] = hi;
-    rec.cover[q] = t >= lo && t <= hi ? kCovered : kMiss;
-    rec.far_miss[q] = t < lo - w || t > hi + w || !(lo <= hi);
-    far = far || rec.far_miss[q];
-  }
-  rec.ok_wrong = rec.status == "ok" && (cell.kind == st::CellKind::kWrongPhysics || far);
-  const bool quiet_ok = rec.status == "ok" && !rec.warned;
-  rec.silent = quiet_ok && (cell.kind == st::CellKind::kWrongPhysics || far || rec.used < 0.8);
+  const bool wrong_physics = cell.kind == st::CellKind::kWrongPhysics;
+  rec.silent = rec.v.silent_wrong(wrong_physics);
+  rec.ok_wrong = rec.v.ok_but_wrong(wrong_physics);
   return rec;
 }
 
@@ -157,13 +130,13 @@ Summary Summarise(const std::vector<Record>& recs) {
   std::map<std::string, int> by_status;
   std::vector<double> used;
   for (const auto& r : recs) {
-    ++by_status[r.status];
-    s.ok += r.status == "ok";
-    s.quiet_ok += r.status == "ok" && !r.warned;
+    ++by_status[r.v.status];
+    s.ok += r.v.status == "ok";
+    s.quiet_ok += r.v.quiet_ok();
     s.silent += r.silent;
     s.ok_wrong += r.ok_wrong;
     if (r.silent && !s.example) s.example = &r;
-    used.push_back(r.used);
+    used.push_back(r.v.used);
   }
   for (const auto& [k, v] : by_status) s.statuses += (s.statuses.empty() ? "" : ", ") + k + " " + std::to_string(v);
   s.used = Median(used);
@@ -171,10 +144,10 @@ Summary Summarise(const std::vector<Record>& recs) {
     std::vector<double> e;
     int cov = 0, with = 0;
     for (const auto& r : recs) {
-      e.push_back(r.est[q] / kQTruth[q] - 1);
-      if (r.status != "ok" || r.cover[q] == kNoInterval) continue;
+      e.push_back(r.v.est[q] / kQTruth[q] - 1);
+      if (r.v.status != "ok" || r.v.cover[q] == ts::Verdict::kNoInterval) continue;
       ++with;
-      cov += r.cover[q] == kCovered;
+      cov += r.v.cover[q] == ts::Verdict::kCovered;
     }
     s.err[q] = Median(e);
     s.with_ci[q] = with;
@@ -244,9 +217,9 @@ void PrintExamples(const std::vector<st::Cell>& cells, const std::vector<Summary
     ++n;
     std::printf("| %s | %u |", cells[i].name.c_str(), r->seed);
     for (int q = 0; q < kNumQ; ++q)
-      std::printf(" %s [%s, %s]%s |", Fmt("%.4g", r->est[q]).c_str(), Fmt("%.4g", r->lo[q]).c_str(), Fmt("%.4g", r->hi[q]).c_str(),
-                  r->far_miss[q] ? " **far**" : "");
-    std::printf(" %.0f %% |\n", 100 * r->used);
+      std::printf(" %s [%s, %s]%s |", Fmt("%.4g", r->v.est[q]).c_str(), Fmt("%.4g", r->v.lo[q]).c_str(), Fmt("%.4g", r->v.hi[q]).c_str(),
+                  r->v.far_miss[q] ? " **far**" : "");
+    std::printf(" %.0f %% |\n", 100 * r->v.used);
   }
   if (n == 0) std::printf("None.\n");
 }
@@ -347,7 +320,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < cells.size(); ++i)
       for (const auto& r : recs[i]) {
         std::fprintf(stderr, "%s | seed %u | %s | mu %.5g G %.5g eta %.5g | %s, used %.0f %%%s\n", cells[i].name.c_str(),
-                     r.seed, r.status.c_str(), r.est[0], r.est[1], r.est[2], r.branches.c_str(), 100 * r.used,
+                     r.seed, r.v.status.c_str(), r.v.est[0], r.v.est[1], r.v.est[2], r.branches.c_str(), 100 * r.v.used,
                      r.silent ? " | SILENT" : "");
         for (const auto& w : r.warnings) std::fprintf(stderr, "    warning: %s\n", w.c_str());
       }
