@@ -1,6 +1,7 @@
 // apps/twistfit/cli_common.h — small helpers shared by the subcommands.
 #pragma once
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,6 +22,21 @@ struct QuantityOption {
     return given() ? std::optional<double>(si()) : std::nullopt;
   }
 };
+
+// An output file a command will write, checked before any work is done.
+struct OutputPath {
+  std::string_view option;       // "--json", "-o": named in the message
+  const std::string& path;       // empty = not requested
+  bool stdout_ok = true;         // may "-" mean stdout? (no for a plot: stdout holds the table)
+  const char* program = nullptr;  // the program that writes it, which must be on PATH ("gnuplot")
+};
+
+// Checks every requested output up front, so that a bad path fails (UsageError, exit 2) before
+// the work and before any other output is written: its directory exists, is a directory and is
+// writable; the path is not itself a directory; "-" only where stdout_ok, and at most once; no two
+// options name the same file; `program` is on PATH. Message: "--json nodir/r.json: the directory
+// \"nodir\" does not exist".
+void CheckOutputPaths(std::initializer_list<OutputPath> outputs);
 
 // Writes `content` to stdout when path is "-" or empty, else atomically to `path`.
 void WriteOutput(const std::string& path, std::string_view content);

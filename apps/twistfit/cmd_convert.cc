@@ -29,6 +29,7 @@ void Cell(std::string& out, const std::vector<double>& v, std::size_t i) {
 
 
 int RunConvert(ConvertOptions& o) {
+  CheckOutputPaths({{"-o", o.out}});
   FinishReadOptions(&o.read, o.delimiter, o.decimal);
   const io::Dataset ds = io::ReadFile(o.file, o.read);
   PrintWarnings(ds);

@@ -157,6 +157,7 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
 }
 
 int RunFit(const FitCliOptions& c) {
+  CheckOutputPaths({{"--json", c.json}, {"--plot", c.plot, false, "gnuplot"}});
   const analysis::TorsionFitOptions o = BuildOptions(c);
   io::ReadOptions read = c.read;
   FinishReadOptions(&read, c.delimiter, c.decimal);

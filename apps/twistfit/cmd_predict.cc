@@ -68,6 +68,7 @@ void RequirePositive(double v, const char* name) {
 }
 
 int RunPredict(const PredictOptions& o) {
+  CheckOutputPaths({{"-o", o.output}});
   model::Params p;
   p.mu = o.mu.si();
   p.G = o.G.si();
