@@ -2,7 +2,7 @@
 # speed_accuracy_chart.sh — one chart of accuracy against speed, one point per master-curve
 # evaluator: x = ns per evaluation (bench_model, scalar calls on 1000 sorted points in [0, 4],
 # median of repetitions), y = worst relative error of f in eps over the 2719-row mpmath table
-# (test_master_accuracy with TWISTFIT_ACCURACY_JSON; rows where an evaluator returns NaN are
+# (scripts/accuracy_summary.sh; rows where an evaluator returns NaN are
 # counted and shown in the label, not plotted).
 #
 # Usage: scripts/speed_accuracy_chart.sh [BUILD_DIR]
@@ -17,11 +17,11 @@ out_dir="$root/data/figures"
 raw="$build/chart"
 mkdir -p "$out_dir" "$raw"
 
-if [[ ! -x "$build/bench/bench_model" || ! -x "$build/tests/model/test_master_accuracy" ]]; then
+if [[ ! -x "$build/bench/bench_model" || ! -x "$build/tests/model/accuracy_summary" ]]; then
   if [[ ! -f "$build/CMakeCache.txt" ]]; then
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
   fi
-  cmake --build "$build" -j"${JOBS:-2}" --target bench_model test_master_accuracy
+  cmake --build "$build" -j"${JOBS:-2}" --target bench_model accuracy_summary
 fi
 
 echo "== benchmark" >&2
@@ -31,8 +31,7 @@ echo "== benchmark" >&2
   > /dev/null
 
 echo "== accuracy" >&2
-TWISTFIT_ACCURACY_JSON="$raw/accuracy.json" "$build/tests/model/test_master_accuracy" \
-  --gtest_filter='AccuracySummary.WriteJson' > "$raw/accuracy.log"
+"$root/scripts/accuracy_summary.sh" "$raw/accuracy.json" "$build" 2> "$raw/accuracy.log"
 
 python3 - "$raw/bench_model.json" "$raw/accuracy.json" "$out_dir/speed_accuracy.json" \
   "$raw/points.dat" <<'EOF'

@@ -1,6 +1,7 @@
 include(GoogleTest)
-# ../shared beside the checkout holds the vendor samples and NIST files; tests that need it skip
-# with a message when it is absent.
+# ../shared beside the checkout holds the vendor samples, NIST files and the 25-digit master
+# table; tests that need it FAIL with a message naming what is missing (tests/shared_data.h:
+# TWISTFIT_ALLOW_MISSING_SHARED=1 makes them skip instead, except under CI).
 set(TWISTFIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder")
 
 # twistfit_add_test(NAME SOURCES... LIBS lib...)
@@ -8,6 +9,7 @@ function(twistfit_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
     TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

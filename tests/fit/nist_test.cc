@@ -14,6 +14,7 @@
 #include <filesystem>
 
 #include "nist_problems.h"
+#include "shared_data.h"
 #include "twistfit/fit/least_squares.h"
 
 namespace twistfit::fit::nist {
@@ -73,7 +74,7 @@ Score Solve(const NistProblem& np, int start, FitResult* out) {
 class Nist : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(Dir())) GTEST_SKIP() << "no NIST files at " << Dir();
+    TWISTFIT_REQUIRE_SHARED(Dir(), "NIST StRD nonlinear regression files");
   }
 };
 

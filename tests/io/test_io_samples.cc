@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "io_test_util.h"
+#include "shared_data.h"
 #include "twistfit/io/reader.h"
 
 namespace twistfit::io {
@@ -13,9 +14,7 @@ namespace {
 
 using testing::SharedSample;
 
-#define REQUIRE_SAMPLE(path)                                                                   \
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared sample not found: " << (path) \
-                                                   << " (set TWISTFIT_SHARED_DIR)"
+#define REQUIRE_SAMPLE(path) TWISTFIT_REQUIRE_SHARED(path, "vendor sample")
 
 const ColumnInfo* Used(const Step& s, Quantity q) {
   for (const auto& c : s.columns)

@@ -1,5 +1,7 @@
-// The seed paper's errata (docs/model.md, "Errata of the seed"), each as a test in double
-// precision. Seed: ../shared/seed/000_ad547cdd62af757c.txt. Notation: kp = c/a, f = M_e/(mu P a),
+// Protects the model against the seed paper's errata (../shared/docs/model.md, "Errata of the
+// seed"): the product's functions (the `series` evaluator, TwistMoment and its gradient, the
+// Hertz relations) are checked against the corrected equations, and the printed ones are shown
+// to disagree with them, in double precision. Seed: ../shared/seed/000_ad547cdd62af757c.txt. Notation: kp = c/a, f = M_e/(mu P a),
 // x = G a^2 beta/(mu P), s = (1 - 3 f/2)^(1/2).
 #include <gtest/gtest.h>
 
@@ -9,11 +11,15 @@
 
 #include "twistfit/model/hertz.h"
 #include "twistfit/model/master_curve.h"
+#include "twistfit/model/torsion.h"
 
 namespace twistfit::model {
 namespace {
 
-// --- the seed's formulas, as printed and as corrected -----------------------------------------
+// --- the seed's equations, as printed (the errata) and as corrected ---------------------------
+// The corrected ones are what the product must satisfy; every test below evaluates the product
+// (EvaluateMaster, TwistMoment and its gradient) and checks it against them, and checks that the
+// printed ones disagree with it.
 
 // Eq. 14 as printed: f = 2/3 [1 - 1/6 (1 + 3 (a/c)^2)^2].
 double Eq14Printed(double kp) {
@@ -27,7 +33,7 @@ double Eq14Corrected(double kp) {
 }
 // Eq. 15: c/a = 3^(-1/2) (4 (1 - 3f/2)^(1/2) - 1)^(1/2).
 double Eq15(double f) { return std::sqrt((4 * std::sqrt(1 - 1.5 * f) - 1) / 3); }
-// Eq. 16: x = 3/128 (1 - kp^2)(11 - 3 kp^2).
+// Eq. 16 (correct as printed): x = 3/128 (1 - kp^2)(11 - 3 kp^2).
 double Eq16(double kp) { return 3.0 / 128 * (1 - kp * kp) * (11 - 3 * kp * kp); }
 // Eq. 17 as printed: x = 1/8 [1 - s][3 - s^2].
 double Eq17Printed(double f) {
@@ -39,12 +45,8 @@ double Eq17Corrected(double f) {
   const double s = std::sqrt(1 - 1.5 * f);
   return (1 - s) * (3 - s) / 8;
 }
-// Eq. 17 corrected, solved for f: s = 2 - sqrt(1 + 8x), f = 2/3 (1 - s^2).
-double F17(double x) {
-  const double s = 2 - std::sqrt(1 + 8 * x);
-  return 2.0 / 3 * (1 - s * s);
-}
-// Eq. 17 printed, solved for f by bisection on s in [0, 1] (x decreases in s).
+// Eq. 17 printed, solved for f by bisection on s in [0, 1] (x decreases in s): what a fit built
+// on the printed equation would use.
 double F17Printed(double x) {
   double lo = 0, hi = 1;
   for (int i = 0; i < 200; ++i) {
@@ -55,24 +57,35 @@ double F17Printed(double x) {
   return 2.0 / 3 * (1 - s * s);
 }
 
+MasterPoint Series(double x) { return EvaluateMaster(Evaluator::kSeries, x); }
 double ExactF(double x) { return EvaluateMaster(Evaluator::kExact, x).f; }
 
-// --- Eq. 14 ------------------------------------------------------------------------------------
+// A few roundings of sqrt and products on numbers of order one.
+constexpr double kSeriesRoundoff = 8 * 2.220446049250313e-16;
 
-TEST(Errata, Eq14AsPrintedIsNegativeAtFullStick) {
-  // At c = a the moment must vanish; the printed formula gives 2/3 (1 - 16/6) = -10/9.
-  EXPECT_LT(Eq14Printed(1.0), 0.0);
-  EXPECT_NEAR(Eq14Printed(1.0), -10.0 / 9, 1e-15);
-  // ... and it is negative for every stick ratio, so it is no moment-twist relation at all.
-  for (double kp = 0.05; kp <= 1.0; kp += 0.05) EXPECT_LT(Eq14Printed(kp), 0.0) << kp;
-  // The corrected one vanishes at c = a and is the inverse of Eq. 15.
-  EXPECT_EQ(Eq14Corrected(1.0), 0.0);
-  for (double kp = 0.3; kp <= 1.0; kp += 0.05) {
-    EXPECT_NEAR(Eq15(Eq14Corrected(kp)), kp, 1e-14) << kp;
+// --- Eqs. 14-17: the product's two-term series is the corrected relation ----------------------
+
+TEST(Errata, SeriesEvaluatorSatisfiesCorrectedEqs14To17) {
+  for (double x = 0.005; x <= kSeriesValidMaxX; x += 0.005) {
+    const MasterPoint p = Series(x);
+    ASSERT_TRUE(p.valid) << x;
+    EXPECT_NEAR(p.f, Eq14Corrected(p.kp), kSeriesRoundoff) << "Eq. 14 at x = " << x;
+    // Eq. 15 compared in kp^2: near x = 33/128 (kp -> 0) the square root amplifies rounding.
+    EXPECT_NEAR(Eq15(p.f) * Eq15(p.f), p.kp * p.kp, kSeriesRoundoff) << "Eq. 15 at x = " << x;
+    EXPECT_NEAR(Eq16(p.kp), x, kSeriesRoundoff) << "Eq. 16 at x = " << x;
+    EXPECT_NEAR(Eq17Corrected(p.f), x, kSeriesRoundoff) << "Eq. 17 at x = " << x;
+    // The printed Eq. 14 is negative for every stick ratio (no moment at all), and the printed
+    // Eq. 17 does not give back the twist.
+    EXPECT_LT(Eq14Printed(p.kp), 0.0) << x;
+    EXPECT_GT(std::fabs(Eq17Printed(p.f) - x), 1e-3 * x) << x;
   }
+  // At full stick (x = 0, c = a) the product's moment vanishes; the printed Eq. 14 gives
+  // 2/3 (1 - 16/6) = -10/9.
+  EXPECT_EQ(Series(0).f, 0.0);
+  EXPECT_EQ(Series(0).kp, 1.0);
+  EXPECT_EQ(ExactF(0), 0.0);
+  EXPECT_NEAR(Eq14Printed(1.0), -10.0 / 9, 1e-15);
 }
-
-// --- Eqs. 14, 16, 17 at small twist: second order --------------------------------------------
 
 // err(x) = O(x^p) <=> err(2x)/err(x) -> 2^p. A second-order-correct relation has error O(x^3).
 constexpr double kOrder3Ratio = 8, kOrder2Ratio = 4;
@@ -80,76 +93,65 @@ constexpr double kRatioTol = 0.06;  // the next order shifts the ratio by 0.04-0
 constexpr double kOrderMaxX = 5e-4;  // largest x of the halving sequence (2x = 1e-3)
 constexpr double kOrderMinX = 3e-5;
 
-TEST(Errata, CorrectedEq14And16AgreeToSecondOrder) {
-  // Parametric in kp: (x16(kp), f14(kp)) against the exact f at the same x.
-  const auto err = [](double x) {
-    // Invert Eq. 16 for kp^2 (quadratic in q = kp^2: 3 q^2 - 14 q + 11 - 128 x/3 = 0).
-    const double q = (14 - std::sqrt(196 - 12 * (11 - 128 * x / 3))) / 6;
-    const double kp = std::sqrt(q);
-    EXPECT_NEAR(Eq16(kp), x, 1e-15);
-    return Eq14Corrected(kp) - ExactF(x);
-  };
-  for (double x = kOrderMaxX; x >= kOrderMinX; x /= 2) {
-    const double r = err(2 * x) / err(x);
-    std::printf("Eq.14+16: x = %-8.3g err = %-12.4g err(2x)/err(x) = %.4f\n", x, err(x), r);
-    EXPECT_NEAR(r, kOrder3Ratio, kRatioTol) << "x = " << x;
-  }
-}
-
-TEST(Errata, CorrectedEq17AgreesToSecondOrderPrintedOnlyToFirst) {
-  const auto err_c = [](double x) { return F17(x) - ExactF(x); };
+TEST(Errata, SeriesIsSecondOrderAgainstTheExactCurvePrintedEq17OnlyFirst) {
+  // Both errors against the product's exact evaluator (<= 0.5 ulp, test_master_accuracy).
+  const auto err_c = [](double x) { return Series(x).f - ExactF(x); };
   const auto err_p = [](double x) { return F17Printed(x) - ExactF(x); };
   for (double x = kOrderMaxX; x >= kOrderMinX; x /= 2) {
     const double rc = err_c(2 * x) / err_c(x), rp = err_p(2 * x) / err_p(x);
-    std::printf("Eq.17: x = %-8.3g corrected err = %-11.4g ratio %.4f | printed err = %-11.4g ratio %.4f\n",
+    std::printf("Eq.17: x = %-8.3g series err = %-11.4g ratio %.4f | printed err = %-11.4g ratio %.4f\n",
                 x, err_c(x), rc, err_p(x), rp);
     EXPECT_NEAR(rc, kOrder3Ratio, kRatioTol) << "x = " << x;
     EXPECT_NEAR(rp, kOrder2Ratio, kRatioTol) << "x = " << x;
   }
-  // Both are the same relation to first order: f ~ 16 x/3.
-  EXPECT_NEAR(Eq17Corrected(1e-8) / 1e-8, Eq17Printed(1e-8) / 1e-8, 1e-6);
-  EXPECT_NEAR(Eq17Corrected(16e-8 / 3) / 1e-8, 1.0, 1e-6);
-  // The closed-form inverse really inverts the corrected Eq. 17.
-  for (double x = 0.01; x < 0.37; x += 0.03) EXPECT_NEAR(Eq17Corrected(F17(x)), x, 1e-15) << x;
-  // The library's `series` evaluator is the corrected Eq. 17.
-  for (double x = 0.01; x < 0.25; x += 0.03) {
-    EXPECT_NEAR(EvaluateMaster(Evaluator::kSeries, x).f, F17(x), 4e-16) << x;
-  }
+  // Both have the full-stick slope f ~ 16 x/3 of the exact curve.
+  EXPECT_NEAR(Series(1e-8).f / 1e-8, 16.0 / 3, 1e-6);
+  EXPECT_NEAR(F17Printed(1e-8) / 1e-8, 16.0 / 3, 1e-6);
 }
 
-// --- Eq. 37: the apparent stiffness ------------------------------------------------------------
+// --- Eqs. 18, 35, 37: stiffness and the viscous moment ------------------------------------------
 
-// Figure 3 of the seed (docs/model.md), with a faster twist so the viscous term is visible.
+// Figure 3 of the seed (../shared/docs/model.md), with a faster twist so the viscous term is
+// visible.
 struct Fig3 {
   double G = 3.42e6, eta = 6658, mu = 0.27, P = 20.05, a = 5.0e-3, omega = 1.0;
+  Params params() const { return {mu, G, eta, a}; }
 };
 
-// Eq. 17 (corrected) for M_e as a function of beta.
-double MeEq17(const Fig3& p, double beta) {
-  return p.mu * p.P * p.a * F17(p.G * p.a * p.a * beta / (p.mu * p.P));
+Moment ProductMoment(const Fig3& p, double beta, MomentGradient* grad = nullptr) {
+  return TwistMoment(p.params(), p.P, beta, p.omega, Evaluator::kSeries, grad);
 }
-// Eq. 35: M = M_e + 16 a^3 eta omega / (3 [2 (1 - 3 M_e/(2 mu P a))^(-1/2) - 1]).
-double MEq35(const Fig3& p, double beta) {
-  const double me = MeEq17(p, beta);
-  const double w = 1 - 1.5 * me / (p.mu * p.P * p.a);
-  return me + 16 * p.a * p.a * p.a * p.eta * p.omega / (3 * (2 / std::sqrt(w) - 1));
+// w = 1 - 3 M_e/(2 mu P a), from the product's elastic moment.
+double W(const Fig3& p, double beta) {
+  return 1 - 1.5 * ProductMoment(p, beta).elastic / (p.mu * p.P * p.a);
 }
-// Elastic stiffness S_e = dM_e/dbeta = 1/C_t (Eq. 18).
+// Eq. 18: S_e = dM_e/dbeta = 16 a^3 G / (3 [2 w^(-1/2) - 1]).
 double SeEq18(const Fig3& p, double beta) {
-  const double w = 1 - 1.5 * MeEq17(p, beta) / (p.mu * p.P * p.a);
-  return 16 * p.a * p.a * p.a * p.G / (3 * (2 / std::sqrt(w) - 1));
+  return 16 * p.a * p.a * p.a * p.G / (3 * (2 / std::sqrt(W(p, beta)) - 1));
 }
-// Eq. 37 with the factor (1 - 3 M_e/(2 mu P a))^e: e = 1 as printed, e = -3/2 corrected.
+// Eq. 35's viscous term: 16 a^3 eta omega / (3 [2 w^(-1/2) - 1]).
+double MvEq35(const Fig3& p, double beta) {
+  return 16 * p.a * p.a * p.a * p.eta * p.omega / (3 * (2 / std::sqrt(W(p, beta)) - 1));
+}
+// Eq. 37 with the factor w^e: e = 1 as printed, e = -3/2 corrected.
 double SEq37(const Fig3& p, double beta, double e) {
   const double se = SeEq18(p, beta);
-  const double w = 1 - 1.5 * MeEq17(p, beta) / (p.mu * p.P * p.a);
   const double a4 = p.a * p.a * p.a * p.a;
-  return se * (1 - 9 * p.eta * p.omega / (32 * p.mu * p.G * p.G * p.P * a4) * std::pow(w, e) * se * se);
+  return se * (1 - 9 * p.eta * p.omega / (32 * p.mu * p.G * p.G * p.P * a4) * std::pow(W(p, beta), e) * se * se);
+}
+// The product's apparent stiffness dM/dbeta from its analytic gradient: M depends on G and
+// beta only through x = G a^2 beta/(mu P), so dM/dbeta = (G/beta) dM/dG.
+double ProductStiffness(const Fig3& p, double beta) {
+  MomentGradient g;
+  ProductMoment(p, beta, &g);
+  return p.G / beta * g.d_G;
 }
 
-// dM/dbeta by Richardson extrapolation of central differences (h, h/2, h/4: error O(h^6)).
+// dM/dbeta of the product's moment by Richardson extrapolation of central differences
+// (h, h/2, h/4: error O(h^6)).
 double Derivative(const Fig3& p, double beta, double h) {
-  const auto d = [&](double hh) { return (MEq35(p, beta + hh) - MEq35(p, beta - hh)) / (2 * hh); };
+  const auto M = [&](double b) { return ProductMoment(p, b).total; };
+  const auto d = [&](double hh) { return (M(beta + hh) - M(beta - hh)) / (2 * hh); };
   const double d1 = d(h), d2 = d(h / 2), d4 = d(h / 4);
   const double r1 = (4 * d2 - d1) / 3, r2 = (4 * d4 - d2) / 3;
   return (16 * r2 - r1) / 15;
@@ -158,27 +160,32 @@ double Derivative(const Fig3& p, double beta, double h) {
 constexpr double kDerivativeRelTol = 1e-9;   // Richardson's own accuracy here is ~1e-11
 constexpr double kPrintedMinRelError = 1e-3;  // the printed factor is off by more than this
 
-TEST(Errata, CorrectedEq37MatchesTheDerivativeOfEq35) {
+TEST(Errata, ProductMomentIsEq35AndItsStiffnessTheCorrectedEq37) {
   const Fig3 p;
   const double beta0 = p.mu * p.P / (p.G * p.a * p.a);  // twist scale, x = beta/beta0
   double worst_c = 0, best_p = 1e300;
   for (double x = 0.02; x <= 0.25; x += 0.01) {
     const double beta = x * beta0;
+    const Moment m = ProductMoment(p, beta);
+    EXPECT_NEAR(m.stiffness, SeEq18(p, beta), 1e-13 * m.stiffness) << "Eq. 18 at x = " << x;
+    EXPECT_NEAR(m.viscous, MvEq35(p, beta), 1e-13 * m.viscous) << "Eq. 35 at x = " << x;
+    const double s = ProductStiffness(p, beta);
     const double num = Derivative(p, beta, 1e-2 * beta0);
-    const double rc = std::fabs(SEq37(p, beta, -1.5) / num - 1);
-    const double rp = std::fabs(SEq37(p, beta, 1.0) / num - 1);
+    EXPECT_NEAR(s / num, 1.0, kDerivativeRelTol) << "analytic vs numerical dM/dbeta at x = " << x;
+    const double rc = std::fabs(SEq37(p, beta, -1.5) / s - 1);
+    const double rp = std::fabs(SEq37(p, beta, 1.0) / s - 1);
     worst_c = std::max(worst_c, rc);
     best_p = std::min(best_p, rp);
     EXPECT_LT(rc, kDerivativeRelTol) << "corrected Eq. 37 at x = " << x;
     EXPECT_GT(rp, kPrintedMinRelError) << "printed Eq. 37 at x = " << x;
   }
-  std::printf("Eq.37 vs d(Eq.35)/dbeta: corrected worst %.3g relative, printed best %.3g relative\n",
+  std::printf("Eq.37 vs the product's dM/dbeta: corrected worst %.3g relative, printed best %.3g relative\n",
               worst_c, best_p);
   // Without viscosity both reduce to the elastic stiffness of Eq. 18.
   Fig3 q;
   q.omega = 0;
   EXPECT_DOUBLE_EQ(SEq37(q, 0.1 * beta0, 1.0), SEq37(q, 0.1 * beta0, -1.5));
-  EXPECT_NEAR(SEq37(q, 0.1 * beta0, -1.5) / Derivative(q, 0.1 * beta0, 1e-2 * beta0), 1.0, 1e-10);
+  EXPECT_NEAR(SEq37(q, 0.1 * beta0, -1.5) / ProductStiffness(q, 0.1 * beta0), 1.0, 1e-13);
 }
 
 // --- Eqs. 1, 2, 4: Hertz -------------------------------------------------------------------------
