@@ -15,6 +15,7 @@
 #include "read_options.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/analysis/torsion_report.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
 #include "twistfit/io/reader.h"
@@ -32,6 +33,8 @@ struct FitCliOptions {
   std::vector<std::string> fix, bounds, start;
   std::string model = "auto", ci = "wald", evaluator, json, plot, shared;
   int starts = 1;
+  int bootstrap = 0;  // replicates; 0 = the engine's default
+  bool ci_given = false;
   unsigned long long seed = 20240601;
   double level = 0.95;
   io::ReadOptions read;
@@ -98,6 +101,14 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   const auto ci = fit::StringToIntervalMethod(c.ci);
   if (!ci) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + c.ci + "\"");
   o.engine.interval_method = *ci;
+  if (c.bootstrap != 0) {  // --bootstrap N: the replicate count, and bootstrap intervals
+    if (c.bootstrap < 20) throw UsageError("--bootstrap: expected at least 20 replicates, found " + std::to_string(c.bootstrap));
+    if (c.ci_given && *ci != fit::IntervalMethod::kBootstrap)
+      throw UsageError("--bootstrap " + std::to_string(c.bootstrap) + " asks for bootstrap intervals, but --ci " + c.ci +
+                       " for " + c.ci + " intervals: give one of the two (or --ci bootstrap)");
+    o.engine.interval_method = fit::IntervalMethod::kBootstrap;
+    o.engine.bootstrap_samples = c.bootstrap;
+  }
   if (!c.evaluator.empty()) {
     const auto ev = model::EvaluatorFromName(c.evaluator);
     if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + c.evaluator + "\"");
@@ -173,8 +184,8 @@ int RunFit(const FitCliOptions& c) {
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
   const analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);
   if (r.status == "invalid") throw UsageError(r.core.message);
-  const std::string json = analysis::ToJson(r, c.files).dump(2) + "\n";
-  const std::string table = FitReportTable(r, tests);
+  const std::string json = analysis::ReportJson(r, c.files, tests, o, TWISTFIT_VERSION).dump(2) + "\n";
+  const std::string table = FitReportTable(r, tests, o);
   if (c.json == "-") {
     WriteOutput("-", json);
     std::fputs(table.c_str(), stderr);
@@ -207,12 +218,16 @@ void SetupFit(CLI::App& app, int* exit_code) {
   sub->add_option("--level", opt->level, "Confidence level")->capture_default_str();
   sub->add_option("--evaluator", opt->evaluator, "Force the master-curve evaluator: exact|fast|lubkin|series");
   sub->add_option("--starts", opt->starts, "Number of solver starts (multi-start)")->capture_default_str();
+  sub->add_option("--bootstrap", opt->bootstrap, "Bootstrap intervals from N replicates (implies --ci bootstrap; default 400)");
   sub->add_option("--seed", opt->seed, "Seed of multi-start and bootstrap")->capture_default_str();
   sub->add_option("--shared", opt->shared, "Joint fit: parameters shared by all files (the rest per file)");
   sub->add_option("--json", opt->json, "Write the JSON report here ('-' = stdout)");
   sub->add_option("--plot", opt->plot, "Draw data, fit and residuals to this SVG (gnuplot)");
   AddReadOptions(sub, &opt->read, &opt->delimiter, &opt->decimal);
-  sub->callback([opt, exit_code] { *exit_code = RunFit(*opt); });
+  sub->callback([opt, exit_code, sub] {
+    opt->ci_given = sub->count("--ci") > 0;
+    *exit_code = RunFit(*opt);
+  });
 }
 
 }  // namespace twistfit::cli

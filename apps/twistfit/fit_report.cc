@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twistfit/analysis/torsion_report.h"
 
 namespace twistfit::cli {
 namespace {
@@ -23,16 +24,53 @@ std::string Unit(const std::string& name) {
 }
 
 void Row(std::string& out, const std::string& name, const std::string& value, const std::string& interval,
-         const std::string& unit, const std::string& status) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "  %-28s %-13s %-29s %-9s %s\n", name.c_str(), value.c_str(), interval.c_str(),
-                unit.c_str(), status.c_str());
+         const std::string& rel, const std::string& unit, const std::string& status) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "  %-28s %-13s %-29s %-8s %-9s %s\n", name.c_str(), value.c_str(), interval.c_str(),
+                rel.c_str(), unit.c_str(), status.c_str());
   out += buf;
+}
+
+// The relative standard uncertainty 100 se/|value|, two digits ("0.019%"); "-" without one.
+std::string RelativeSe(const std::optional<double>& se, double value) {
+  if (!se || !(value != 0) || !std::isfinite(*se / value)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g%%", 100 * *se / std::fabs(value));
+  return buf;
+}
+
+// The correlation matrix of the free parameters, three decimals (nothing for fewer than two).
+std::string CorrelationTable(const fit::FitResult& c) {
+  const analysis::Correlation k = analysis::FreeParameterCorrelation(c);
+  const std::size_t m = k.names.size();
+  if (m < 2) return "";
+  std::string out = "\n  correlation of the free parameters\n  " + std::string(12, ' ');
+  char buf[64];
+  for (const auto& n : k.names) std::snprintf(buf, sizeof buf, " %9.9s", n.c_str()), out += buf;
+  for (std::size_t i = 0; i < m; ++i) {
+    std::snprintf(buf, sizeof buf, "\n  %-12.12s", k.names[i].c_str());
+    out += buf;
+    for (std::size_t j = 0; j < m; ++j) std::snprintf(buf, sizeof buf, " %9.3f", k.matrix[i * m + j]), out += buf;
+  }
+  return out + "\n";
+}
+
+// "  bootstrap: N replicates, residual resampling" when bootstrap intervals were computed.
+std::string BootstrapLine(const analysis::TorsionFitResult& r, const analysis::TorsionFitOptions& o) {
+  for (const auto& p : r.core.parameters) {
+    if (p.ci_method == fit::IntervalKind::kBootstrapResidual)
+      return "  bootstrap: " + std::to_string(o.engine.bootstrap_samples) + " replicates, residual resampling\n";
+    if (p.ci_method == fit::IntervalKind::kBootstrapBlock)
+      return "  bootstrap: " + std::to_string(o.engine.bootstrap_samples) + " replicates, moving blocks of " +
+             std::to_string(r.core.residual_diagnostics.block_length) + " residuals\n";
+  }
+  return "";
 }
 
 }  // namespace
 
-std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests) {
+std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests,
+                           const analysis::TorsionFitOptions& o) {
   std::string out;
   const auto& c = r.core;
   out += "twistfit fit: " + std::to_string(tests.size()) + " test(s), " + std::to_string(c.n) + " points on the loading branch";
@@ -40,7 +78,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   out += "  model:  " + r.model_name + " (" + std::string(model::EvaluatorName(r.evaluator)) + " master curve)\n";
   out += "  why:    " + r.model_reason + "\n\n";
   const int level = static_cast<int>(std::lround(c.confidence_level * 100));
-  Row(out, "parameter", "value", std::to_string(level) + "% interval", "unit", "status");
+  Row(out, "parameter", "value", std::to_string(level) + "% interval", "rel. se", "unit", "status");
   const bool not_id = r.a_reference.has_value();
   for (const auto& p : c.parameters) {
     const std::string base = p.name.substr(0, p.name.find('_'));
@@ -56,10 +94,10 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
     std::string status = fit::ToString(p.status);
     if (p.ci_method != fit::IntervalKind::kNone && !nid) status += ", " + std::string(fit::ToString(p.ci_method));
     if (nid && base == "a") status = "held at a_ref";
-    Row(out, p.name, Num(p.value), interval, Unit(p.name), status);
+    Row(out, p.name, Num(p.value), interval, nid ? "-" : RelativeSe(p.standard_error, p.value), Unit(p.name), status);
   }
   out += "\n";
-  Row(out, "derived", "value", std::to_string(level) + "% interval", "unit", "");
+  Row(out, "derived", "value", std::to_string(level) + "% interval", "rel. se", "unit", "");
   const struct {
     const char* name;
     const analysis::DerivedQuantity* q;
@@ -69,8 +107,9 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
             {"time_constant (eta/G)", &r.time_constant, "s"}};
   for (const auto& d : dq) {
     const std::string interval = d.q->ci ? "[" + Num(d.q->ci->lower) + ", " + Num(d.q->ci->upper) + "]" : "-";
-    Row(out, d.name, Num(d.q->value), interval, d.unit, d.q->note);
+    Row(out, d.name, Num(d.q->value), interval, RelativeSe(d.q->standard_error, d.q->value), d.unit, d.q->note);
   }
+  out += CorrelationTable(c);
   out += "\n  SSE " + Num(c.sse) + "   sigma " + Num(c.sigma) + " N.m";
   if (c.r2) out += "   R^2 " + Num(*c.r2);
   if (c.aicc) out += "   AICc " + Num(*c.aicc);
@@ -79,6 +118,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   out += "  residuals: Durbin-Watson " + Num(d.durbin_watson) + ", lag-1 autocorrelation " + Num(d.lag1_autocorrelation);
   out += d.correction == "none" ? ", intervals uncorrected\n"
                                 : ", intervals corrected (" + d.correction + ", n_eff " + Num(d.effective_n) + ")\n";
+  out += BootstrapLine(r, o);
   if (!r.warnings.empty()) {
     out += "\n  warnings:\n";
     for (const auto& w : r.warnings) out += "  - " + w + "\n";

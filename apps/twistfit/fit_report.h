@@ -8,8 +8,11 @@
 
 namespace twistfit::cli {
 
-// Value, interval, unit and status per parameter; derived quantities; the model chosen and why;
-// goodness of fit and residual diagnostics; warnings.
-std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests);
+// Value, interval, relative standard uncertainty (100 se/|value| %), unit and status per
+// parameter; derived quantities; the correlation matrix of the free parameters; the model chosen
+// and why; goodness of fit and residual diagnostics; the bootstrap replicate count (from `o`)
+// when bootstrap intervals were computed; warnings.
+std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests,
+                           const analysis::TorsionFitOptions& o);
 
 }  // namespace twistfit::cli

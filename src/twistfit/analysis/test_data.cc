@@ -20,6 +20,11 @@ TorsionTest TestFromStep(const io::Dataset& ds, const io::Step& step, std::optio
                                           "): no normal-force column; give the load with --P (e.g. --P 20N)");
   TorsionTest t;
   t.source = where;
+  t.file = ds.path;
+  t.step_index = step.index;
+  t.step_name = step.name;
+  t.P_source = P_override ? "option" : "channel";
+  t.omega_source = step.angular_velocity_rad_s.empty() ? "none" : step.angular_velocity_derived ? "derived" : "channel";
   t.time_s = step.time_s;
   t.beta_rad = step.angle_rad;
   t.torque_Nm = step.torque_Nm;

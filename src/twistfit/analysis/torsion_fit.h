@@ -64,6 +64,12 @@ struct TorsionTest {
   std::string source;          // "file" or "file#step", for messages and the report
   std::vector<double> time_s;  // optional (may be empty)
   std::vector<double> beta_rad, torque_Nm, omega_rad_s, P_N;  // same length
+  // Provenance, for the report (torsion_report.h): the export and step, and where P and omega
+  // came from: P "channel" (the normal-force column) or "option" (--P); omega "channel" (the
+  // velocity column), "derived" (by the reader from angle and time) or "none" (0: a static ramp).
+  std::string file, step_name;
+  int step_index = 0;
+  std::string P_source = "channel", omega_source = "channel";
 };
 
 enum class ModelChoice { kAuto, kElastic, kViscoelastic };
