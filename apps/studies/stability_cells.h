@@ -130,6 +130,12 @@ inline void BranchCells(std::vector<Cell>* out) {
     const double b = ts::TwistScale();
     return ts::Synthesize(ts::PiecewiseHistory({1.5 * b, 0.5 * b, 4 * b}, 0.1, 600), s, "synthetic back-step");
   }));
+  Cell joint;  // two tests of one sample fitted together (shared mu, G, eta), independent noise
+  joint.group = "branches", joint.name = "ramp + unloading branch, joint", joint.kind = T;
+  joint.make = [](unsigned seed) {
+    return std::vector<TorsionTest>{BaseRamp(BaseScene(seed)), ts::UnloadingScene(BaseScene(seed ^ 0x9e3779b9u), 3.0, 1.0, kPoints)};
+  };
+  out->push_back(std::move(joint));
 }
 
 inline void DataCells(std::vector<Cell>* out) {

@@ -184,6 +184,23 @@ void PrintTable(const std::vector<st::Cell>& cells, const std::vector<Summary>& 
   }
 }
 
+// Per group: cells, fits, ok, silent wrong answers (the README's summary).
+void PrintGroups(const std::vector<st::Cell>& cells, const std::vector<Summary>& sums) {
+  std::printf("\n### By group\n\n| group | cells | fits | ok | ok but wrong | silent wrong | cells with silent wrong |\n"
+              "|---|---:|---:|---:|---:|---:|---:|\n");
+  for (std::size_t i = 0; i < cells.size();) {
+    std::size_t j = i;
+    int n = 0, ok = 0, okw = 0, silent = 0, bad_cells = 0;
+    for (; j < cells.size() && cells[j].group == cells[i].group; ++j) {
+      n += sums[j].n, ok += sums[j].ok, okw += sums[j].ok_wrong, silent += sums[j].silent;
+      bad_cells += sums[j].silent > 0;
+    }
+    std::printf("| %s | %zu | %d | %.0f %% | %d | %s | %d |\n", cells[i].group.c_str(), j - i, n, 100.0 * ok / n, okw,
+                silent ? ("**" + std::to_string(silent) + "**").c_str() : "0", bad_cells);
+    i = j;
+  }
+}
+
 void PrintChecks(const std::vector<st::Cell>& cells, const std::vector<Summary>& sums) {
   std::printf("\n### Done-when checks (issue 8)\n\n| check | cells failing | result |\n|---|---|---|\n");
   std::string silent_cells, quiet_fail, cover_fail;
@@ -340,6 +357,7 @@ int main(int argc, char** argv) {
       "half-widths, or under 80 %% of the points used; for wrong physics every quiet `ok`. ok but wrong: `ok` (with or "
       "without a warning) and such an interval (wrong physics: every `ok`) — a warning does not make a wrong answer right.\n\n");
   PrintTable(cells, sums);
+  PrintGroups(cells, sums);
   PrintChecks(cells, sums);
   PrintExamples(cells, sums);
   if (!c.csv.empty()) WriteCsv(c.csv, cells, sums);
