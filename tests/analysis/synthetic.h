@@ -269,7 +269,7 @@ inline analysis::TorsionTest WithStatedP(analysis::TorsionTest t, double P_state
 // ---- Wrong physics: torque laws the model does not describe ------------------------------------
 enum class Physics {
   kCoulombStep,  // rigid-plastic friction: M = M_max at every point with beta > 0 (a step at the start)
-  kStickSlip,    // sawtooth: rises with the full-stick stiffness S0 from 0.6 M_max to M_max, drops, repeats
+  kStickSlip,    // sawtooth: S0 beta up to M_max, then 6 teeth, each rising linearly from 0.6 M_max to M_max, then a drop
   kBilinear,     // elastic-perfectly plastic: M = min(S0 beta, M_max) (a sharp corner at beta = M_max/S0)
   kHardening,    // the loading curve plus a linear rise: M_e(beta) + 0.5 M_max beta/beta_max (no plateau)
   kPureNoise,    // no contact: the torque is the noise alone (sd Scene::sigma)
@@ -311,9 +311,11 @@ inline analysis::TorsionTest WrongPhysicsScene(Physics kind, const Scene& s, int
     switch (kind) {
       case Physics::kCoulombStep: M = b > 0 ? Mmax : 0; break;
       case Physics::kStickSlip: {
-        const double rise = 0.4 * Mmax / S0;  // twist of one tooth
-        const double first = Mmax / S0;       // the first rise starts from 0
-        M = b < first ? S0 * b : 0.6 * Mmax + S0 * std::fmod(b - first, rise);
+        // Teeth much longer than the point spacing (50 points each at n = 300), so that the
+        // sawtooth is a shape of the data, not a scatter that looks like noise.
+        const double first = Mmax / S0;              // the first rise starts from 0
+        const double tooth = (beta_max - first) / 6;  // twist of one tooth
+        M = b < first ? S0 * b : 0.6 * Mmax + 0.4 * Mmax * std::fmod(b - first, tooth) / tooth;
         break;
       }
       case Physics::kBilinear: M = std::min(S0 * b, Mmax); break;

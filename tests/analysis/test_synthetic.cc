@@ -110,10 +110,13 @@ TEST(Synthetic, WrongPhysicsShapes) {
   const auto coulomb = WrongPhysicsScene(Physics::kCoulombStep, s, 100);
   EXPECT_EQ(coulomb.torque_Nm[0], 0);
   EXPECT_EQ(coulomb.torque_Nm[1], Mmax);
-  const auto saw = WrongPhysicsScene(Physics::kStickSlip, s, 3000);
+  const auto saw = WrongPhysicsScene(Physics::kStickSlip, s, 3001);
   int drops = 0;
   for (std::size_t i = 1; i < saw.beta_rad.size(); ++i) drops += saw.torque_Nm[i] < saw.torque_Nm[i - 1] - 0.3 * Mmax;
-  EXPECT_GT(drops, 10);
+  // The first rise and the first five teeth end in a drop to 0.6 M_max; the sixth tooth ends at
+  // the last point (a drop there or not, by rounding).
+  EXPECT_GE(drops, 6);
+  EXPECT_LE(drops, 7);
   const auto bil = WrongPhysicsScene(Physics::kBilinear, s, 100);
   EXPECT_DOUBLE_EQ(bil.torque_Nm.back(), Mmax);
   const auto hard = WrongPhysicsScene(Physics::kHardening, s, 100);
