@@ -1,1 +1,2 @@
 twistfit_add_test(test_torsion_fit SOURCES test_torsion_fit.cc LIBS twistfit::analysis)
+twistfit_add_test(test_fit_trust SOURCES test_fit_trust.cc LIBS twistfit::analysis)

@@ -64,7 +64,8 @@ TEST(FitCli, JsonReportHasTheDocumentedKeysAndCoversTheTruth) {
 }
 
 TEST(FitCli, WithoutTheContactRadiusTheReportSaysWhatIsMissing) {
-  const auto j = FitJson("'" + kSlow + "' --a-bounds 4mm:7mm");
+  // Exit 1: a fit that ran with a status other than ok (docs/cli.md).
+  const auto j = FitJson("'" + kSlow + "' --a-bounds 4mm:7mm", 1);
   EXPECT_EQ(j["status"], "not_identifiable");
   for (const char* k : {"mu", "G", "eta"}) {
     EXPECT_FALSE(j["parameters"][k].contains("ci95")) << k;

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <span>
 
+#include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
 #include "twistfit/model/torsion.h"
@@ -150,6 +151,35 @@ struct Evaluation {
     return true;
   }
 };
+
+// Lack of fit and parameters at bounds (lack_of_fit.h): an `ok` that the numbers do not
+// support becomes poor_fit / at_bound, with the reason in the warnings.
+void JudgeFit(const std::vector<Branch>& branches, TorsionFitResult& out) {
+  const fit::FitResult& c = out.core;
+  if (c.residuals.size() == static_cast<std::size_t>(c.n) && c.n > 0) {
+    std::vector<BranchSeries> series;
+    double sst = 0;
+    for (const auto& b : branches) {
+      series.push_back({b.dbeta.data(), b.torque.data(), b.dbeta.size()});
+      double mean = 0;
+      for (const double y : b.torque) mean += y;
+      mean /= static_cast<double>(b.torque.size());
+      for (const double y : b.torque) sst += (y - mean) * (y - mean);
+    }
+    out.lack_of_fit = CheckLackOfFit(series, c.residuals, c.sse, c.dof, c.p, sst,
+                                     c.residual_diagnostics.lag1_autocorrelation);
+    for (const auto& w : out.lack_of_fit.warnings) out.warnings.push_back(w);
+    if (out.status == "ok" && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = "poor_fit";
+  }
+  // A parameter at a bound is an answer the data did not give (the bound did), except eta at
+  // its default lower bound: eta = 0 is a physical limit and its one-sided interval is honest.
+  for (const auto& p : c.parameters) {
+    if (p.status != fit::ParameterStatus::kAtBound) continue;
+    const std::string base = p.name.substr(0, p.name.find('_'));
+    if (base == "eta" && p.bound == fit::BoundSide::kLower && p.value <= DefaultBounds("eta").lower * (1 + 1e-9)) continue;
+    if (out.status == "ok") out.status = "at_bound";
+  }
+}
 
 struct Starts {
   double mu, G, eta, a;
@@ -565,6 +595,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       q.note = "not determined by the data (zero variance direction)";
     }
   }
+
+  JudgeFit(branches, out);
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
   if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&

@@ -55,6 +55,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/fit/least_squares.h"
 #include "twistfit/model/master_curve.h"
 
@@ -138,7 +139,9 @@ struct TorsionFitResult {
   std::vector<double> fitted;    // model torque at the fitted points, concatenated over tests
   std::vector<double> fitted_beta;
   std::vector<double> fitted_torque;
-  bool usable() const { return status == "ok" || status == "not_identifiable"; }
+  LackOfFit lack_of_fit;  // the checks of lack_of_fit.h (zero when they could not run)
+  // Exit 0 (docs/cli.md): only `ok` is a result to use unattended.
+  bool usable() const { return status == "ok"; }
 };
 
 // Fits. Throws UsageError for contradictory options (e.g. --a and --hertz together) and for

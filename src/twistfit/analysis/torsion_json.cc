@@ -80,6 +80,13 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   j["residuals"] = engine.contains("residuals") ? engine["residuals"] : Json::object();
   j["identifiability"] = engine.contains("identifiability") ? engine["identifiability"] : Json::object();
   j["solver"] = engine.contains("solver") ? engine["solver"] : Json::object();
+  if (r.lack_of_fit.noise.sd > 0) {
+    const LackOfFit& l = r.lack_of_fit;
+    j["lack_of_fit"] = {{"noise_sd_Nm", l.noise.sd},         {"noise_lag1_correlation", l.noise.rho},
+                        {"variance_ratio", l.ratio},         {"variance_ratio_limit", l.ratio_limit},
+                        {"misfit", l.misfit},                {"f_signal", l.f_signal},
+                        {"no_signal", l.no_signal}};
+  }
   Json br = Json::array();
   for (const auto& b : r.branches)
     br.push_back({{"kind", b.kind}, {"first_row", b.first}, {"last_row", b.last}, {"beta0_rad", b.beta0},

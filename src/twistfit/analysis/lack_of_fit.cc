@@ -1,0 +1,125 @@
+#include "twistfit/analysis/lack_of_fit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "twistfit/common/format.h"
+
+namespace twistfit::analysis {
+namespace {
+
+std::string Num(double v) { return FormatDouble(std::round(v * 1000) / 1000); }
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// chi^2_p quantile at 0.99 by Wilson-Hilferty (within 1 % for p >= 2; the check it serves
+// separates F ~ 1 from F in the thousands, so this accuracy is ample).
+double Chi2Quantile99(int p) {
+  const double z = 2.3263478740408408;  // z_0.99
+  const double k = 2.0 / (9.0 * p);
+  const double c = 1 - k + z * std::sqrt(k);
+  return p * c * c * c;
+}
+
+}  // namespace
+
+// sigma_d(h)^2 / sigma^2 for AR(1) noise with lag-1 correlation rho (the header).
+double LagFactor(int h, double rho) {
+  const double rh = std::pow(rho, h);
+  return 1 + rh * rh / 3 - 4 * rh / 3;
+}
+
+namespace {
+double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h) {
+  std::vector<double> e;
+  for (const auto& b : branches)
+    for (std::size_t i = h; i + h < b.n; ++i) {
+      const double span = b.beta[i + h] - b.beta[i - h];
+      const double w = span != 0 ? std::clamp((b.beta[i] - b.beta[i - h]) / span, 0.0, 1.0) : 0.5;
+      const double line = w * b.torque[i + h] + (1 - w) * b.torque[i - h];
+      e.push_back(std::fabs(line - b.torque[i]) / std::sqrt(1 + w * w + (1 - w) * (1 - w)));
+    }
+  if (e.size() < 3) return 0;
+  // Mean square of the lower 90 % (the largest tenth are where the curve bends or jumps):
+  // for Gaussian noise E[z^2 | |z| < z_0.95] = (0.9 - 2 z_0.95 phi(z_0.95))/0.9 = 0.622990.
+  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.9 * static_cast<double>(e.size())));
+  std::nth_element(e.begin(), e.begin() + keep - 1, e.end());
+  double ss = 0;
+  for (auto it = e.begin(); it != e.begin() + keep; ++it) ss += *it * *it;
+  return std::sqrt(ss / static_cast<double>(keep) / 0.6229899);
+}
+}  // namespace
+
+NoiseProfile ModelFreeNoise(const std::vector<BranchSeries>& branches) {
+  NoiseProfile np;
+  np.sd_lag1 = PseudoResidualSd(branches, 1);
+  np.sd_lag2 = PseudoResidualSd(branches, 2);
+  if (!(np.sd_lag1 > 0)) return np;
+  const double q = np.sd_lag2 * np.sd_lag2 / (np.sd_lag1 * np.sd_lag1);
+  // q(rho) = LagFactor(2, rho)/LagFactor(1, rho) rises from 1 (white) to 2 (rho -> 1).
+  double lo = 0, hi = 0.999;
+  if (q <= 1) hi = 0;
+  for (int it = 0; it < 60 && hi > 0; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (LagFactor(2, mid) / LagFactor(1, mid) < q ? lo : hi) = mid;
+  }
+  np.rho = 0.5 * (lo + hi);
+  np.sd = np.sd_lag1 / std::sqrt(LagFactor(1, np.rho));
+  return np;
+}
+
+LackOfFit CheckLackOfFit(const std::vector<BranchSeries>& branches, const std::vector<double>& r, double sse,
+                         int dof, int p, double sst, double residual_rho) {
+  LackOfFit out;
+  const std::size_t n = r.size();
+  if (n < 10 || dof < 1) return out;
+  out.noise = ModelFreeNoise(branches);
+  const double s2 = sse / dof;
+  if (out.noise.sd > 0) {
+    const double sqn = std::sqrt(static_cast<double>(n));
+    // Correlated-noise reading: sigma with the larger of the noise's and the residuals' own
+    // lag-1 correlation (the residuals are granted all the correlation they show), judged on
+    // the effective sample size, and the residuals must run longer than the noise.
+    const double rho_c = std::clamp(std::max(out.noise.rho, residual_rho), 0.0, 0.999);
+    const double sd_c = out.noise.sd_lag1 / std::sqrt(LagFactor(1, rho_c));
+    const double n_eff = std::max(1.0, static_cast<double>(n) * (1 - rho_c) / (1 + rho_c));
+    const double ratio_c = s2 / (sd_c * sd_c), limit_c = 4 + 6 / std::sqrt(n_eff);
+    const bool misfit_c = ratio_c > limit_c && residual_rho > out.noise.rho + 3 / sqn;
+    // White-noise reading.
+    const double ratio_w = s2 / (out.noise.sd * out.noise.sd), limit_w = 1.5 + 6 / sqn;
+    const bool white = out.noise.rho <= kWhiteRho;
+    // The noise is demonstrably white when rho's upper bound (its spread is ~1.7/sqrt(n)) stays
+    // below 0.5; otherwise residuals that run long (rho > 0.5) may be correlated noise.
+    const bool surely_white = out.noise.rho + 3.4 / sqn < 0.5;
+    if (white && (surely_white || residual_rho <= 0.5)) {
+      out.ratio = ratio_w, out.ratio_limit = limit_w, out.misfit = ratio_w > limit_w;
+    } else if (white) {
+      out.ratio = ratio_w, out.ratio_limit = limit_w;
+      out.misfit = ratio_w > limit_w && misfit_c;
+    } else {
+      out.ratio = ratio_c, out.ratio_limit = limit_c, out.misfit = misfit_c;
+    }
+    if (out.misfit)
+      out.warnings.push_back(
+          "poor fit: the residual variance is " + Num(out.ratio) + " times the noise variance estimated without the model "
+          "(from the scatter of each point about the line through its neighbours: sigma " + FormatDouble(out.noise.sd) +
+          " N.m, noise lag-1 correlation " + Num(out.noise.rho) + "; the limit is " + Num(out.ratio_limit) +
+          "; residual lag-1 correlation " + Num(residual_rho) + "): the model does not describe this curve");
+  }
+  if (sst > 0 && p > 0) {
+    out.f_signal = (sst - sse) / p / s2;
+    out.f_signal_crit = Chi2Quantile99(std::max(2, p)) / std::max(2, p);
+    out.no_signal = !(out.f_signal > out.f_signal_crit);
+    if (out.no_signal)
+      out.warnings.push_back("poor fit: the model explains no more of the torque than a constant would (F " + Num(out.f_signal) +
+                             " below the 99 % level " + Num(out.f_signal_crit) + "): the data show no torque-twist relation beyond their noise");
+  }
+  return out;
+}
+
+}  // namespace twistfit::analysis
