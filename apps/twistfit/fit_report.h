@@ -1,4 +1,4 @@
-// apps/twistfit/fit_report.h — the human-readable side of `fit`: a table and a plot.
+// apps/twistfit/fit_report.h — the human-readable side of `fit`: the table (the plot: fit_plot.h).
 #pragma once
 
 #include <string>
@@ -8,12 +8,11 @@
 
 namespace twistfit::cli {
 
-// Value, interval, unit and status per parameter; derived quantities; the model chosen and why;
-// goodness of fit and residual diagnostics; warnings.
-std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests);
-
-// Data, fitted curve and residuals drawn by gnuplot into an SVG, written atomically.
-// Throws std::runtime_error when gnuplot is missing or fails.
-void WriteFitPlot(const std::string& svg_path, const analysis::TorsionFitResult& r);
+// Value, interval, relative standard uncertainty (100 se/|value| %), unit and status per
+// parameter; derived quantities; the correlation matrix of the free parameters; the model chosen
+// and why; goodness of fit and residual diagnostics; the bootstrap replicate count (from `o`)
+// when bootstrap intervals were computed; warnings.
+std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests,
+                           const analysis::TorsionFitOptions& o);
 
 }  // namespace twistfit::cli
