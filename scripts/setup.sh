@@ -7,7 +7,8 @@ BUILD_DIR=${1:-build}
 shift || true
 
 PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
-          nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath)
+          nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath
+          lammps)  # lammps: the real client of `twistfit dem` (tests/dem/test_dem_lammps.cc)
 have_mpmath=0
 python3 -c 'import mpmath' 2>/dev/null && have_mpmath=1
 missing=()

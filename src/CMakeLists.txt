@@ -1,8 +1,8 @@
-# One library per layer: common <- model <- io, fit (generic engine) <- analysis (torsion fits).
+# One library per layer: common <- model <- io, fit (generic engine) <- analysis (torsion fits); model <- dem.
 # Apps link them; tests link them too.
 option(TWISTFIT_WITH_IO "Build the ingest layer (inspect, convert, fit)" ON)
 option(TWISTFIT_WITH_FIT "Build the fitting layer (fit)" ON)
-foreach(layer common model io fit analysis)
+foreach(layer common model io fit analysis dem)
   string(TOUPPER ${layer} LAYER)
   if(DEFINED TWISTFIT_WITH_${LAYER} AND NOT TWISTFIT_WITH_${LAYER})
     continue()

@@ -15,7 +15,7 @@ function(twistfit_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-foreach(d common model io fit analysis cli)
+foreach(d common model io fit analysis cli dem)
   if((d STREQUAL "io" AND NOT TARGET twistfit::io) OR (d STREQUAL "fit" AND NOT TARGET twistfit::fit)
      OR (d STREQUAL "analysis" AND NOT TARGET twistfit::analysis))
     continue()

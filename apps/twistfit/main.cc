@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
 #ifdef TWISTFIT_HAVE_ANALYSIS
   twistfit::cli::SetupFit(app, &exit_code);
 #endif
+  twistfit::cli::SetupDem(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
