@@ -81,9 +81,8 @@ int RunDem(const DemOptions& o) {
 
 }  // namespace
 
-void SetupDem(CLI::App& app, int* exit_code) {
+void SetupDem(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<DemOptions>();
-  CLI::App* sub = app.add_subcommand("dem", "Contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM) from a fit");
   sub->add_option("input", opt->input, "A fit JSON (twistfit fit --json) or a batch output directory")->required();
   sub->add_option("--group", opt->group, "The batch group (with a batch directory)");
   sub->add_option("--code", opt->code, "DEM code: " + dem::KnownCodes());
