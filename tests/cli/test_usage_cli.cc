@@ -38,11 +38,15 @@ TEST(UsageCli, UnknownCommandSuggestsTheNearestAndListsTheCommands) {
 }
 
 TEST(UsageCli, DocumentedCommandsMissingFromTheBuildSaySo) {
-  // dem is in docs/cli.md; until its row is in the table it is "not in this build".
-  const auto r = RunTwistfit("dem fit.json --code lammps");
-  EXPECT_EQ(r.exit_code, 2);
-  if (Has(r.err, "unknown option")) GTEST_SKIP() << "dem is built";
-  EXPECT_EQ(r.err.substr(0, r.err.find('\n') + 1), "twistfit: error: command 'dem' is not in this build of twistfit\n") << r.err;
+  // Commands in docs/cli.md whose row is not in the table yet are "not in this build"; a built
+  // one answers --help with exit 0.
+  for (const char* name : {"slip", "batch", "merge", "dem"}) {
+    const auto r = RunTwistfit(std::string(name) + " --help");
+    if (r.exit_code == 0) continue;  // built
+    EXPECT_EQ(r.exit_code, 2) << name;
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n') + 1),
+              std::string("twistfit: error: command '") + name + "' is not in this build of twistfit\n") << r.err;
+  }
 }
 
 TEST(UsageCli, NoCommandPrintsTheListAndFails) {
