@@ -15,3 +15,6 @@ if(TARGET twistfit::analysis)
   twistfit_add_test(test_outputs_cli SOURCES test_outputs_cli.cc)
   add_dependencies(test_outputs_cli twistfit)
 endif()
+# Golden JSON of each command (tests/golden/; scripts/update_goldens.sh regenerates them).
+twistfit_add_test(test_golden SOURCES test_golden.cc LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_golden twistfit)
