@@ -24,5 +24,6 @@ void SetupPredict(CLI::App* sub, int* exit_code);
 void SetupInspect(CLI::App* sub, int* exit_code);
 void SetupConvert(CLI::App* sub, int* exit_code);
 void SetupFit(CLI::App* sub, int* exit_code);
+void SetupDem(CLI::App* sub, int* exit_code);
 
 }  // namespace twistfit::cli
