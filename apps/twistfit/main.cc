@@ -21,6 +21,8 @@ constexpr Command kCommands[] = {
 #ifdef TWISTFIT_HAVE_ANALYSIS
     {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", twistfit::cli::SetupFit},
 #endif
+    {"dem", "contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM), with each twisting law's error",
+     twistfit::cli::SetupDem},
 };
 
 }  // namespace
