@@ -194,7 +194,7 @@ int RunFit(const FitCliOptions& c) {
     std::fputs(table.c_str(), stdout);
     if (!c.json.empty()) WriteOutput(c.json, json);
   }
-  if (!c.plot.empty()) WriteFitPlot(c.plot, r);
+  if (!c.plot.empty()) WriteFitPlot(c.plot, r, tests);
   return r.usable() ? 0 : 1;
 }
 
