@@ -2,3 +2,5 @@
 twistfit_add_test(test_dem SOURCES test_dem.cc LIBS twistfit::dem)
 twistfit_add_test(test_dem_cli SOURCES test_dem_cli.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_dem_cli twistfit)
+twistfit_add_test(test_dem_lammps SOURCES test_dem_lammps.cc LIBS nlohmann_json::nlohmann_json)
+add_dependencies(test_dem_lammps twistfit)
