@@ -45,8 +45,7 @@ TorsionFitResult ExpectHonest(const TorsionTest& t, const std::string& what, boo
   if (wrong_physics) {
     EXPECT_NE(r.status, "ok") << what << ": wrong physics came back ok: " << v.Describe();
   } else {
-    EXPECT_FALSE(v.ok_but_wrong(false)) << what << ": " << v.Describe();
-    EXPECT_FALSE(v.silent_wrong(false)) << what << ": " << v.Describe();
+    EXPECT_FALSE(v.ok_but_wrong(false) || v.silent_wrong(false)) << what << ": " << v.Describe();
   }
   return r;
 }
@@ -77,6 +76,41 @@ TEST(StabilityRegression, DriftingChannelAndDistantStartOnARamp) {
   const auto r = ExpectHonest(BaseRamp(Base(4)), "ramp --start G x100", false, o);
   EXPECT_EQ(r.status, "ok");
 }
+
+// §2 (fixed by 3bc5525, at_bound / poor_fit): --start G 100x the truth on a quarter oscillation
+// stayed far from it (G 2.5x, ok).
+TEST(StabilityRegression, DistantStartOnAnOscillationIsNotOk) {
+  TorsionFitOptions o = CliDefaults();
+  o.G.start = 100 * kTruth.G;
+  for (unsigned seed : {1973892692u, 2162109360u, 4010518303u})
+    ExpectHonest(QuarterScene(Base(seed), 4.75, 1.0, 300), "quarter osc. --start G x100 seed " + std::to_string(seed), false, o);
+}
+
+// §4 (lack of fit, fixed in 3bc5525): wrong physics came back ok with no lack-of-fit check.
+TEST(StabilityRegression, WrongPhysicsIsNotOk) {
+  struct C {
+    Physics kind;
+    unsigned seed;
+  };
+  for (const C& c : {C{Physics::kStickSlip, 776512026u}, C{Physics::kBilinear, 2579290093u},
+                     C{Physics::kHardening, 736729895u}, C{Physics::kPureNoise, 610072526u},
+                     C{Physics::kCreepStep, 1530147424u}})
+    ExpectHonest(WrongPhysicsScene(c.kind, Base(c.seed), 300), std::string(ToString(c.kind)) + " seed " + std::to_string(c.seed), true);
+}
+
+// §4/§7 (fixed in 3bc5525: lack of fit, at_bound): a P channel drifting 20 % under a stated --P
+// (mu 11 % high, ok), a --P 1000x the channel (mu at its bound, ok), rows written last first
+// (mu at its bound, ok).
+TEST(StabilityRegression, LoadAndRowOrderContradictionsAreNotOk) {
+  for (unsigned seed : {3913604296u, 210138195u, 969653082u}) {
+    Scene s = Base(seed);
+    s.P_drift = 0.2;
+    ExpectHonest(WithStatedP(BaseRamp(s), kP), "P drift 20 % with --P seed " + std::to_string(seed));
+  }
+  ExpectHonest(WithStatedP(BaseRamp(Base(7)), 1000 * kP), "--P 20kN on a 20 N channel");
+  ExpectHonest(ReversedRows(BaseRamp(Base(11))), "rows last-first");
+}
+
 
 }  // namespace
 }  // namespace twistfit::testing
