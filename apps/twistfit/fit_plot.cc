@@ -99,6 +99,7 @@ std::vector<std::string> Caption(const analysis::TorsionFitResult& r, const std:
     std::size_t n = 0;
     for (const auto& b : series[t].branches) n += b.beta.size();
     data.push_back((series.size() > 1 ? std::to_string(t + 1) + ": " : "") + series[t].label + " (" + std::to_string(n) +
+                   (n < series[t].all_torque.size() ? " of " + std::to_string(series[t].all_torque.size()) : "") +
                    " points fitted" + (t < r.branches.size() ? ", " + r.branches[t].kind + " branch" : "") + ")");
   }
   std::vector<std::string> lines = Wrap("data: ", data, 150);

@@ -192,6 +192,7 @@ TEST(FitPlot, ResidualPanelsLineUpWithTheirDataPanelsAndTheTimeViewShowsTheWhole
   const std::string svg = Plot("'" + csv + "' --a 5mm", "reversal.svg");
   std::filesystem::remove(csv);
   EXPECT_EQ(Count(svg, "<text>not fitted</text>"), 1);
+  EXPECT_NE(svg.find("(301 of 401 points fitted, virgin branch)"), std::string::npos);
   EXPECT_EQ(Count(svg, "<text>time (s)</text>"), 1);
   EXPECT_EQ(Count(svg, "<text>twist angle (rad)</text>"), 1);
   const auto frames = Frames(svg);
