@@ -55,6 +55,39 @@ TEST(DemCli, ExportsTheSimplestLawWithinTolerance) {
   EXPECT_LE(j["max_rel_error"].get<double>(), 0.5);
   EXPECT_EQ(j["candidates"].size(), 3u);
   EXPECT_TRUE(j["parameters"].contains("k_twist_Nm_per_rad"));
+  // A plate pair: G_material = G, and the note that the laws are for fruit-fruit contacts.
+  const auto plate = RunTwistfit("dem '" + fit + "' --code lammps --nu 0.3 --tolerance 0.5 --json - --R 35mm "
+                                 "--pair plate --P-range 19.5N:20.5N --twist-max 0.2rad");
+  ASSERT_EQ(plate.exit_code, 0) << plate.err;
+  const auto p = nlohmann::json::parse(plate.out);
+  EXPECT_DOUBLE_EQ(p["material"]["G_Pa"].get<double>(), 3.42e6);
+  EXPECT_DOUBLE_EQ(p["contact"]["G_pair_Pa"].get<double>(), 1.71e6);
+  EXPECT_NE(p["notes"].dump().find("fruit-fruit contacts"), std::string::npos);
+}
+
+TEST(DemCli, ReadsWhatFitWrites) {
+  // The real producer: `twistfit fit --json` on a bundled example, then dem on its output.
+  const std::string fit = TempPath("example_fit.json");
+  const auto f = RunTwistfit(std::string("fit '") + TWISTFIT_SOURCE_DIR + "/data/examples/apple_pair_slow.txt' --a 5mm --json '" + fit + "'");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const auto fj = nlohmann::json::parse(testing::ReadFile(fit));
+  const auto r = RunTwistfit("dem '" + fit + "' --code lammps --nu 0.3 --tolerance 0.5 --json -" + kScene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["material"]["G_Pa"].get<double>(), 2 * fj["parameters"]["G"]["value"].get<double>());
+  EXPECT_DOUBLE_EQ(j["material"]["eta_Pa_s"].get<double>(), 2 * fj["parameters"]["eta"]["value"].get<double>());
+  EXPECT_DOUBLE_EQ(j["material_uncertainty"]["mu"]["lo"].get<double>(), fj["parameters"]["mu"]["ci95"][0].get<double>());
+  EXPECT_DOUBLE_EQ(j["material_uncertainty"]["level"].get<double>(), 0.95);
+  // An elastic fit has no eta: no eta in the material, gamma_twist 0, and a note that says so.
+  const std::string el = TempPath("elastic.json");
+  std::ofstream(el) << R"({"schema": "twistfit.fit/1", "status": "ok", "model": {"name": "elastic"},
+    "parameters": {"mu": {"value": 0.27}, "G": {"value": 3.42e6}, "eta": {"value": 0, "status": "fixed"}}})";
+  const auto e = RunTwistfit("dem '" + el + "' --code lammps --nu 0.3 --tolerance 0.5 --json -" + kScene);
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto ej = nlohmann::json::parse(e.out);
+  EXPECT_FALSE(ej["material"].contains("eta_Pa_s"));
+  EXPECT_EQ(ej["parameters"]["gamma_twist_Nms_per_rad"].get<double>(), 0);
+  EXPECT_NE(ej["notes"].dump().find("eta is not determined"), std::string::npos);
 }
 
 TEST(DemCli, NoLawWithinToleranceIsExitOneAndSaidPlainly) {
@@ -70,6 +103,10 @@ TEST(DemCli, NoLawWithinToleranceIsExitOneAndSaidPlainly) {
   EXPECT_EQ(lig.exit_code, 1);
   EXPECT_NE(lig.out.find("LIGGGHTS has no twisting law"), std::string::npos);
   EXPECT_NE(lig.out.find("pair_style gran model hertz tangential history"), std::string::npos);
+  const auto yade = RunTwistfit("dem '" + fit + "' --code yade --nu 0.3 --tolerance 0.5" + kScene);
+  EXPECT_EQ(yade.exit_code, 0) << yade.err;  // Yade's CohFrictMat twist spring-slider is an sds law
+  EXPECT_NE(yade.out.find("twistfit_material = FrictMat(young=17784000, poisson=0.3"), std::string::npos) << yade.out;
+  EXPECT_NE(yade.out.find("'k_twist': "), std::string::npos);
 }
 
 TEST(DemCli, BadUsageIsExitTwoWithWhy) {

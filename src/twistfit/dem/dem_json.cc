@@ -78,6 +78,7 @@ std::string ToJson(const Export& e) {
                   {"a_m", {c.ContactRadius(e.scene.P_min), c.ContactRadius(e.scene.P_max)}}};
   j["source"] = {{"kind", e.fit.kind}, {"path", e.fit.source}, {"status", e.fit.status}, {"samples", e.fit.samples}};
   if (!e.fit.reason.empty()) j["source"]["reason"] = e.fit.reason;
+  j["notes"] = e.notes;
   j["not_from_the_fit"] = {"normal damping (restitution)", "tangential damping ratio"};
   return j.dump(2) + "\n";
 }

@@ -84,6 +84,12 @@ Export MakeExport(const PairFit& fit, PairKind pair, double nu, const Scene& sce
   }
   if (!found) e.chosen = best;
   e.status = found ? "ok" : "no_law_within_tolerance";
+  e.notes.push_back("errors are quasi-static (omega -> 0): the damping terms are not in max_rel_error");
+  if (!e.material.has_eta)
+    e.notes.push_back("eta is not determined by the fit (elastic model): no viscous twisting damping (gamma_twist = 0)");
+  if (pair == PairKind::kPlate)
+    e.notes.push_back("the laws are for fruit-fruit contacts (pair G = G_material/2 = G_fit/2); a fruit-wall contact "
+                      "(rigid wall) is not written");
   return e;
 }
 
@@ -113,6 +119,7 @@ std::string ErrorReport(const Export& e, const std::string& c) {
   }
   if (e.law().kind == LawKind::kNone)
     out += c + "With no twisting law the contact transmits no twisting torque at all (error 100 %).\n";
+  for (const auto& note : e.notes) out += c + "Note: " + note + ".\n";
   return out;
 }
 

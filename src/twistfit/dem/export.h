@@ -38,6 +38,7 @@ struct Export {
   std::size_t chosen = 0;             // index into candidates
   std::string status;                 // "ok" | "no_law_within_tolerance"
   std::string version;                // twistfit version, for provenance
+  std::vector<std::string> notes;     // what the export does not cover, in sentences
   const Candidate& law() const { return candidates[chosen]; }
 };
 
