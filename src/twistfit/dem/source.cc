@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -53,7 +54,9 @@ Estimate EstimateFromFit(const json& params, const char* name, const std::string
     e.lo = NumberAt((*it)[0], path, std::string("parameters.") + name + "." + it.key() + "[0]");
     e.hi = NumberAt((*it)[1], path, std::string("parameters.") + name + "." + it.key() + "[1]");
     const std::string digits = it.key().substr(2);  // "95", "90", "99.9"
-    if (!digits.empty()) *level = std::stod(digits) / 100;
+    char* end = nullptr;
+    const double pct = std::strtod(digits.c_str(), &end);
+    if (!digits.empty() && end == digits.c_str() + digits.size() && pct > 0 && pct < 100) *level = pct / 100;
   }
   return e;
 }
