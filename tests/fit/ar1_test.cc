@@ -5,7 +5,8 @@
 // the factor c):
 //   rho   = lag-1 autocorrelation of the OLS residuals (computed here from its definition),
 //   n_eff = n (1 - rho)/(1 + rho),  c = (1 + rho)/(1 - rho) = n / n_eff,
-//   se_j  = sqrt(c) * se_j(OLS),  Wald half-width = t_{floor(n_eff) - p, 0.975} se_j,
+//   se_j  = sqrt(c) * se_j(OLS),  Wald half-width = t_{floor(n_eff) - p, 0.975} se_j
+//   (FitResult::interval_dof, t_quantile, t_quantile_one_sided),
 //   profile interval = Wald interval (linear model), threshold c s^2 F_{1,dof'}.
 // Data: y = 1 + 0.5 x + 0.2 sin(0.7 i) + 0.1 sin(2.3 i), x = 10 i/79, n = 80: rho = 0.478,
 // n_eff = 28.25, dof' = 26 (python3 with these formulas); t_{26, 0.975} from mpmath.
@@ -21,6 +22,8 @@ namespace {
 
 constexpr double kClosedForm = 1e-9;  // relative: the engine's linear fit vs the closed form
 constexpr double kT26 = 2.05552943864287318672;  // mpmath: t quantile, 26 dof, p = 0.975
+constexpr double kT26OneSided = 1.70561791975927276309;  // mpmath: 26 dof, p = 0.95
+constexpr double kT78 = 1.99084706881169053078;  // mpmath: 78 dof, p = 0.975
 
 struct LineData {
   std::vector<double> x, y;
@@ -125,6 +128,10 @@ TEST(Ar1, EffectiveSampleSizeVarianceFactorAndWaldWidth) {
   ExpectRel(r.covariance[3], c * cf.se_b * cf.se_b, "C_bb = c s^2 (J^T J)^-1_bb");
   ExpectRel(b.ci->upper - b.value, kT26 * std::sqrt(c) * cf.se_b, "upper half-width, t_26");
   ExpectRel(b.value - b.ci->lower, kT26 * std::sqrt(c) * cf.se_b, "lower half-width, t_26");
+  // The quantiles are in the result, for callers' own intervals (derived quantities).
+  EXPECT_EQ(r.interval_dof, 26);
+  ExpectRel(r.t_quantile, kT26, "FitResult::t_quantile");
+  ExpectRel(r.t_quantile_one_sided, kT26OneSided, "FitResult::t_quantile_one_sided");
 
   // Without the correction: the OLS values, n_eff = n, c = 1, t with n - 2 = 78 dof.
   FitOptions none;
@@ -135,6 +142,8 @@ TEST(Ar1, EffectiveSampleSizeVarianceFactorAndWaldWidth) {
   EXPECT_EQ(u.residual_diagnostics.effective_n, 80);
   EXPECT_EQ(u.residual_diagnostics.covariance_inflation, 1);
   ExpectRel(*u.parameter("b").standard_error, cf.se_b, "se_OLS");
+  EXPECT_EQ(u.interval_dof, 78);
+  ExpectRel(u.t_quantile, kT78, "t_78");
 }
 
 TEST(Ar1, ProfileThresholdCarriesTheFactor) {

@@ -1,8 +1,7 @@
 // twistfit/fit/engine.h — internals of the fit layer shared by its .cc files (not for callers).
-// Ceres types appear here and in the .cc files only; the public headers stay free of them.
+// Ceres stays in solve.cc: its termination type is mapped to Termination there, so no header
+// of the layer includes Ceres. Eigen appears here for the matrices the .cc files share.
 #pragma once
-
-#include <ceres/types.h>
 
 #include <Eigen/Core>
 #include <optional>
@@ -66,11 +65,20 @@ struct Core {
 };
 
 
+// How a solve ended (Ceres's termination types, mapped in solve.cc).
+enum class Termination {
+  kConvergence,    // a tolerance was met
+  kNoConvergence,  // the iteration limit was reached
+  kFailure,        // the solver failed (numerical trouble)
+  kUserFailure,    // the model could not be evaluated where the solver needed it
+};
+
 struct SolveOutcome {
   std::vector<double> theta;  // all parameters
   double objective = 0;       // data SSE + prior terms (= 2 * Ceres cost)
   double initial_objective = 0;
-  ceres::TerminationType termination = ceres::FAILURE;
+  Termination termination = Termination::kFailure;
+  std::string termination_name = "FAILURE";  // Ceres's spelling, for SolverReport
   std::string message;
   int iterations = 0;
   int residual_evaluations = 0;
@@ -150,16 +158,52 @@ struct Solution {
 };
 
 
-// What the interval methods need from Fit(): the covariance factor c, the t quantiles (two-
-// and one-sided), the level, rho, and which parameters are in a near-null direction.
+// What the interval methods need from Fit() besides the result so far (which holds the
+// covariance factor c, the t quantiles, the level and rho): the parameters in a near-null
+// direction.
 struct IntervalContext {
-  double c = 1;
-  double t1 = -1;
-  double t2 = -1;
-  double level = 0.95;
-  double rho = 0;
   std::vector<bool> in_null;
 };
+
+// --- statistics.cc: THE STATISTICS of least_squares.h, from the data residuals at the solution.
+
+// p, dof, sse, s^2, sigma, R^2 (when observations are given), log-likelihood, AICc and BIC.
+void GoodnessOfFit(const Problem& pb, const std::vector<double>& r, int p_est, FitResult& res);
+
+// The AR(1) correction, the one place where n_eff and c are computed: applied when rho is in
+// (0, 1) and the mode asks for it (kAlways; kAuto when rho is significant); then
+// n_eff = n (1 - rho)/(1 + rho), c = n / n_eff, interval dof = floor(n_eff) - p; otherwise
+// n_eff = n, c = 1, interval dof = n - p.
+struct Ar1Correction {
+  bool applied = false;
+  double effective_n = 0;
+  double c = 1;
+  double interval_dof = 0;
+};
+Ar1Correction CorrectForAutocorrelation(int n, int p_est, double rho, bool significant,
+                                        AutocorrelationCorrection mode);
+
+// Durbin-Watson, lag-1 autocorrelation, its significance and the correction into
+// res.residual_diagnostics; res.interval_dof and the t quantiles; a warning when the residuals
+// are autocorrelated and no correction was asked for. Needs res.p and res.dof.
+void DiagnoseResiduals(const Problem& pb, const std::vector<double>& r, const FitOptions& opt,
+                       FitResult& res);
+
+// Singular values, condition number, rank and near-null directions of J D over the interior
+// parameters into `idf`; returns in_null (per parameter: in a near-null direction).
+std::vector<bool> Identify(const Problem& pb, const Solution& sol, const Svd& svd,
+                           double rank_tolerance, Identifiability& idf);
+
+// C = c s^2 (J^T J)^+ over the interior parameters outside near-null directions into
+// res.covariance, and the standard errors per parameter (< 0: none; at-bound parameters from
+// the matrix including them). Needs res.s2, res.dof and the correction.
+std::vector<double> Covariance(const Core& core, const Solution& sol, const Svd& svd,
+                               const std::vector<bool>& in_null, FitResult& res);
+
+// Wald intervals theta -/+ t se (one-sided at a bound), clipped to the bounds, and the notes
+// of parameters without one.
+void WaldIntervals(const Problem& pb, const Solution& sol, const std::vector<double>& se,
+                   const std::vector<bool>& in_null, FitResult& res);
 
 // Profile-likelihood intervals (replace the Wald ones where they succeed; warnings otherwise).
 void ProfileIntervals(const Core& core, const Solution& sol, const IntervalContext& ctx,

@@ -47,6 +47,9 @@ J ToJsonImpl(const FitResult& r) {
   if (r.aicc) j["aicc"] = Number(*r.aicc);
   j["bic"] = Number(r.bic);
   j["confidence_level"] = r.confidence_level;
+  j["interval_dof"] = Number(r.interval_dof);
+  j["t_quantile"] = Number(r.t_quantile);
+  j["t_quantile_one_sided"] = Number(r.t_quantile_one_sided);
   const ResidualDiagnostics& d = r.residual_diagnostics;
   J res;
   res["durbin_watson"] = Number(d.durbin_watson);

@@ -121,7 +121,9 @@ double Quantile(std::vector<double> v, double q) {
 
 void ProfileIntervals(const Core& core, const Solution& sol, const IntervalContext& ctx,
                       FitResult& res) {
-  const double c = ctx.c, t1 = ctx.t1, t2 = ctx.t2;
+  static_cast<void>(ctx);
+  const double c = res.residual_diagnostics.covariance_inflation;
+  const double t1 = res.t_quantile_one_sided, t2 = res.t_quantile;
   for (int j : sol.estimated) {
     ParameterResult& pr = res.parameters[j];
     const bool atb = sol.side[j] != BoundSide::kNone;
@@ -167,7 +169,7 @@ void BootstrapIntervals(const Core& core, const Solution& sol, const IntervalCon
   const FitOptions& opt = core.opt;
   const Problem& pb = core.pb;
   ResidualDiagnostics& rd = res.residual_diagnostics;
-  const double rho = ctx.rho, level = ctx.level;
+  const double rho = rd.lag1_autocorrelation, level = res.confidence_level;
   const std::vector<bool>& in_null = ctx.in_null;
   const bool block = opt.bootstrap_kind == BootstrapKind::kBlock ||
                      (opt.bootstrap_kind == BootstrapKind::kAuto && rd.autocorrelated);

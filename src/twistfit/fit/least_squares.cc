@@ -1,10 +1,9 @@
-// Fit(): validation, multi-start, prior re-weighting, bound and identifiability statuses, and the
-// statistics of least_squares.h (the Ceres adapter and linear algebra are in solve.cc, the
-// profile and bootstrap intervals in intervals.cc). Why things are done this way is said where
+// Fit(): validation, multi-start, prior re-weighting, bounds and statuses. The statistics of
+// least_squares.h (goodness of fit, AICc/BIC, the AR(1) correction, identifiability, covariance,
+// Wald intervals) are in statistics.cc, the Ceres adapter and linear algebra in solve.cc, the
+// profile and bootstrap intervals in intervals.cc. Why things are done this way is said where
 // it matters.
 #include "twistfit/fit/least_squares.h"
-
-#include <ceres/types.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -24,7 +23,6 @@ using internal::MatrixXd;
 using internal::Num;
 using internal::AugmentedJacobian;
 using internal::Polish;
-using internal::PseudoInverseNormal;
 using internal::RandomStart;
 using internal::Rng;
 using internal::Solution;
@@ -178,20 +176,10 @@ std::string Problem::Validate() const {
 }
 
 
-FitResult Fit(const Problem& pb, const FitOptions& opt) {
-  FitResult res;
-  res.confidence_level = opt.confidence_level;
-  if (std::string e = opt.Validate(); !e.empty()) {
-    res.status = FitStatus::kInvalidProblem;
-    res.message = e;
-    return res;
-  }
-  if (std::string e = pb.Validate(); !e.empty()) {
-    res.status = FitStatus::kInvalidProblem;
-    res.message = e;
-    return res;
-  }
-  Core core(pb, opt);
+namespace {
+
+// The parameters' initial results, the solver mapping and the free / prior index lists.
+std::vector<int> SetUp(const Problem& pb, Core& core, FitResult& res) {
   core.n = pb.model.num_residuals;
   core.p = pb.model.num_params;
   core.map.scale.resize(core.p);
@@ -207,107 +195,96 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
     }
   }
   res.n = core.n;
-  std::vector<double> start(core.p);
-  for (int j = 0; j < core.p; ++j) start[j] = pb.parameters[j].start;
   for (int j = 0; j < core.p; ++j) {
     res.parameters.push_back({});
     ParameterResult& pr = res.parameters.back();
     pr.name = pb.parameters[j].name;
-    pr.value = pr.start = start[j];
+    pr.value = pr.start = pb.parameters[j].start;
     pr.status = pb.parameters[j].fixed ? ParameterStatus::kFixed
                 : pb.parameters[j].prior ? ParameterStatus::kPrior
                                          : ParameterStatus::kFree;
   }
+  return free_idx;
+}
 
-  // The start must be evaluable. It is evaluated, with the Jacobian, where the first solve will
-  // (theta -> solver variable -> theta may move a value by an ulp), which then reuses it.
-  internal::Evaluated at_start;
-  at_start.theta = start;
-  for (int j : free_idx) at_start.theta[j] = core.map.FromU(j, core.map.ToU(j, start[j]));
-  std::vector<double>& r0 = at_start.r;
-  if (!EvalData(core, at_start.theta, r0, &at_start.J)) {
-    res.status = FitStatus::kEvaluationFailed;
-    res.message = "the model cannot be evaluated at the start (" + FormatVector(start, pb) +
-                  "): non-finite residuals or Jacobian, or eval returned false";
-    return res;
-  }
-  const int p_est = static_cast<int>(free_idx.size());
-  const int dof0 = std::max(core.n - p_est, 1);
-  {
-    const double rms = std::sqrt(SumSq(r0) / core.n);
-    core.residual_scale = rms > 1e-300 && std::isfinite(rms) ? rms : 1.0;
-  }
-  double prior_weight = 1;
-  if (!core.priors.empty()) prior_weight = std::max(std::sqrt(SumSq(r0) / dof0), 1e-300);
-
-  // Multi-start.
-  Rng rng(opt.seed);
+// The winning solve of the multi-start (see FitOptions::num_starts), with its start and the
+// objective every start reached (inf for a failed one).
+struct MultiStartOutcome {
   SolveOutcome best;
   std::vector<double> best_start;
   std::vector<double> objectives;
+};
+
+MultiStartOutcome MultiStart(const Core& core, const std::vector<int>& free_idx,
+                             const std::vector<double>& start, double prior_weight,
+                             internal::Evaluated* at_start) {
+  const FitOptions& opt = core.opt;
+  MultiStartOutcome ms;
+  Rng rng(opt.seed);
   for (int s = 0; s < opt.num_starts; ++s) {
     std::vector<double> st = s == 0 ? start : RandomStart(core, start, rng);
     std::vector<double> rs;
     if (s > 0 && !EvalData(core, st, rs, nullptr)) {
-      objectives.push_back(kInf);
+      ms.objectives.push_back(kInf);
       continue;
     }
     SolveOutcome o = SolveOnce(core, free_idx, st, nullptr, prior_weight, SolveKind::kMain,
-                               s == 0 ? &at_start : nullptr);
-    objectives.push_back(o.ok ? o.objective : kInf);
+                               s == 0 ? at_start : nullptr);
+    ms.objectives.push_back(o.ok ? o.objective : kInf);
     // The first solve is kept whatever happened (its failure is the message); later ones
     // replace it when they are better.
-    if (best_start.empty() || (o.ok && (!best.ok || o.objective < best.objective))) {
-      best = std::move(o);
-      best_start = st;
+    if (ms.best_start.empty() || (o.ok && (!ms.best.ok || o.objective < ms.best.objective))) {
+      ms.best = std::move(o);
+      ms.best_start = st;
     }
   }
-  res.solver.starts = static_cast<int>(objectives.size());
-  if (!best.ok) {
-    res.status = best.termination == ceres::USER_FAILURE ? FitStatus::kEvaluationFailed
-                                                         : FitStatus::kNotConverged;
-    res.message = "the solver failed: " + best.message;
-    res.solver.termination = ceres::TerminationTypeToString(best.termination);
-    res.solver.message = best.message;
-    return res;
+  return ms;
+}
+
+// Prior passes: express prior residuals in units of the data residuals (see THE PROBLEM).
+void PriorPasses(const Core& core, const std::vector<int>& free_idx, int dof0,
+                 double& prior_weight, SolveOutcome& best, FitResult& res) {
+  for (int pass = 0; pass < kMaxPriorPasses; ++pass) {
+    std::vector<double> rr;
+    EvalData(core, best.theta, rr, nullptr);
+    const double s_new = std::max(std::sqrt(SumSq(rr) / dof0), 1e-300);
+    if (std::abs(s_new - prior_weight) <= kPriorScaleTolerance * prior_weight) break;
+    prior_weight = s_new;
+    SolveOutcome o = SolveOnce(core, free_idx, best.theta, nullptr, prior_weight, SolveKind::kMain);
+    ++res.solver.prior_passes;
+    if (!o.ok) break;
+    o.initial_objective = best.initial_objective;
+    o.iterations += best.iterations;
+    best = std::move(o);
   }
-  // Prior passes: express prior residuals in units of the data residuals.
-  if (!core.priors.empty()) {
-    for (int pass = 0; pass < kMaxPriorPasses; ++pass) {
-      std::vector<double> rr;
-      EvalData(core, best.theta, rr, nullptr);
-      const double s_new = std::max(std::sqrt(SumSq(rr) / dof0), 1e-300);
-      if (std::abs(s_new - prior_weight) <= kPriorScaleTolerance * prior_weight) break;
-      prior_weight = s_new;
-      SolveOutcome o = SolveOnce(core, free_idx, best.theta, nullptr, prior_weight, SolveKind::kMain);
-      ++res.solver.prior_passes;
-      if (!o.ok) break;
-      o.initial_objective = best.initial_objective;
-      o.iterations += best.iterations;
-      best = std::move(o);
-    }
-  }
-  {
-    int agree = 0;
-    for (double o : objectives)
-      if (std::abs(o - best.objective) <= 1e-6 * std::max(best.objective, 1e-300) ||
-          o <= best.objective)
-        ++agree;
-    res.solver.starts_agreeing = agree;
-    if (opt.num_starts > 1 && agree < res.solver.starts)
-      res.warnings.push_back(std::to_string(res.solver.starts - agree) + " of " +
-                             std::to_string(res.solver.starts) +
-                             " starts ended at a higher SSE (local minima); the best is reported");
-  }
-  res.solver.termination = ceres::TerminationTypeToString(best.termination);
+}
+
+void ReportSolver(const Core& core, const MultiStartOutcome& ms, FitResult& res) {
+  const SolveOutcome& best = ms.best;
+  int agree = 0;
+  for (double o : ms.objectives)
+    if (std::abs(o - best.objective) <= 1e-6 * std::max(best.objective, 1e-300) ||
+        o <= best.objective)
+      ++agree;
+  res.solver.starts_agreeing = agree;
+  if (core.opt.num_starts > 1 && agree < res.solver.starts)
+    res.warnings.push_back(std::to_string(res.solver.starts - agree) + " of " +
+                           std::to_string(res.solver.starts) +
+                           " starts ended at a higher SSE (local minima); the best is reported");
+  res.solver.termination = best.termination_name;
   res.solver.message = best.message;
   res.solver.iterations = best.iterations;
   res.solver.residual_evaluations = best.residual_evaluations;
   res.solver.jacobian_evaluations = best.jacobian_evaluations;
   res.solver.householder_evaluations = best.householder_evaluations;
+  res.solver.initial_objective = best.initial_objective;
+}
 
-  // The solution.
-  Solution sol;
+// Which estimated parameters sit at a bound (see BOUNDS), the interior ones, and the
+// Gauss-Newton polish of a converged solve. False when the model cannot be evaluated there.
+bool MakeSolution(const Core& core, const std::vector<int>& free_idx, double prior_weight,
+                  SolveOutcome& best, Solution& sol, FitResult& res) {
+  const Problem& pb = core.pb;
   sol.theta = best.theta;
   sol.prior_weight = prior_weight;
   sol.side.assign(core.p, BoundSide::kNone);
@@ -315,18 +292,15 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
     sol.r = std::move(best.r);
     sol.J = std::move(best.J);
   } else if (!EvalData(core, sol.theta, sol.r, &sol.J)) {
-    res.status = FitStatus::kNotConverged;
-    res.message = "the model cannot be evaluated at the solver's final point";
-    return res;
+    return false;
   }
-  res.solver.initial_objective = best.initial_objective;
   sol.objective = best.objective;
   for (int j : free_idx) {
     const ParameterSpec& ps = pb.parameters[j];
     const double u = core.map.ToU(j, sol.theta[j]);
     auto near = [&](double b) {
       const double ub = core.map.ToU(j, b);
-      return std::isfinite(ub) && std::abs(u - ub) <= opt.bound_tolerance * std::max(1.0, std::abs(ub));
+      return std::isfinite(ub) && std::abs(u - ub) <= core.opt.bound_tolerance * std::max(1.0, std::abs(ub));
     };
     if (std::isfinite(ps.lower) && (near(ps.lower) || sol.theta[j] <= ps.lower))
       sol.side[j] = BoundSide::kLower;
@@ -335,10 +309,15 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
     sol.estimated.push_back(j);
     if (sol.side[j] == BoundSide::kNone) sol.interior.push_back(j);
   }
-  if (best.termination == ceres::CONVERGENCE)
+  if (best.termination == internal::Termination::kConvergence)
     res.solver.polish_steps =
         Polish(core, sol.interior, sol.prior_weight, sol.theta, sol.r, sol.J, sol.objective);
-  for (int j = 0; j < core.p; ++j) {
+  return true;
+}
+
+void ReportParameters(const Problem& pb, const Solution& sol, const std::vector<double>& best_start,
+                      FitResult& res) {
+  for (std::size_t j = 0; j < res.parameters.size(); ++j) {
     res.parameters[j].value = sol.theta[j];
     res.parameters[j].start = best_start[j];
     if (sol.side[j] != BoundSide::kNone) {
@@ -349,173 +328,56 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
                              ": one-sided interval");
     }
   }
-  // Gradient at the solution, solver units (informative).
-  {
-    double g = 0;
-    for (int j : sol.interior) {
-      double gj = 0;
-      for (int i = 0; i < core.n; ++i) gj += sol.J(i, j) * sol.r[i];
-      g = std::max(g, std::abs(gj * core.map.Slope(j, sol.theta[j])));
-    }
-    res.solver.gradient_max_norm = g;
-  }
+}
 
-  // Goodness of fit.
-  res.p = p_est;
-  res.dof = core.n - p_est;
-  res.sse = SumSq(sol.r);
-  if (res.dof > 0) {
-    res.s2 = res.sse / res.dof;
-    res.sigma = std::sqrt(res.s2);
+// |J_u^T r|_inf over the interior parameters, solver units.
+double GradientMaxNorm(const Core& core, const Solution& sol) {
+  double g = 0;
+  for (int j : sol.interior) {
+    double gj = 0;
+    for (int i = 0; i < core.n; ++i) gj += sol.J(i, j) * sol.r[i];
+    g = std::max(g, std::abs(gj * core.map.Slope(j, sol.theta[j])));
   }
-  if (!pb.observations.empty()) {
-    double sw = 0, swy = 0;
-    for (int i = 0; i < core.n; ++i) {
-      const double w = pb.weights.empty() ? 1.0 : pb.weights[i];
-      sw += w;
-      swy += w * pb.observations[i];
-    }
-    const double ybar = sw > 0 ? swy / sw : 0.0;
-    double sst = 0;
-    for (int i = 0; i < core.n; ++i) {
-      const double w = pb.weights.empty() ? 1.0 : pb.weights[i];
-      sst += w * (pb.observations[i] - ybar) * (pb.observations[i] - ybar);
-    }
-    if (sst > 0) res.r2 = 1 - res.sse / sst;
-  }
-  {
-    const double nn = core.n;
-    const double k = p_est + 1;
-    // A perfect fit (sse = 0) would give -inf; floor it at the smallest positive double.
-    const double sse = std::max(res.sse, std::numeric_limits<double>::min());
-    res.log_likelihood = -0.5 * nn * (std::log(2 * M_PI * sse / nn) + 1);
-    if (nn - k - 1 > 0) res.aicc = -2 * res.log_likelihood + 2 * k + 2 * k * (k + 1) / (nn - k - 1);
-    res.bic = -2 * res.log_likelihood + k * std::log(nn);
-  }
-  if (opt.keep_residuals) res.residuals = sol.r;
+  return g;
+}
 
-  // Residual diagnostics and the autocorrelation correction.
-  ResidualDiagnostics& rd = res.residual_diagnostics;
-  rd.durbin_watson = DurbinWatson(sol.r, pb.segment_starts);
-  rd.lag1_autocorrelation = Lag1Autocorrelation(sol.r, pb.segment_starts);
-  const double rho = rd.lag1_autocorrelation;
-  const double z = internal::NormalQuantile(0.975);
-  rd.autocorrelated = core.n >= 3 && rho > z / std::sqrt(static_cast<double>(core.n));
-  rd.effective_n = core.n;
-  const bool correct = rho > 0 && rho < 1 &&
-                       (opt.autocorrelation == AutocorrelationCorrection::kAlways ||
-                        (opt.autocorrelation == AutocorrelationCorrection::kAuto && rd.autocorrelated));
-  double t_dof = res.dof;
-  if (correct) {
-    rd.effective_n = core.n * (1 - rho) / (1 + rho);
-    rd.covariance_inflation = (1 + rho) / (1 - rho);
-    rd.correction = "effective_sample_size";
-    t_dof = std::floor(rd.effective_n) - p_est;
-  } else if (rd.autocorrelated) {
-    res.warnings.push_back("residuals are autocorrelated (lag-1 " + Num(rho) +
-                           ") but no correction was requested: intervals are too narrow");
+// An asymptote: a parameter in a near-null direction whose own column vanished although it
+// was not negligible at the winning start (the solver drifted to where the model ignores it,
+// e.g. exp(-b x), b -> inf). Returns the description, "" when there is none.
+std::string Asymptote(const Core& core, const Solution& sol, const std::vector<double>& best_start,
+                      const std::vector<bool>& in_null) {
+  std::string msg;
+  MatrixXd J0;
+  std::vector<double> rstart;
+  if (!EvalData(core, best_start, rstart, &J0)) return msg;
+  auto rel_norm = [&](const MatrixXd& J, const std::vector<double>& th, int j) {
+    double mx = 0;
+    for (int k : sol.interior) mx = std::max(mx, J.col(k).norm() * core.map.Slope(k, th[k]));
+    return mx > 0 ? J.col(j).norm() * core.map.Slope(j, th[j]) / mx : 0.0;
+  };
+  const double tol = core.opt.rank_tolerance;
+  for (int j : sol.interior) {
+    if (!in_null[j]) continue;
+    const double now = rel_norm(sol.J, sol.theta, j);
+    const double then = rel_norm(J0, best_start, j);
+    if (now <= tol && then > tol)
+      msg += (msg.empty() ? "" : "; ") + std::string("'") + core.pb.parameters[j].name +
+             "' = " + Num(sol.theta[j]) + " (sensitivity " + Num(now) + " of the largest, " +
+             Num(then) + " at the start)";
   }
-  const double c = rd.covariance_inflation;
+  return msg;
+}
 
-  // Identifiability and covariance.
-  Identifiability& idf = res.identifiability;
-  const Svd svd = Decompose(AugmentedJacobian(core, sol.J, sol.interior, sol.prior_weight), sol.interior);
-  std::vector<bool> in_null(core.p, false);
-  bool asymptote = false;
-  std::string asymptote_msg;
-  for (int k : sol.interior) idf.order.push_back(pb.parameters[k].name);
-  if (!sol.interior.empty()) {
-    for (int k = 0; k < svd.sv.size(); ++k)
-      idf.singular_values.push_back(svd.sv[k]);
-    const double smin = svd.sv[svd.sv.size() - 1];
-    idf.condition_number = smin > 0 ? svd.max_sv / smin : kInf;
-    idf.rank = 0;
-    for (int k = 0; k < svd.sv.size(); ++k) {
-      if (svd.sv[k] > opt.rank_tolerance * svd.max_sv && svd.sv[k] > 0) {
-        ++idf.rank;
-        continue;
-      }
-      NullDirection nd;
-      nd.singular_value = svd.max_sv > 0 ? svd.sv[k] / svd.max_sv : 0.0;
-      for (int q = 0; q < svd.V.rows(); ++q) {
-        if (std::abs(svd.V(q, k)) > 0.1) {
-          nd.names.push_back(pb.parameters[sol.interior[q]].name);
-          nd.components.push_back(svd.V(q, k));
-          in_null[sol.interior[q]] = true;
-        }
-      }
-      idf.null_directions.push_back(nd);
-    }
-  }
-  // An asymptote: a parameter whose own column vanished although it was not negligible at the
-  // winning start (the solver drifted to where the model ignores it, e.g. exp(-b x), b -> inf).
-  if (!idf.null_directions.empty()) {
-    MatrixXd J0;
-    std::vector<double> rstart;
-    if (EvalData(core, best_start, rstart, &J0)) {
-      auto rel_norm = [&](const MatrixXd& J, const std::vector<double>& th, int j) {
-        double mx = 0;
-        for (int k : sol.interior)
-          mx = std::max(mx, J.col(k).norm() * core.map.Slope(k, th[k]));
-        return mx > 0 ? J.col(j).norm() * core.map.Slope(j, th[j]) / mx : 0.0;
-      };
-      for (int j : sol.interior) {
-        if (!in_null[j]) continue;
-        const double now = rel_norm(sol.J, sol.theta, j);
-        const double then = rel_norm(J0, best_start, j);
-        if (now <= opt.rank_tolerance && then > opt.rank_tolerance) {
-          asymptote = true;
-          asymptote_msg += (asymptote_msg.empty() ? "" : "; ") + std::string("'") +
-                           pb.parameters[j].name + "' = " + Num(sol.theta[j]) +
-                           " (sensitivity " + Num(now) + " of the largest, " + Num(then) +
-                           " at the start)";
-        }
-      }
-    }
-  }
-
-  std::vector<double> se(core.p, -1);  // < 0: none
-  if (res.dof > 0 && !sol.interior.empty()) {
-    const MatrixXd Cn = PseudoInverseNormal(svd, opt.rank_tolerance);
-    const int m = static_cast<int>(sol.interior.size());
-    res.covariance.assign(static_cast<std::size_t>(core.p) * core.p, 0.0);
-    for (int a = 0; a < m; ++a) {
-      const int ja = sol.interior[a];
-      if (in_null[ja]) continue;
-      for (int b = 0; b < m; ++b) {
-        const int jb = sol.interior[b];
-        if (in_null[jb]) continue;
-        res.covariance[static_cast<std::size_t>(ja) * core.p + jb] = c * res.s2 * Cn(a, b);
-      }
-      se[ja] = std::sqrt(std::max(c * res.s2 * Cn(a, a), 0.0));
-    }
-  }
-  // At-bound parameters: marginal standard error from the matrix including them (one
-  // decomposition for all of them).
-  if (res.dof > 0 && sol.interior.size() < sol.estimated.size()) {
-    const Svd sb = Decompose(AugmentedJacobian(core, sol.J, sol.estimated, sol.prior_weight), sol.estimated);
-    const double smin = sb.sv.size() > 0 ? sb.sv[sb.sv.size() - 1] : 0.0;
-    if (smin > opt.rank_tolerance * sb.max_sv && smin > 0) {
-      const MatrixXd Cb = PseudoInverseNormal(sb, opt.rank_tolerance);
-      for (std::size_t q = 0; q < sol.estimated.size(); ++q) {
-        const int j = sol.estimated[q];
-        if (sol.side[j] != BoundSide::kNone)
-          se[j] = std::sqrt(std::max(c * res.s2 * Cb(static_cast<Eigen::Index>(q),
-                                                     static_cast<Eigen::Index>(q)), 0.0));
-      }
-    }
-  }
-
-  // Status.
-  const bool max_iter = best.termination == ceres::NO_CONVERGENCE;
-  if (max_iter) {
+void SetStatus(const SolveOutcome& best, const std::string& asymptote, FitResult& res) {
+  const Identifiability& idf = res.identifiability;
+  if (best.termination == internal::Termination::kNoConvergence) {
     res.status = FitStatus::kNotConverged;
     res.message = "the solver stopped after " + std::to_string(best.iterations) +
                   " iterations without converging (" + best.message + ")";
-  } else if (asymptote) {
+  } else if (!asymptote.empty()) {
     res.status = FitStatus::kNotConverged;
     res.message = "not converged to a good fit: the solver ran off to an asymptote where the model "
-                  "no longer depends on " + asymptote_msg + "; try another start or bounds";
+                  "no longer depends on " + asymptote + "; try another start or bounds";
   } else if (!idf.null_directions.empty()) {
     res.status = FitStatus::kNotIdentifiable;
     std::ostringstream os;
@@ -532,50 +394,88 @@ FitResult Fit(const Problem& pb, const FitOptions& opt) {
     res.status = FitStatus::kOk;
     res.message = "converged: " + best.message;
   }
+  const ResidualDiagnostics& rd = res.residual_diagnostics;
   if (res.dof <= 0)
-    res.warnings.push_back("no degrees of freedom (n = " + std::to_string(core.n) + ", p = " +
-                           std::to_string(p_est) + "): no standard errors or intervals");
-  else if (correct && t_dof < 1)
+    res.warnings.push_back("no degrees of freedom (n = " + std::to_string(res.n) + ", p = " +
+                           std::to_string(res.p) + "): no standard errors or intervals");
+  else if (rd.correction == "effective_sample_size" && res.interval_dof < 1)
     res.warnings.push_back("effective sample size " + Num(rd.effective_n) +
                            " leaves no degrees of freedom: no intervals");
+}
 
-  // Wald intervals (always; replaced below by profile / bootstrap when requested).
-  const double level = opt.confidence_level;
-  const double t2 = t_dof >= 1 ? StudentTQuantile(0.5 + 0.5 * level, t_dof) : -1;
-  const double t1 = t_dof >= 1 ? StudentTQuantile(level, t_dof) : -1;
-  for (int j : sol.estimated) {
-    ParameterResult& pr = res.parameters[j];
-    if (in_null[j]) {
-      pr.note = "not identifiable: in a near-null direction of the Jacobian";
-      continue;
-    }
-    if (se[j] < 0) {
-      pr.note = res.dof <= 0 ? "no degrees of freedom" : "no standard error (singular Jacobian)";
-      continue;
-    }
-    pr.standard_error = se[j];
-    if (t2 < 0) {
-      pr.note = "no degrees of freedom left for an interval";
-      continue;
-    }
-    if (sol.side[j] == BoundSide::kLower)
-      pr.ci = Interval{sol.theta[j], std::min(sol.theta[j] + t1 * se[j], pb.parameters[j].upper), true};
-    else if (sol.side[j] == BoundSide::kUpper)
-      pr.ci = Interval{std::max(sol.theta[j] - t1 * se[j], pb.parameters[j].lower), sol.theta[j], true};
-    else
-      pr.ci = Interval{std::max(sol.theta[j] - t2 * se[j], pb.parameters[j].lower),
-                       std::min(sol.theta[j] + t2 * se[j], pb.parameters[j].upper), false};
-    pr.ci_method = IntervalKind::kWald;
+}  // namespace
+
+FitResult Fit(const Problem& pb, const FitOptions& opt) {
+  FitResult res;
+  res.confidence_level = opt.confidence_level;
+  for (const std::string& e : {opt.Validate(), pb.Validate()}) {
+    if (e.empty()) continue;
+    res.status = FitStatus::kInvalidProblem;
+    res.message = e;
+    return res;
   }
-  const bool can_refine = res.status == FitStatus::kOk && t2 > 0;
+  Core core(pb, opt);
+  const std::vector<int> free_idx = SetUp(pb, core, res);
+  std::vector<double> start(core.p);
+  for (int j = 0; j < core.p; ++j) start[j] = pb.parameters[j].start;
 
+  // The start must be evaluable. It is evaluated, with the Jacobian, where the first solve will
+  // (theta -> solver variable -> theta may move a value by an ulp), which then reuses it.
+  internal::Evaluated at_start;
+  at_start.theta = start;
+  for (int j : free_idx) at_start.theta[j] = core.map.FromU(j, core.map.ToU(j, start[j]));
+  if (!EvalData(core, at_start.theta, at_start.r, &at_start.J)) {
+    res.status = FitStatus::kEvaluationFailed;
+    res.message = "the model cannot be evaluated at the start (" + FormatVector(start, pb) +
+                  "): non-finite residuals or Jacobian, or eval returned false";
+    return res;
+  }
+  const int p_est = static_cast<int>(free_idx.size());
+  const int dof0 = std::max(core.n - p_est, 1);
+  const double rms = std::sqrt(SumSq(at_start.r) / core.n);
+  core.residual_scale = rms > 1e-300 && std::isfinite(rms) ? rms : 1.0;
+  double prior_weight = 1;
+  if (!core.priors.empty()) prior_weight = std::max(std::sqrt(SumSq(at_start.r) / dof0), 1e-300);
 
+  MultiStartOutcome ms = MultiStart(core, free_idx, start, prior_weight, &at_start);
+  SolveOutcome& best = ms.best;
+  res.solver.starts = static_cast<int>(ms.objectives.size());
+  if (!best.ok) {
+    res.status = best.termination == internal::Termination::kUserFailure
+                     ? FitStatus::kEvaluationFailed
+                     : FitStatus::kNotConverged;
+    res.message = "the solver failed: " + best.message;
+    res.solver.termination = best.termination_name;
+    res.solver.message = best.message;
+    return res;
+  }
+  if (!core.priors.empty()) PriorPasses(core, free_idx, dof0, prior_weight, best, res);
+  ReportSolver(core, ms, res);
+
+  Solution sol;
+  if (!MakeSolution(core, free_idx, prior_weight, best, sol, res)) {
+    res.status = FitStatus::kNotConverged;
+    res.message = "the model cannot be evaluated at the solver's final point";
+    return res;
+  }
+  ReportParameters(pb, sol, ms.best_start, res);
+  res.solver.gradient_max_norm = GradientMaxNorm(core, sol);
+
+  // The statistics (statistics.cc).
+  internal::GoodnessOfFit(pb, sol.r, p_est, res);
+  if (opt.keep_residuals) res.residuals = sol.r;
+  internal::DiagnoseResiduals(pb, sol.r, opt, res);
+  const Svd svd = Decompose(AugmentedJacobian(core, sol.J, sol.interior, sol.prior_weight), sol.interior);
+  const std::vector<bool> in_null = internal::Identify(pb, sol, svd, opt.rank_tolerance, res.identifiability);
+  const std::string asymptote =
+      res.identifiability.null_directions.empty() ? "" : Asymptote(core, sol, ms.best_start, in_null);
+  const std::vector<double> se = internal::Covariance(core, sol, svd, in_null, res);
+  SetStatus(best, asymptote, res);
+
+  // Wald intervals (always; replaced by profile / bootstrap when requested and the fit is ok).
+  internal::WaldIntervals(pb, sol, se, in_null, res);
+  const bool can_refine = res.status == FitStatus::kOk && res.t_quantile > 0;
   internal::IntervalContext ctx;
-  ctx.c = c;
-  ctx.t1 = t1;
-  ctx.t2 = t2;
-  ctx.level = level;
-  ctx.rho = rho;
   ctx.in_null = in_null;
   if (can_refine && opt.interval_method == IntervalMethod::kProfile)
     internal::ProfileIntervals(core, sol, ctx, res);

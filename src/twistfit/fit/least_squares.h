@@ -268,7 +268,7 @@ struct SolverReport {
   int starts = 0;           // solves run
   int starts_agreeing = 0;  // solves whose SSE is within 1e-6 (relative) of the best
   int prior_passes = 0;     // passes re-estimating the prior scale (0 when there are no priors)
-  int polish_steps = 0;     // accepted Gauss-Newton steps after LM (see least_squares.cc)
+  int polish_steps = 0;     // accepted Gauss-Newton steps after LM (see Polish in solve.cc)
   // Evaluations of the winning solve whose Jacobian was too ill-conditioned for the Cholesky
   // compression and took the Householder QR instead (see THE SOLVER; solve.cc).
   int householder_evaluations = 0;
@@ -294,6 +294,13 @@ struct FitResult {
   std::optional<double> aicc;
   double bic = 0;
   double confidence_level = 0.95;
+  // The Student t quantiles of the Wald and profile intervals (and for callers' own intervals,
+  // e.g. of derived quantities): interval_dof = dof' (dof, or floor(n_eff) - p under the AR(1)
+  // correction), t_quantile = t_{dof', (1 + level)/2} (two-sided), t_quantile_one_sided =
+  // t_{dof', level} (at a bound). Both quantiles are 0 when dof' < 1: then there are no intervals.
+  double interval_dof = 0;
+  double t_quantile = 0;
+  double t_quantile_one_sided = 0;
   // c s^2 (J^T J)^-1, p_all x p_all row-major in Problem order (rows/columns of fixed and
   // at-bound parameters and of those in null directions are 0). Empty when unavailable.
   std::vector<double> covariance;

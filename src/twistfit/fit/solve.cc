@@ -14,6 +14,15 @@
 namespace twistfit::fit::internal {
 namespace {
 
+Termination ToTermination(ceres::TerminationType t) {
+  switch (t) {
+    case ceres::CONVERGENCE: return Termination::kConvergence;
+    case ceres::NO_CONVERGENCE: return Termination::kNoConvergence;
+    case ceres::USER_FAILURE: return Termination::kUserFailure;
+    default: return Termination::kFailure;
+  }
+}
+
 // One Ceres cost function for all residuals (docs/performance.md: one block per point costs
 // ~0.7 ms of overhead per 1000 points), presented to Ceres in compressed form.
 //
@@ -248,7 +257,8 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
     double s = 0;
     for (double v : r) s += v * v;
     out.objective = out.initial_objective = s * core.residual_scale * core.residual_scale;
-    out.termination = ceres::CONVERGENCE;
+    out.termination = Termination::kConvergence;
+    out.termination_name = ceres::TerminationTypeToString(ceres::CONVERGENCE);
     out.message = "nothing to estimate";
     return out;
   }
@@ -280,7 +290,8 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  out.termination = summary.termination_type;
+  out.termination = ToTermination(summary.termination_type);
+  out.termination_name = ceres::TerminationTypeToString(summary.termination_type);
   out.message = summary.message;
   out.iterations = static_cast<int>(summary.iterations.size());
   out.residual_evaluations = summary.num_residual_evaluations;

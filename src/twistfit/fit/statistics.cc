@@ -1,8 +1,13 @@
-// Residual diagnostics (formulas in least_squares.h).
+// THE STATISTICS of least_squares.h from the data residuals at the solution: goodness of fit and
+// information criteria, residual diagnostics and the AR(1) correction, identifiability,
+// covariance and Wald intervals. Fit() (least_squares.cc) calls them in this order.
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
+#include "twistfit/fit/engine.h"
 #include "twistfit/fit/least_squares.h"
 
 namespace twistfit::fit {
@@ -83,4 +88,176 @@ JacobianCheck CheckJacobian(const Model& model, const std::vector<double>& param
   return out;
 }
 
+namespace internal {
+
+void GoodnessOfFit(const Problem& pb, const std::vector<double>& r, int p_est, FitResult& res) {
+  const int n = static_cast<int>(r.size());
+  res.p = p_est;
+  res.dof = n - p_est;
+  res.sse = SumSq(r);
+  if (res.dof > 0) {
+    res.s2 = res.sse / res.dof;
+    res.sigma = std::sqrt(res.s2);
+  }
+  if (!pb.observations.empty()) {
+    double sw = 0, swy = 0;
+    for (int i = 0; i < n; ++i) {
+      const double w = pb.weights.empty() ? 1.0 : pb.weights[i];
+      sw += w;
+      swy += w * pb.observations[i];
+    }
+    const double ybar = sw > 0 ? swy / sw : 0.0;
+    double sst = 0;
+    for (int i = 0; i < n; ++i) {
+      const double w = pb.weights.empty() ? 1.0 : pb.weights[i];
+      sst += w * (pb.observations[i] - ybar) * (pb.observations[i] - ybar);
+    }
+    if (sst > 0) res.r2 = 1 - res.sse / sst;
+  }
+  const double nn = n;
+  const double k = p_est + 1;
+  // A perfect fit (sse = 0) would give -inf; floor it at the smallest positive double.
+  const double sse = std::max(res.sse, std::numeric_limits<double>::min());
+  res.log_likelihood = -0.5 * nn * (std::log(2 * M_PI * sse / nn) + 1);
+  if (nn - k - 1 > 0) res.aicc = -2 * res.log_likelihood + 2 * k + 2 * k * (k + 1) / (nn - k - 1);
+  res.bic = -2 * res.log_likelihood + k * std::log(nn);
+}
+
+Ar1Correction CorrectForAutocorrelation(int n, int p_est, double rho, bool significant,
+                                        AutocorrelationCorrection mode) {
+  Ar1Correction a;
+  a.effective_n = n;
+  a.interval_dof = n - p_est;
+  a.applied = rho > 0 && rho < 1 &&
+              (mode == AutocorrelationCorrection::kAlways ||
+               (mode == AutocorrelationCorrection::kAuto && significant));
+  if (a.applied) {
+    a.effective_n = n * (1 - rho) / (1 + rho);
+    a.c = n / a.effective_n;
+    a.interval_dof = std::floor(a.effective_n) - p_est;
+  }
+  return a;
+}
+
+void DiagnoseResiduals(const Problem& pb, const std::vector<double>& r, const FitOptions& opt,
+                       FitResult& res) {
+  const int n = static_cast<int>(r.size());
+  ResidualDiagnostics& rd = res.residual_diagnostics;
+  rd.durbin_watson = DurbinWatson(r, pb.segment_starts);
+  rd.lag1_autocorrelation = Lag1Autocorrelation(r, pb.segment_starts);
+  const double rho = rd.lag1_autocorrelation;
+  rd.autocorrelated = n >= 3 && rho > NormalQuantile(0.975) / std::sqrt(static_cast<double>(n));
+  const Ar1Correction a = CorrectForAutocorrelation(n, res.p, rho, rd.autocorrelated, opt.autocorrelation);
+  rd.effective_n = a.effective_n;
+  rd.covariance_inflation = a.c;
+  if (a.applied) {
+    rd.correction = "effective_sample_size";
+  } else if (rd.autocorrelated) {
+    res.warnings.push_back("residuals are autocorrelated (lag-1 " + Num(rho) +
+                           ") but no correction was requested: intervals are too narrow");
+  }
+  res.interval_dof = a.interval_dof;
+  if (a.interval_dof >= 1) {
+    res.t_quantile = StudentTQuantile(0.5 + 0.5 * opt.confidence_level, a.interval_dof);
+    res.t_quantile_one_sided = StudentTQuantile(opt.confidence_level, a.interval_dof);
+  }
+}
+
+std::vector<bool> Identify(const Problem& pb, const Solution& sol, const Svd& svd,
+                           double rank_tolerance, Identifiability& idf) {
+  std::vector<bool> in_null(pb.parameters.size(), false);
+  for (int k : sol.interior) idf.order.push_back(pb.parameters[k].name);
+  if (sol.interior.empty()) return in_null;
+  for (int k = 0; k < svd.sv.size(); ++k) idf.singular_values.push_back(svd.sv[k]);
+  const double smin = svd.sv[svd.sv.size() - 1];
+  idf.condition_number = smin > 0 ? svd.max_sv / smin : kInf;
+  idf.rank = 0;
+  for (int k = 0; k < svd.sv.size(); ++k) {
+    if (svd.sv[k] > rank_tolerance * svd.max_sv && svd.sv[k] > 0) {
+      ++idf.rank;
+      continue;
+    }
+    NullDirection nd;
+    nd.singular_value = svd.max_sv > 0 ? svd.sv[k] / svd.max_sv : 0.0;
+    for (int q = 0; q < svd.V.rows(); ++q) {
+      if (std::abs(svd.V(q, k)) > 0.1) {
+        nd.names.push_back(pb.parameters[sol.interior[q]].name);
+        nd.components.push_back(svd.V(q, k));
+        in_null[sol.interior[q]] = true;
+      }
+    }
+    idf.null_directions.push_back(nd);
+  }
+  return in_null;
+}
+
+std::vector<double> Covariance(const Core& core, const Solution& sol, const Svd& svd,
+                               const std::vector<bool>& in_null, FitResult& res) {
+  const double c = res.residual_diagnostics.covariance_inflation;
+  const double tol = core.opt.rank_tolerance;
+  std::vector<double> se(core.p, -1);  // < 0: none
+  if (res.dof <= 0) return se;
+  if (!sol.interior.empty()) {
+    const MatrixXd Cn = PseudoInverseNormal(svd, tol);
+    const int m = static_cast<int>(sol.interior.size());
+    res.covariance.assign(static_cast<std::size_t>(core.p) * core.p, 0.0);
+    for (int a = 0; a < m; ++a) {
+      const int ja = sol.interior[a];
+      if (in_null[ja]) continue;
+      for (int b = 0; b < m; ++b) {
+        const int jb = sol.interior[b];
+        if (in_null[jb]) continue;
+        res.covariance[static_cast<std::size_t>(ja) * core.p + jb] = c * res.s2 * Cn(a, b);
+      }
+      se[ja] = std::sqrt(std::max(c * res.s2 * Cn(a, a), 0.0));
+    }
+  }
+  // At-bound parameters: marginal standard error from the matrix including them (one
+  // decomposition for all of them).
+  if (sol.interior.size() < sol.estimated.size()) {
+    const Svd sb = Decompose(AugmentedJacobian(core, sol.J, sol.estimated, sol.prior_weight), sol.estimated);
+    const double smin = sb.sv.size() > 0 ? sb.sv[sb.sv.size() - 1] : 0.0;
+    if (smin > tol * sb.max_sv && smin > 0) {
+      const MatrixXd Cb = PseudoInverseNormal(sb, tol);
+      for (std::size_t q = 0; q < sol.estimated.size(); ++q) {
+        const int j = sol.estimated[q];
+        if (sol.side[j] != BoundSide::kNone)
+          se[j] = std::sqrt(std::max(c * res.s2 * Cb(static_cast<Eigen::Index>(q),
+                                                     static_cast<Eigen::Index>(q)), 0.0));
+      }
+    }
+  }
+  return se;
+}
+
+void WaldIntervals(const Problem& pb, const Solution& sol, const std::vector<double>& se,
+                   const std::vector<bool>& in_null, FitResult& res) {
+  const double t2 = res.t_quantile, t1 = res.t_quantile_one_sided;
+  for (int j : sol.estimated) {
+    ParameterResult& pr = res.parameters[j];
+    if (in_null[j]) {
+      pr.note = "not identifiable: in a near-null direction of the Jacobian";
+      continue;
+    }
+    if (se[j] < 0) {
+      pr.note = res.dof <= 0 ? "no degrees of freedom" : "no standard error (singular Jacobian)";
+      continue;
+    }
+    pr.standard_error = se[j];
+    if (!(t2 > 0)) {
+      pr.note = "no degrees of freedom left for an interval";
+      continue;
+    }
+    const double th = sol.theta[j], lo = pb.parameters[j].lower, hi = pb.parameters[j].upper;
+    if (sol.side[j] == BoundSide::kLower)
+      pr.ci = Interval{th, std::min(th + t1 * se[j], hi), true};
+    else if (sol.side[j] == BoundSide::kUpper)
+      pr.ci = Interval{std::max(th - t1 * se[j], lo), th, true};
+    else
+      pr.ci = Interval{std::max(th - t2 * se[j], lo), std::min(th + t2 * se[j], hi), false};
+    pr.ci_method = IntervalKind::kWald;
+  }
+}
+
+}  // namespace internal
 }  // namespace twistfit::fit
