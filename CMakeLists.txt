@@ -22,6 +22,11 @@ find_package(GSL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(Threads REQUIRED)
+# The batch layer's results store (Debian libsqlite3-dev).
+option(TWISTFIT_WITH_BATCH "Build the batch layer (batch, merge; needs SQLite)" ON)
+if(TWISTFIT_WITH_BATCH)
+  find_package(SQLite3 REQUIRED)
+endif()
 
 # One interface target carries the warning flags and build-wide options.
 add_library(twistfit_warnings INTERFACE)

@@ -7,7 +7,7 @@ BUILD_DIR=${1:-build}
 shift || true
 
 PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
-          nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath)
+          nlohmann-json3-dev libsqlite3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath)
 have_mpmath=0
 python3 -c 'import mpmath' 2>/dev/null && have_mpmath=1
 missing=()

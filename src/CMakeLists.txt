@@ -1,14 +1,20 @@
-# One library per layer: common <- model <- io, fit (generic engine) <- analysis (torsion fits).
+# One library per layer: common <- model <- io, fit (generic engine) <- analysis (torsion fits)
+# <- batch (many samples, the results store).
 # Apps link them; tests link them too.
 option(TWISTFIT_WITH_IO "Build the ingest layer (inspect, convert, fit)" ON)
 option(TWISTFIT_WITH_FIT "Build the fitting layer (fit)" ON)
-foreach(layer common model io fit analysis)
+foreach(layer common model io fit analysis batch)
   string(TOUPPER ${layer} LAYER)
   if(DEFINED TWISTFIT_WITH_${LAYER} AND NOT TWISTFIT_WITH_${LAYER})
     continue()
   endif()
   if(layer STREQUAL "analysis" AND NOT (TARGET twistfit::io AND TARGET twistfit::fit))
     continue()
+  endif()
+  if(layer STREQUAL "batch")
+    if(NOT TARGET twistfit::analysis OR NOT TARGET SQLite::SQLite3)
+      continue()
+    endif()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/twistfit/${layer}/CMakeLists.txt)
     add_subdirectory(twistfit/${layer})

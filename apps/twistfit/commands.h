@@ -11,5 +11,7 @@ void SetupPredict(CLI::App& app, int* exit_code);
 void SetupInspect(CLI::App& app, int* exit_code);
 void SetupConvert(CLI::App& app, int* exit_code);
 void SetupFit(CLI::App& app, int* exit_code);
+void SetupBatch(CLI::App& app, int* exit_code);
+void SetupMerge(CLI::App& app, int* exit_code);
 
 }  // namespace twistfit::cli

@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
 #ifdef TWISTFIT_HAVE_ANALYSIS
   twistfit::cli::SetupFit(app, &exit_code);
 #endif
+#ifdef TWISTFIT_HAVE_BATCH
+  twistfit::cli::SetupBatch(app, &exit_code);
+  twistfit::cli::SetupMerge(app, &exit_code);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

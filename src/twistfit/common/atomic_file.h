@@ -4,13 +4,32 @@
 // flushes, then renames over `path`, so a reader never sees a half-written file and a failed
 // run leaves no output behind. Throws std::runtime_error naming the path on any failure
 // (and removes the temporary file).
+//
+// AtomicFile is the streaming form, for outputs too large to hold in memory (a batch's
+// summaries): Write() appends to the temporary file, Commit() flushes and renames; destroyed
+// without Commit() (an exception, an early return) it removes the temporary file.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <string_view>
 
 namespace twistfit {
 
 void WriteFileAtomically(const std::string& path, std::string_view content);
+
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);  // throws std::runtime_error when it cannot open
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  void Write(std::string_view bytes);  // throws std::runtime_error on a write error
+  void Commit();                       // flush, close, rename over the path
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+};
 
 }  // namespace twistfit

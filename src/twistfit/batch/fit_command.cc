@@ -1,0 +1,270 @@
+// The batch's `fit` command: read the export, build the tests (analysis/test_data.h), fit
+// (analysis::FitTorsion) and keep the JSON report (analysis::ToJson) with the summary fields
+// taken from it, so that the summary follows the report's contract (docs/cli.md, fit) and
+// whatever statuses the fit gives.
+//
+// The option mapping is the batch's own thin copy of the fit command's (apps/twistfit/cmd_fit.cc):
+// the same names, syntax and units; a manifest cell holds what the flag would.
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/batch/command.h"
+#include "twistfit/common/error.h"
+#include "twistfit/common/units.h"
+#include "twistfit/io/reader.h"
+
+namespace twistfit::batch {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+struct FitJob {
+  std::string step;
+  std::optional<double> P;
+  analysis::TorsionFitOptions fit;
+};
+
+Dimension DimensionOf(const std::string& name) {
+  if (name == "mu") return Dimension::kDimensionless;
+  if (name == "G") return Dimension::kPressure;
+  if (name == "eta") return Dimension::kViscosity;
+  if (name == "a") return Dimension::kLength;
+  throw UsageError("unknown parameter \"" + name + "\"; expected mu, G, eta or a");
+}
+
+analysis::ParameterSetting& SettingOf(analysis::TorsionFitOptions& o, const std::string& name) {
+  DimensionOf(name);
+  return name == "mu" ? o.mu : name == "G" ? o.G : name == "eta" ? o.eta : o.a;
+}
+
+// Splits "x;y;z" (the cell form of a repeatable flag) into its items.
+std::vector<std::string> Items(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto semi = text.find(';', start);
+    const std::string item = text.substr(start, semi == std::string::npos ? std::string::npos : semi - start);
+    if (!item.empty()) out.push_back(item);
+    if (semi == std::string::npos) break;
+    start = semi + 1;
+  }
+  return out;
+}
+
+// "KEY=VALUE" -> (KEY, VALUE), UsageError naming the option otherwise.
+std::pair<std::string, std::string> KeyValue(const std::string& item, const std::string& option) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw UsageError("--" + option + ": expected NAME=VALUE, found \"" + item + "\"");
+  return {item.substr(0, eq), item.substr(eq + 1)};
+}
+
+std::pair<double, double> Range(const std::string& text, Dimension d, const std::string& option) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw UsageError("--" + option + ": expected LO:HI, found \"" + text + "\"");
+  const double lo = ParseQuantity(text.substr(0, colon), d, option);
+  const double hi = ParseQuantity(text.substr(colon + 1), d, option);
+  if (!(lo < hi)) throw UsageError("--" + option + ": LO must be below HI, found \"" + text + "\"");
+  return {lo, hi};
+}
+
+analysis::HertzTie Hertz(const std::string& text) {
+  analysis::HertzTie h;
+  bool have_R = false, have_E = false;
+  for (std::size_t start = 0; start < text.size();) {
+    const auto comma = text.find(',', start);
+    const auto [k, v] = KeyValue(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), "hertz");
+    if (k == "R") h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), have_R = true;
+    else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), have_E = true;
+    else if (k == "Estar") h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), have_E = true;
+    else throw UsageError("--hertz: expected R=..., nu=... or Estar=..., found \"" + k + "\"");
+    start = comma == std::string::npos ? text.size() : comma + 1;
+  }
+  if (!have_R || !have_E || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
+    throw UsageError("--hertz: expected R=RADIUS,nu=POISSON or R=RADIUS,Estar=MODULUS, found \"" + text + "\"");
+  return h;
+}
+
+double Positive(const std::string& text, Dimension d, const std::string& option) {
+  const double v = ParseQuantity(text, d, option);
+  if (!(v > 0)) throw UsageError("--" + option + ": must be positive, found \"" + text + "\"");
+  return v;
+}
+
+void ApplyParameterItems(analysis::TorsionFitOptions& o, const std::string& option, const std::string& text) {
+  for (const auto& item : Items(text)) {
+    const auto [k, v] = KeyValue(item, option);
+    analysis::ParameterSetting& s = SettingOf(o, k);
+    if (option == "fix") s.fixed = ParseQuantity(v, DimensionOf(k), "fix " + k);
+    else if (option == "start") s.start = ParseQuantity(v, DimensionOf(k), "start " + k);
+    else std::tie(s.lower, s.upper) = Range(v, DimensionOf(k), "bounds " + k);
+  }
+}
+
+void ApplyOne(FitJob& j, const std::string& k, const std::string& v) {
+  analysis::TorsionFitOptions& o = j.fit;
+  if (k == "step") j.step = v;
+  else if (k == "P") j.P = Positive(v, Dimension::kForce, "P");
+  else if (k == "a") o.a.fixed = Positive(v, Dimension::kLength, "a");
+  else if (k == "a_sd") o.a_prior_sd = Positive(v, Dimension::kLength, "a-sd");
+  else if (k == "a_bounds") std::tie(o.a_min, o.a_max) = Range(v, Dimension::kLength, "a-bounds");
+  else if (k == "hertz") o.hertz = Hertz(v);
+  else if (k == "model") {
+    const auto m = analysis::ModelChoiceFromString(v);
+    if (!m) throw UsageError("--model: expected auto, elastic or viscoelastic, found \"" + v + "\"");
+    o.model = *m;
+  } else if (k == "ci") {
+    const auto m = fit::StringToIntervalMethod(v);
+    if (!m) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + v + "\"");
+    o.engine.interval_method = *m;
+  } else if (k == "level") {
+    const double l = ParseQuantity(v, Dimension::kDimensionless, "level");
+    if (!(l > 0 && l < 1)) throw UsageError("--level: must be in (0, 1), found \"" + v + "\"");
+    o.engine.confidence_level = l;
+  } else if (k == "evaluator") {
+    const auto ev = model::EvaluatorFromName(v);
+    if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + v + "\"");
+    o.evaluator = *ev;
+  } else if (k == "starts" || k == "seed") {
+    char* end = nullptr;
+    const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+    if (end == v.c_str() || *end != '\0' || (k == "starts" && (n < 1 || n > 1000)))
+      throw UsageError("--" + k + ": expected a whole number" + (k == "starts" ? " from 1 to 1000" : "") + ", found \"" + v + "\"");
+    if (k == "starts") o.engine.num_starts = static_cast<int>(n);
+    else o.engine.seed = n;
+  } else if (k == "fix" || k == "start" || k == "bounds") {
+    ApplyParameterItems(o, k, v);
+  } else {
+    throw UsageError("unknown option \"" + k + "\"");
+  }
+}
+
+FitJob Parse(const OptionSet& options) {
+  FitJob j;
+  for (const auto& [k, v] : options) ApplyOne(j, k, v);
+  // --a with --a-sd is a prior on a (its mean), as in `fit`.
+  if (j.fit.a_prior_sd) {
+    if (!j.fit.a.fixed) throw UsageError("--a-sd needs --a (the measured contact radius)");
+    j.fit.a_prior_mean = j.fit.a.fixed;
+    j.fit.a.fixed.reset();
+  }
+  return j;
+}
+
+std::optional<double> Number(const Json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? std::optional<double>(it->get<double>()) : std::nullopt;
+}
+
+// value / stderr / the interval (its key names the level: ci95, ci90, ...) of one report entry.
+Estimate EstimateOf(const Json& q) {
+  Estimate e{Number(q, "value"), std::nullopt, std::nullopt, Number(q, "stderr")};
+  for (const auto& [key, v] : q.items())
+    if (key.size() > 2 && key.compare(0, 2, "ci") == 0 && std::isdigit(static_cast<unsigned char>(key[2])) &&
+        v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number()) {
+      e.lo = v[0].get<double>();
+      e.hi = v[1].get<double>();
+    }
+  return e;
+}
+
+void SummaryFromReport(const Json& report, SampleResult& r) {
+  const Json& params = report.contains("parameters") ? report["parameters"] : Json::object();
+  const Json& derived = report.contains("derived") ? report["derived"] : Json::object();
+  for (std::size_t k = 0; k < kQuantities.size(); ++k) {
+    const char* name = kQuantities[k];
+    if (params.contains(name)) r.estimates[k] = EstimateOf(params[name]);
+    else if (derived.contains(name)) r.estimates[k] = EstimateOf(derived[name]);
+  }
+  r.sse = Number(report, "sse");
+  if (report.contains("n") && report["n"].is_number_integer()) r.n = report["n"].get<std::int64_t>();
+  if (report.contains("model") && report["model"].contains("name")) r.model = report["model"]["name"].get<std::string>();
+  std::string msg;
+  if (report.contains("warnings"))
+    for (const auto& w : report["warnings"]) msg += (msg.empty() ? "" : "; ") + w.get<std::string>();
+  r.message = msg;
+}
+
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+class Fit final : public SampleCommand {
+ public:
+  std::string_view name() const override { return "fit"; }
+  const std::vector<OptionSpec>& options() const override {
+    static const std::vector<OptionSpec> specs = {
+        {"step", "Step to fit: number or exact name (default: every step with angle and torque)"},
+        {"P", "Normal force, overriding the file's channel (e.g. 20N)"},
+        {"a", "Measured contact radius (fixed, or the mean of a prior with a_sd)"},
+        {"a_sd", "Standard uncertainty of a (Gaussian prior)"},
+        {"a_bounds", "Range of a, LO:HI (e.g. 4mm:7mm)"},
+        {"hertz", "Tie a to the load by Hertz: R=RADIUS,Estar=MODULUS (or R=..,nu=..)"},
+        {"model", "auto|elastic|viscoelastic"},
+        {"ci", "Interval method: wald|profile|bootstrap"},
+        {"level", "Confidence level (default 0.95)"},
+        {"evaluator", "Force the master-curve evaluator: exact|fast|lubkin|series"},
+        {"starts", "Number of solver starts (multi-start)"},
+        {"seed", "Seed of multi-start and bootstrap"},
+        {"fix", "Hold a parameter: NAME=VALUE", true},
+        {"bounds", "Bounds of a parameter: NAME=LO:HI", true},
+        {"start", "Start value: NAME=VALUE", true}};
+    return specs;
+  }
+  void Check(const OptionSet& options) const override { Parse(options); }
+  SampleResult Run(std::string_view bytes, const std::string& path, const OptionSet& options) const override;
+};
+
+SampleResult Fit::Run(std::string_view bytes, const std::string& path, const OptionSet& options) const {
+  SampleResult r;
+  const FitJob job = Parse(options);
+  const auto t0 = Clock::now();
+  std::vector<analysis::TorsionTest> tests;
+  try {
+    io::ReadOptions ro;
+    ro.step = job.step;
+    const io::Dataset ds = io::ReadBuffer(bytes, path, ro);
+    try {
+      tests = analysis::TestsFromDataset(ds, job.step, job.P);
+    } catch (const std::exception& e) {
+      r.status = "invalid_input", r.message = e.what();
+    }
+  } catch (const std::exception& e) {
+    r.status = "unreadable", r.message = e.what();
+  }
+  const auto t1 = Clock::now();
+  r.read_s = Seconds(t0, t1);
+  if (!r.message.empty()) return r;
+  try {
+    const analysis::TorsionFitResult fit = analysis::FitTorsion(tests, job.fit);
+    if (fit.status == "invalid") {  // what `fit` reports as bad usage (exit 2)
+      r.status = "invalid_input", r.message = fit.core.message;
+      r.work_s = Seconds(t1, Clock::now());
+      return r;
+    }
+    const Json report = analysis::ToJson(fit, {path});
+    r.status = fit.status;
+    SummaryFromReport(report, r);
+    r.report = report.dump();
+    r.curve = Decimate(fit.fitted_beta, fit.fitted_torque, fit.fitted);
+  } catch (const UsageError& e) {  // the data contradict the options, too few points
+    r.status = "invalid_input", r.message = e.what();
+  } catch (const std::exception& e) {
+    r.status = "error", r.message = e.what();
+  }
+  r.work_s = Seconds(t1, Clock::now());
+  return r;
+}
+
+}  // namespace
+
+const SampleCommand& FitCommand() {
+  static const Fit fit;
+  return fit;
+}
+
+}  // namespace twistfit::batch

@@ -1,0 +1,92 @@
+// twistfit/batch/store.h — the results store of a batch: DIR/results.sqlite (SQLite, WAL).
+//
+// Tables:
+//   results(key PRIMARY KEY, command, content_hash, file, options, status, message, summary,
+//           report, curve) — one row per finished sample, committed as it finishes. key =
+//           SHA-256 of (result schema, command, the file's content hash, its name as written in
+//           the manifest (messages name it), the effective options). A result is reused whenever
+//           the same key comes up again: a rerun, a resumed run, another manifest.
+//   samples(idx PRIMARY KEY, sample, grp, file, result_key) — the current run's samples (its
+//           shard's), in manifest order; result_key is set when the sample's result is known.
+//   meta(name PRIMARY KEY, value) — schema, command, manifest id, shard "K/N", total samples.
+// Durability: journal_mode=WAL, synchronous=NORMAL: a committed row survives the process being
+// killed at any moment (SIGKILL); only a power loss may drop the last commits. One Store object
+// is shared by the runner's threads (a mutex serialises the calls); two processes writing one
+// store at once are not supported (SQLite would serialise them, the samples table would not).
+// Errors: StoreError (an unusable DIR: not SQLite, another schema, a full disk) -> exit 2.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "twistfit/batch/manifest.h"
+#include "twistfit/batch/result.h"
+
+struct sqlite3;
+
+namespace twistfit::batch {
+
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kResultSchema = "twistfit.batch/1";
+
+struct RunInfo {
+  std::string command, manifest_id;
+  std::size_t shard_k = 1, shard_n = 1, total = 0;  // total: samples in the whole manifest
+};
+
+// One sample joined with its stored result (status "not_run" when it has none yet).
+struct SampleRow {
+  std::size_t idx = 0;
+  std::string sample, group, file;
+  bool has_result = false;
+  std::string summary, report;  // SummaryText, the command's report
+};
+
+class Store {
+ public:
+  explicit Store(const std::string& path);  // opens or creates; StoreError when unusable
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  // Replaces the samples table and the meta entries with this run's (one transaction).
+  void BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples);
+  std::optional<RunInfo> Info();  // of the last BeginRun; nullopt for a new store
+
+  // Marks sample idx as having the stored result `key` and returns its status; nullopt (and no
+  // change) when there is no such result.
+  std::optional<std::string> AttachIfStored(std::size_t idx, const std::string& key);
+  // Stores a result and attaches it to sample idx, in one committed transaction.
+  void Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
+           const std::string& command, const std::string& options, const SampleResult& r);
+
+  // Every sample in manifest order, with its result's text.
+  void ForEachSample(const std::function<void(const SampleRow&)>& f);
+  // The curve of every sample of `group` whose status is ok, in manifest order.
+  void ForEachCurve(const std::string& group, const std::function<void(const std::string& sample, const Curve&)>& f);
+
+  // merge: replaces the samples with those of the shard stores, copies their results (a result
+  // already here is kept: same key, same result) and sets `merged` as this store's meta.
+  void MergeFrom(const RunInfo& merged, const std::vector<std::string>& shard_stores);
+
+ private:
+  void Exec(const char* sql);
+  sqlite3* db_ = nullptr;
+  std::string path_;
+  std::mutex mu_;
+};
+
+// The key of a result (see the table above).
+std::string ResultKey(const std::string& command, const std::string& content_hash, const std::string& file,
+                      const std::string& options);
+
+}  // namespace twistfit::batch

@@ -1,0 +1,146 @@
+// Protects the batch layer's pieces against references that do not come from its code:
+// - SHA-256 (the store's key) against the FIPS 180-2 appendix B digests, whole and fed in pieces;
+// - the group statistics against closed forms: mean/sd/t-interval of a small sample with the
+//   t quantile from R (qt(0.975, 4) = 2.7764451051977987); DerSimonian-Laird with equal
+//   standard errors s, where tau^2 = sd^2 - s^2 exactly, and tau = 0 when the spread is below
+//   the measurement error; the random-effects mean equals the plain mean for equal weights;
+// - the manifest's errors: file:line:col for an unknown column, no file column, a sample named
+//   twice, a ragged row; quoted cells; paths relative to the manifest;
+// - CSV cells quoted as RFC 4180 says.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "twistfit/batch/command.h"
+#include "twistfit/batch/group_stats.h"
+#include "twistfit/batch/manifest.h"
+#include "twistfit/batch/sha256.h"
+#include "twistfit/batch/summary.h"
+#include "twistfit/common/error.h"
+
+namespace twistfit::batch {
+namespace {
+
+TEST(Sha256, Fips180Vectors) {
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  Sha256 h;  // a million 'a', fed in uneven pieces (the block buffering)
+  const std::string piece(997, 'a');
+  std::size_t left = 1000000;
+  while (left > 0) {
+    const std::size_t n = std::min(left, piece.size());
+    h.Update(std::string_view(piece).substr(0, n));
+    left -= n;
+  }
+  EXPECT_EQ(h.HexDigest(), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+}
+
+TEST(GroupStats, MeanSdAndTInterval) {
+  const double y[] = {0.25, 0.27, 0.26, 0.30, 0.28};
+  GroupAccumulator acc;
+  for (double v : y) acc.Add(v, std::nullopt);
+  const GroupStatistics g = acc.Finish();
+  // By hand: mean 0.272, deviations -0.022 -0.002 -0.012 0.028 0.008, sum of squares 0.00148.
+  const double sd = std::sqrt(0.00148 / 4), h = 2.7764451051977987 * sd / std::sqrt(5.0);
+  EXPECT_EQ(g.n, 5u);
+  EXPECT_NEAR(*g.mean, 0.272, 1e-15);
+  EXPECT_NEAR(*g.sd, sd, 1e-15);
+  EXPECT_NEAR(*g.ci_lo, 0.272 - h, 1e-14);
+  EXPECT_NEAR(*g.ci_hi, 0.272 + h, 1e-14);
+  EXPECT_FALSE(g.tau) << "no standard errors: no random-effects estimate";
+}
+
+GroupStatistics WithSe(const std::vector<double>& y, double se) {
+  GroupAccumulator acc;
+  for (double v : y) acc.Add(v, se);
+  for (double v : y) acc.AddSecondPass(v, se);
+  return acc.Finish();
+}
+
+TEST(GroupStats, DerSimonianLairdEqualErrorsClosedForm) {
+  // Equal s_i = s: Q = (k-1) sd^2/s^2, C = (k-1)/s^2, so tau^2 = sd^2 - s^2 when positive.
+  const std::vector<double> y = {3.1e6, 3.5e6, 3.3e6, 3.9e6, 3.2e6, 3.6e6};  // Pa: the shifted sums matter
+  const double se = 1.0e5;
+  const GroupStatistics g = WithSe(y, se);
+  ASSERT_TRUE(g.tau && g.sd && g.re_mean && g.re_se && g.pi_lo);
+  EXPECT_NEAR(*g.tau * *g.tau, *g.sd * *g.sd - se * se, 1e-9 * *g.sd * *g.sd);
+  EXPECT_NEAR(*g.re_mean, *g.mean, 1e-9) << "equal weights: the weighted mean is the mean";
+  // se(theta) = sqrt((s^2 + tau^2)/k) = sd/sqrt(k) for equal errors.
+  EXPECT_NEAR(*g.re_se, *g.sd / std::sqrt(6.0), 1e-9 * *g.sd);
+  EXPECT_NEAR(*g.I2, 1 - se * se / (*g.sd * *g.sd), 1e-12);
+  const double hp = 2.7764451051977987 * std::sqrt(*g.tau * *g.tau + *g.re_se * *g.re_se);  // t_{k-2}, k = 6
+  EXPECT_NEAR(*g.pi_hi - *g.re_mean, hp, 1e-6);
+}
+
+TEST(GroupStats, NoSpreadBeyondTheMeasurementError) {
+  const GroupStatistics g = WithSe({0.27, 0.271, 0.269, 0.2705}, 0.01);
+  ASSERT_TRUE(g.tau);
+  EXPECT_EQ(*g.tau, 0.0) << "Q < k - 1: tau^2 is truncated at 0";
+  EXPECT_EQ(*g.I2, 0.0);
+}
+
+struct TempDir {
+  std::filesystem::path path;
+  TempDir() : path(std::filesystem::path(::testing::TempDir()) / ("twistfit_manifest_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() { std::filesystem::remove_all(path); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+    return (path / name).string();
+  }
+};
+
+std::string ErrorOf(const std::string& path) {
+  try {
+    ReadManifest(path, FitCommand());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Manifest, ErrorsNameFileLineAndColumn) {
+  TempDir d;
+  const std::string unknown = d.Write("u.csv", "sample,file,colour\nx,x.txt,red\n");
+  EXPECT_EQ(ErrorOf(unknown).rfind(unknown + ":1:3: unknown column \"colour\"", 0), 0u) << ErrorOf(unknown);
+  const std::string nofile = d.Write("n.csv", "sample,group\nx,g\n");
+  EXPECT_NE(ErrorOf(nofile).find(nofile + ":1: expected the columns sample and file, found no file column"),
+            std::string::npos) << ErrorOf(nofile);
+  const std::string dup = d.Write("d.csv", "sample,file\n# comment\nx,a.txt\n\ny,b.txt\nx,c.txt\n");
+  EXPECT_EQ(ErrorOf(dup).rfind(dup + ":6:1: sample \"x\" is named twice", 0), 0u) << ErrorOf(dup);
+  const std::string ragged = d.Write("r.csv", "sample,file\nx,a.txt,5mm\n");
+  EXPECT_EQ(ErrorOf(ragged).rfind(ragged + ":2:3: expected 2 cells", 0), 0u) << ErrorOf(ragged);
+}
+
+TEST(Manifest, QuotedCellsOptionsAndRelativePaths) {
+  TempDir d;
+  const std::string m = d.Write("m.csv", "sample,file,group,a,bounds\n\"s, 1\",sub/a.txt,gala,5mm,\"mu=0.1:1;G=1e5:1e8\"\ns2,/abs/b.txt,,,\n");
+  const Manifest man = ReadManifest(m, FitCommand());
+  ASSERT_EQ(man.samples.size(), 2u);
+  EXPECT_EQ(man.samples[0].sample, "s, 1");
+  EXPECT_EQ(man.samples[0].path, (d.path / "sub/a.txt").string());
+  EXPECT_EQ(man.samples[0].group, "gala");
+  const OptionSet want = {{"a", "5mm"}, {"bounds", "mu=0.1:1;G=1e5:1e8"}};
+  EXPECT_EQ(man.samples[0].options, want);
+  EXPECT_EQ(man.samples[1].path, "/abs/b.txt");
+  EXPECT_TRUE(man.samples[1].options.empty());
+  EXPECT_EQ(man.samples[1].line, 3u);
+  FitCommand().Check(Override({{"a", "4mm"}}, man.samples[0].options));  // parses
+  EXPECT_THROW(FitCommand().Check({{"a", "5xx"}}), UsageError);
+  EXPECT_THROW(FitCommand().Check({{"bounds", "mu=1:0.1"}}), UsageError);
+}
+
+TEST(Summary, CsvCellsQuotedPerRfc4180) {
+  EXPECT_EQ(CsvCell("plain"), "plain");
+  EXPECT_EQ(CsvCell("a,b"), "\"a,b\"");
+  EXPECT_EQ(CsvCell("say \"x\""), "\"say \"\"x\"\"\"");
+  EXPECT_EQ(CsvCell("two\nlines"), "\"two\nlines\"");
+}
+
+}  // namespace
+}  // namespace twistfit::batch
