@@ -112,9 +112,8 @@ int RunBatch(const BatchCliOptions& c) {
 
 }  // namespace
 
-void SetupBatch(CLI::App& app, int* exit_code) {
+void SetupBatch(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<BatchCliOptions>();
-  CLI::App* sub = app.add_subcommand("batch", "Fit many samples (a manifest or a directory) into a results store");
   sub->add_option("input", opt->input, "MANIFEST.csv (sample,file[,group][,option...]) or a directory of exports")->required();
   sub->add_option("--out", opt->out, "Output directory (results.sqlite, summary.csv, summary.jsonl, groups.csv, plots/)")
       ->required();

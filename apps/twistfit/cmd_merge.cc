@@ -61,9 +61,8 @@ int RunMerge(const MergeCliOptions& c) {
 
 }  // namespace
 
-void SetupMerge(CLI::App& app, int* exit_code) {
+void SetupMerge(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<MergeCliOptions>();
-  CLI::App* sub = app.add_subcommand("merge", "Combine the shard outputs of one batch (--shard K/N) into one directory");
   sub->add_option("shards", opt->shards, "The shards' --out directories")->required();
   sub->add_option("--out", opt->out, "Output directory (the same files as one unsharded run)")->required();
   sub->add_flag("--no-plots", opt->no_plots, "Do not draw the per-group plots");
