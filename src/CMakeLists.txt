@@ -1,9 +1,9 @@
 # One library per layer: common <- model <- io, fit (generic engine) <- analysis (torsion fits)
-# <- batch (many samples, the results store).
+# <- batch (many samples, the results store); model <- dem.
 # Apps link them; tests link them too.
 option(TWISTFIT_WITH_IO "Build the ingest layer (inspect, convert, fit)" ON)
 option(TWISTFIT_WITH_FIT "Build the fitting layer (fit)" ON)
-foreach(layer common model io fit analysis batch)
+foreach(layer common model io fit analysis batch dem)
   string(TOUPPER ${layer} LAYER)
   if(DEFINED TWISTFIT_WITH_${LAYER} AND NOT TWISTFIT_WITH_${LAYER})
     continue()

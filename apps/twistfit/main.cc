@@ -26,6 +26,8 @@ constexpr Command kCommands[] = {
      twistfit::cli::SetupBatch},
     {"merge", "combine the shard outputs of one batch (--shard K/N) into one directory", twistfit::cli::SetupMerge},
 #endif
+    {"dem", "contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM), with each twisting law's error",
+     twistfit::cli::SetupDem},
 };
 
 }  // namespace
