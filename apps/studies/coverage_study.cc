@@ -41,6 +41,7 @@
 #include <thread>
 #include <vector>
 
+#include "study_pool.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/common/heap.h"
 #include "twistfit/model/torsion.h"
@@ -235,13 +236,7 @@ void RunReplicate(const Config& c, int rep, Replicate* out) {
   }
 }
 
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using twistfit::studies::Median;
 
 // Robust sd: 1.4826 x the median absolute deviation (a few wild estimates do not dominate it).
 double RobustSd(const std::vector<double>& v) {
@@ -306,40 +301,11 @@ int main(int argc, char** argv) {
     Usage();
     return 2;
   }
-  int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min(threads, c.replicates);
   const int N = c.replicates;
   std::vector<Replicate> reps(static_cast<std::size_t>(N));
-  std::atomic<int> next{0}, done{0};
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k)
-    pool.emplace_back([&] {
-      for (int r; (r = next.fetch_add(1)) < N;) {
-        RunReplicate(c, r, &reps[r]);
-        done.fetch_add(1);
-      }
-    });
-  // Progress on stderr: a rewritten line on a terminal, a line per 10 % otherwise (logs).
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  int last_decile = 0;
-  while (done.load() < N) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(tty ? 250 : 1000));
-    if (!c.progress) continue;
-    const int d = done.load();
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double eta = d > 0 ? el * (N - d) / d : 0;
-    if (tty) {
-      std::fprintf(stderr, "\rcoverage study: %d/%d replicates (%.0f %%), %.0f s elapsed, ~%.0f s left   ", d, N,
-                   100.0 * d / N, el, eta);
-    } else if (10 * d / N > last_decile) {
-      last_decile = 10 * d / N;
-      std::fprintf(stderr, "coverage study: %d/%d replicates, %.0f s elapsed, ~%.0f s left\n", d, N, el, eta);
-    }
-  }
-  for (auto& th : pool) th.join();
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (c.progress) std::fprintf(stderr, "%scoverage study: %d replicates in %.1f s\n", tty ? "\n" : "", N, elapsed);
+  int threads = 0;
+  const double elapsed = twistfit::studies::RunPool(
+      N, c.threads, c.progress, "coverage study", "replicates", [&](int r) { RunReplicate(c, r, &reps[r]); }, &threads);
 
   // ------------------------------------------------------------------------------------------
   const double sigma = c.sigma_frac * Truth(3);

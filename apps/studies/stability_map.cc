@@ -36,6 +36,7 @@
 
 #include "fit_verdict.h"  // tests/analysis
 #include "stability_cells.h"
+#include "study_pool.h"
 #include "twistfit/common/atomic_file.h"
 #include "twistfit/common/heap.h"
 
@@ -106,13 +107,7 @@ Record FitOne(const st::Cell& cell, unsigned seed) {
   return rec;
 }
 
-double Median(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using twistfit::studies::Median;
 
 // What the report and the plot show of one cell.
 struct Summary {
@@ -301,38 +296,12 @@ int main(int argc, char** argv) {
     for (int r = 0; r < n; ++r) items.emplace_back(i, r);
   }
   const int N = static_cast<int>(items.size());
-  int threads = c.threads > 0 ? c.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, N));
-  std::atomic<int> next{0}, done{0};
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k)
-    pool.emplace_back([&] {
-      for (int j; (j = next.fetch_add(1)) < N;) {
+  twistfit::studies::RunPool(
+      N, c.threads, c.progress, "stability map", "fits",
+      [&](int j) {
         const auto [i, r] = items[static_cast<std::size_t>(j)];
         recs[i][static_cast<std::size_t>(r)] = FitOne(cells[i], ReplicateSeed(c, cells[i], r));
-        done.fetch_add(1);
-      }
-    });
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  int last_decile = 0;
-  while (done.load() < N) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(tty ? 250 : 1000));
-    if (!c.progress) continue;
-    const int d = done.load();
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double left = d > 0 ? el * (N - d) / d : 0;
-    if (tty) {
-      std::fprintf(stderr, "\rstability map: %d/%d fits (%.0f %%), %.0f s elapsed, ~%.0f s left   ", d, N, 100.0 * d / N, el, left);
-    } else if (10 * d / N > last_decile) {
-      last_decile = 10 * d / N;
-      std::fprintf(stderr, "stability map: %d/%d fits, %.0f s elapsed, ~%.0f s left\n", d, N, el, left);
-    }
-  }
-  for (auto& th : pool) th.join();
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (c.progress) std::fprintf(stderr, "%sstability map: %d fits in %.1f s on %d threads\n", tty ? "\n" : "", N, elapsed, threads);
-
+      });
   if (c.detail)
     for (std::size_t i = 0; i < cells.size(); ++i)
       for (const auto& r : recs[i]) {
