@@ -9,11 +9,7 @@
 namespace twistfit::cli {
 namespace {
 
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string Num(double v) { return HumanNumber(v, 6); }
 
 std::string Unit(const std::string& name) {
   const std::string base = name.substr(0, name.find('_'));
@@ -68,6 +64,12 @@ std::string BootstrapLine(const analysis::TorsionFitResult& r, const analysis::T
 }
 
 }  // namespace
+
+std::string HumanNumber(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
 
 std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests,
                            const analysis::TorsionFitOptions& o) {

@@ -6,20 +6,13 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "fit_examples.h"
 #include "run.h"
 
 namespace twistfit {
 namespace {
 
-using testing::RunTwistfit;
-const std::string kSlow = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_slow.txt";
-const std::string kFast = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_fast.txt";
-
-nlohmann::json FitJson(const std::string& args, int expected_exit = 0) {
-  const auto r = RunTwistfit("fit " + args + " --json -");
-  EXPECT_EQ(r.exit_code, expected_exit) << r.err;
-  return nlohmann::json::parse(r.out);
-}
+using namespace twistfit::testing;  // RunTwistfit, FitJson, kSlow, kFast
 
 void ExpectCovers(const nlohmann::json& p, double truth, const char* name) {
   ASSERT_TRUE(p.contains("ci95")) << name << ": " << p.dump();

@@ -19,14 +19,13 @@
 #include <set>
 #include <sstream>
 
+#include "fit_examples.h"
 #include "run.h"
 
 namespace twistfit {
 namespace {
 
-using testing::RunTwistfit;
-const std::string kSlow = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_slow.txt";
-const std::string kFast = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_fast.txt";
+using namespace twistfit::testing;  // RunTwistfit, FitJson, kSlow, kFast
 
 std::string Temp(const std::string& name) {
   return ::testing::TempDir() + "fit_plot_" + std::to_string(::getpid()) + "_" + name;
@@ -134,8 +133,7 @@ TEST(FitPlot, FitLineIsDrawnInTwistOrder) {
     rows[i][2] = std::to_string(std::stod(rows[i][2]) + (i % 2 ? 6e-4 : -6e-4));
   const std::string csv = Temp("jitter.csv");
   WriteRows(csv, rows);
-  const auto j = RunTwistfit("fit '" + csv + "' --a 5mm --json -");
-  ASSERT_EQ(nlohmann::json::parse(j.out)["tests"][0]["points_fitted"], 301) << j.err;
+  ASSERT_EQ(FitJson("'" + csv + "' --a 5mm")["tests"][0]["points_fitted"], 301);
   const std::string svg = Plot("'" + csv + "' --a 5mm", "jitter.svg");
   std::filesystem::remove(csv);
   // The fit line is the second element of the first panel; its longest polyline is the curve.
