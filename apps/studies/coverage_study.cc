@@ -2,7 +2,7 @@
 // (issue 4). Not a unit test: it prints a markdown report (scripts/coverage_study.sh writes it
 // to data/figures/coverage.md).
 //
-// Truth: the seed's Fig. 3 parameters (docs/model.md), mu = 0.27, G = 3.42 MPa, eta = 6658 Pa s,
+// Truth: the seed's Fig. 3 parameters (../shared/docs/model.md), mu = 0.27, G = 3.42 MPa, eta = 6658 Pa s,
 // a = 5 mm, P = 20.05 N. The contact radius is given (options.a.fixed = truth, the CLI's --a 5mm)
 // so that mu, G, eta are identifiable; the model is forced viscoelastic.
 // Experiments (each `--points` points, data made with the exact evaluator):

@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
+#include "twistfit/common/names.h"
 #include "twistfit/model/torsion.h"
 
 namespace twistfit::cli {
@@ -51,14 +52,7 @@ std::vector<double> ParseBetaRange(const std::string& text) {
 
 std::vector<double> ParseBetaList(const std::string& text) {
   std::vector<double> beta;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto comma = text.find(',', start);
-    const auto item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    beta.push_back(ParseQuantity(item, Dimension::kAngle, "beta-list"));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
+  for (std::string_view item : SplitList(text)) beta.push_back(ParseQuantity(item, Dimension::kAngle, "beta-list"));
   return beta;
 }
 
@@ -83,7 +77,9 @@ int RunPredict(const PredictOptions& o) {
   if (!(P >= 0) || !std::isfinite(P)) throw UsageError("--P: must be >= 0 and finite");
   if (!std::isfinite(omega)) throw UsageError("--omega: must be finite");
   const auto ev = model::EvaluatorFromName(o.evaluator);
-  if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + o.evaluator + "\"");
+  if (!ev)
+    throw UsageError("--evaluator: expected " + JoinNames<model::Evaluator>(model::kEvaluators, ", ", " or ") +
+                     ", found \"" + o.evaluator + "\"");
   if (o.beta_range.empty() == o.beta_list.empty())
     throw UsageError("give exactly one of --beta LO:HI:N and --beta-list v1,v2,...");
   const std::vector<double> beta = o.beta_range.empty() ? ParseBetaList(o.beta_list) : ParseBetaRange(o.beta_range);
@@ -126,7 +122,7 @@ void SetupPredict(CLI::App* sub, int* exit_code) {
   sub->add_option("--omega", opt->omega.text, "Constant twist rate (e.g. 0.1rad/s)")->capture_default_str();
   sub->add_option("--beta", opt->beta_range, "Twist grid LO:HI:N (N points, inclusive; rad or with unit)");
   sub->add_option("--beta-list", opt->beta_list, "Twist angles v1,v2,... (rad or with unit)");
-  sub->add_option("--evaluator", opt->evaluator, "Master-curve evaluator: exact|fast|lubkin|series")
+  sub->add_option("--evaluator", opt->evaluator, "Master-curve evaluator: " + JoinNames<model::Evaluator>(model::kEvaluators, "|"))
       ->capture_default_str();
   sub->add_option("-o,--output", opt->output, "Write the CSV here instead of stdout (atomically)");
   sub->callback([opt, exit_code] { *exit_code = RunPredict(*opt); });

@@ -1,2 +1,3 @@
-# common: every row of the units table against its definition; atomic writes under a fault.
-twistfit_add_test(test_common SOURCES test_units.cc test_atomic_file.cc LIBS twistfit::common)
+# common: every row of the units table against its definition; atomic writes under a fault;
+# the name tables and list splitting; the header rules of ARCHITECTURE.md.
+twistfit_add_test(test_common SOURCES test_units.cc test_atomic_file.cc test_architecture.cc test_names.cc LIBS twistfit::common)

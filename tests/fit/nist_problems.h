@@ -1,7 +1,7 @@
 // tests/fit/nist_problems.h — the NIST StRD nonlinear regression problems as fit::Problem.
 //
 // Reader for the files as NIST distributes them (CRLF, trailing spaces; layout and traps in
-// /work/shared/nist/README.md). Residuals are r_i = y_i - f(x_i; b) (Nelson: log(y_i) - f, trap 2)
+// ../shared/nist/README.md). Residuals are r_i = y_i - f(x_i; b) (Nelson: log(y_i) - f, trap 2)
 // with the exact Jacobian from forward-mode automatic differentiation (ceres::Jet), so the
 // engine sees an analytic Jacobian without 27 hand-written derivative sets.
 #pragma once

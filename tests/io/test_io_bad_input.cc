@@ -1,4 +1,4 @@
-// One test per row of /work/shared/docs/bad-input.md, pinning the decision and the exact message
+// One test per row of ../shared/docs/bad-input.md, pinning the decision and the exact message
 // (FILE:LINE:COL: expected ..., found ... [dialect]). Line and column numbers are worked out by
 // hand from the literal input (1-based physical line, 1-based field).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The four real exports in /work/shared/samples. Expected values are read off the files by eye
+// The four real exports in ../shared/samples (TWISTFIT_SHARED_DIR). Expected values are read off the files by eye
 // (line numbers given) and converted by hand; the files are never copied into the repository.
 #include <gtest/gtest.h>
 

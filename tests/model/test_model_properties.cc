@@ -1,7 +1,7 @@
 // Properties every master-curve evaluator must satisfy (limits, symmetry, derivatives, the
 // scaling law), and the twist-moment layer built on it: analytic gradient against central
 // differences, the identifiability family, Hertz relations, the Masing rule.
-// Independent references: closed-form limits from docs/model.md (f(0) = 0, f'(0) = 16/3,
+// Independent references: closed-form limits from ../shared/docs/model.md (f(0) = 0, f'(0) = 16/3,
 // f''(0) = -128/3, f(inf) = 3 pi/16), the seed's Eqs. 2-4, and finite differences.
 #include <gtest/gtest.h>
 
@@ -37,7 +37,7 @@ TEST_P(EvaluatorProperties, LimitsAtFullStickAndFullSlip) {
   const MasterPoint big = EvaluateMaster(e, 1e300);
   EXPECT_EQ(big.f, kFullSlipF);
   EXPECT_EQ(big.dfdx, 0.0);
-  // 3 pi/16 is reached to double precision by x ~ 3.3 (docs/model.md).
+  // 3 pi/16 is reached to double precision by x ~ 3.3 (../shared/docs/model.md).
   EXPECT_NEAR(EvaluateMaster(e, 3.4).f, kFullSlipF, kEps);
 }
 
@@ -121,11 +121,11 @@ TEST(EllipticFromComplementaryModulus, KnownValues) {
 
 // ---- the twist moment -------------------------------------------------------------------------
 
-const Params kFig3{0.27, 3.42e6, 6658.0, 5e-3};  // the seed's Fig. 3 (docs/model.md)
+const Params kFig3{0.27, 3.42e6, 6658.0, 5e-3};  // the seed's Fig. 3 (../shared/docs/model.md)
 constexpr double kFig3P = 20.05;
 
 TEST(TwistMoment, Fig3Plateau) {
-  // docs/model.md: mu P a = 0.0271 N m, plateau 15.9 mN m, twist scale 0.063 rad.
+  // ../shared/docs/model.md: mu P a = 0.0271 N m, plateau 15.9 mN m, twist scale 0.063 rad.
   EXPECT_NEAR(kFig3.mu * kFig3P * kFig3.a, 0.0271, 5e-5);
   EXPECT_NEAR(FullSlipTorque(kFig3.mu, kFig3P, kFig3.a), 0.0159, 5e-5);
   EXPECT_NEAR(kFig3.mu * kFig3P / (kFig3.G * kFig3.a * kFig3.a), 0.063, 5e-4);
@@ -168,7 +168,7 @@ TEST(TwistMoment, GradientMatchesCentralDifferences) {
 }
 
 TEST(TwistMoment, IdentifiabilityFamilyGivesTheSameCurve) {
-  // (mu/l, G/l^3, eta/l^3, l a) leaves M(beta) unchanged for every l (docs/model.md).
+  // (mu/l, G/l^3, eta/l^3, l a) leaves M(beta) unchanged for every l (../shared/docs/model.md).
   for (const double l : {0.5, 1.7, 3.0}) {
     const Params q{kFig3.mu / l, kFig3.G / (l * l * l), kFig3.eta / (l * l * l), kFig3.a * l};
     for (const double beta : {1e-3, 0.03, 0.1, 0.5}) {

@@ -4,7 +4,7 @@
 // `InputError` (thrown at the point of detection and caught once, in apps/twistfit/main.cc),
 // whose what() reads `FILE:LINE:COL: what was expected, what was found`. LINE and COL are
 // 1-based; 0 means "not applicable" and is omitted from the message. Usage problems
-// (a bad option value) are `UsageError`. Both map to exit code 2 (docs/cli.md).
+// (a bad option value) are `UsageError`. Both map to exit code 2 (../shared/docs/cli.md).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // twistfit/fit/fit_json.h — FitResult as JSON.
 //
-// Keys (a superset of the `fit` keys of docs/cli.md; never NaN: an absent quantity is absent):
+// Keys (a superset of the `fit` keys of ../shared/docs/cli.md; never NaN: an absent quantity is absent):
 //   status, message, warnings, n, p, dof, sse, s2, sigma, r2?, log_likelihood, aicc?, bic,
 //   confidence_level, interval_dof, t_quantile, t_quantile_one_sided,
 //   parameters: {NAME: {value, stderr?, ci95? [lo, hi] (named ci95 whatever the level; the level

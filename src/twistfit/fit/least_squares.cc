@@ -65,12 +65,7 @@ const char* ToString(IntervalKind k) {
   return "?";
 }
 const char* ToString(IntervalMethod m) {
-  switch (m) {
-    case IntervalMethod::kWald: return "wald";
-    case IntervalMethod::kProfile: return "profile";
-    case IntervalMethod::kBootstrap: return "bootstrap";
-  }
-  return "?";
+  return NameOf<IntervalMethod>(kIntervalMethods, m).data();  // the table's literals end in NUL
 }
 const char* ToString(BoundSide b) {
   switch (b) {
@@ -81,10 +76,7 @@ const char* ToString(BoundSide b) {
   return "?";
 }
 std::optional<IntervalMethod> StringToIntervalMethod(const std::string& s) {
-  for (IntervalMethod m : {IntervalMethod::kWald, IntervalMethod::kProfile,
-                           IntervalMethod::kBootstrap})
-    if (s == ToString(m)) return m;
-  return std::nullopt;
+  return ValueOf<IntervalMethod>(kIntervalMethods, s);
 }
 
 const ParameterResult& FitResult::parameter(const std::string& name) const {

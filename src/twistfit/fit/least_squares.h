@@ -107,6 +107,8 @@
 #include <string>
 #include <vector>
 
+#include "twistfit/common/names.h"
+
 namespace twistfit::fit {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -161,6 +163,11 @@ struct Problem {
 };
 
 enum class IntervalMethod { kWald, kProfile, kBootstrap };
+// The registry of interval methods (common/names.h), shared by ToString, StringToIntervalMethod
+// and the CLI's messages.
+inline constexpr Named<IntervalMethod> kIntervalMethods[] = {{IntervalMethod::kWald, "wald"},
+                                                             {IntervalMethod::kProfile, "profile"},
+                                                             {IntervalMethod::kBootstrap, "bootstrap"}};
 enum class BootstrapKind {
   kAuto,      // block bootstrap when the residuals are significantly autocorrelated, else i.i.d.
   kResidual,  // i.i.d. resampling of the residuals
@@ -321,7 +328,7 @@ FitResult Fit(const Problem& problem, const FitOptions& options = {});
 const char* ToString(FitStatus s);         // "ok", "not_converged", "not_identifiable", ...
 const char* ToString(ParameterStatus s);   // "free", "fixed", "at_bound", "prior"
 const char* ToString(IntervalKind k);      // "none", "wald", "profile", "bootstrap_residual", ...
-const char* ToString(IntervalMethod m);    // "wald", "profile", "bootstrap"
+const char* ToString(IntervalMethod m);    // "wald", "profile", "bootstrap" (kIntervalMethods)
 const char* ToString(BoundSide b);         // "none", "lower", "upper"
 std::optional<IntervalMethod> StringToIntervalMethod(const std::string& s);
 

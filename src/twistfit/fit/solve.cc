@@ -23,7 +23,7 @@ Termination ToTermination(ceres::TerminationType t) {
   }
 }
 
-// One Ceres cost function for all residuals (docs/performance.md: one block per point costs
+// One Ceres cost function for all residuals (../shared/docs/performance.md: one block per point costs
 // ~0.7 ms of overhead per 1000 points), presented to Ceres in compressed form.
 //
 // Rows of the full problem: s = the n data residuals (+ offsets, for the bootstrap), then one

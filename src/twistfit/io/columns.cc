@@ -16,7 +16,7 @@ struct NameEntry {
   int rank;
 };
 
-// Spellings seen in exports (docs/formats.md sections 5-6) plus the French and German
+// Spellings seen in exports (../shared/docs/formats.md sections 5-6) plus the French and German
 // translations of RheoCompass. Rank: 0 the measured channel, 1 a step-relative variant, 2 an
 // oscillation or global variant, 3 transducer readings. "(cmd)" adds 10 (set-point values).
 constexpr NameEntry kNames[] = {
@@ -87,7 +87,6 @@ constexpr NameEntry kSymbols[] = {
     {"fn", Quantity::kNormalForce, 0}, {"f_n", Quantity::kNormalForce, 0},
 };
 
-std::string_view kSiNames[] = {"N.m", "rad", "rad/s", "N", "s"};
 const char* kQuantityNames[] = {"torque", "angle", "angular_velocity", "normal_force", "time", "other"};
 const char* kOptionNames[] = {"--torque-column", "--angle-column", "--velocity-column",
                               "--normal-force-column", "--time-column"};
@@ -224,7 +223,7 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
       if (scale) {
         c.quantity = matches[i]->quantity;
         c.scale = *scale;
-        c.si_unit = std::string(kSiNames[static_cast<int>(c.quantity)]);
+        c.si_unit = std::string(SiUnitName(QuantityDimension(c.quantity)));
       }
     }
   }
@@ -284,7 +283,7 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
     }
     c.quantity = quantity;
     c.scale = *scale;
-    c.si_unit = std::string(kSiNames[q]);
+    c.si_unit = std::string(SiUnitName(dim));
     c.used = true;
     used_field_[q] = chosen;
     scale_[q] = *scale;

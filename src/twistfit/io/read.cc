@@ -13,9 +13,6 @@
 namespace twistfit::io {
 namespace {
 
-constexpr std::string_view kFormats[] = {"trios-text", "trios-csv", "trios-lims", "rheocompass",
-                                         "rspace",     "rheowin",   "csv"};
-
 bool StartsWith(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
 
 bool IStartsWith(std::string_view s, std::string_view p) {
@@ -37,7 +34,66 @@ bool IsRheoWinId(std::string_view s) {  // "12|7;"
   return i > j && i < s.size() && s[i] == ';';
 }
 
-// Looks at the first lines (decoded) and names the format.
+bool ClaimsTriosLims(std::string_view line, int) {
+  return StartsWith(line, "[Version]") || StartsWith(line, "TA Instruments LIMS export") ||
+         StartsWith(line, "Variables\t") || StartsWith(line, "Data point\t");
+}
+
+bool ClaimsRheoCompass(std::string_view line, int) {
+  for (std::string_view kw : {"Interval data:", "Interval données:", "Intervalldaten:", "Interval and data points:",
+                              "Intervalle et points de données:", "Intervall und Datenpunkte:", "Interval:",
+                              "Intervall:", "Result:", "Résultat:", "Ergebnis:", "Projet:", "Project:", "Projekt:"}) {
+    if (StartsWith(line, kw) || StartsWith(line, std::string("\"") + std::string(kw))) return true;
+  }
+  return false;
+}
+
+bool ClaimsRspace(std::string_view line, int line_no) {
+  return line_no == 1 && (StartsWith(line, "Action Name;") ||
+                          line.substr(0, 200).find("Time (action)(s)") != std::string_view::npos);
+}
+
+bool ClaimsRheoWin(std::string_view line, int) { return IsRheoWinId(line); }
+
+void ReadTriosTab(ReadContext& ctx) {
+  ctx.delimiter = '\t';
+  ReadTriosText(ctx);
+}
+
+void ReadTriosComma(ReadContext& ctx) {
+  ctx.delimiter = ',';
+  ReadTriosText(ctx);
+}
+
+// The format registry: every format, in the order messages list them, with the test that a line
+// of the file's head identifies it, and its reader. A null `claims`: decided by the layout of
+// the head as a whole (trios-text / trios-csv: a "[step]" block or a "Filename" first line,
+// told apart by the delimiter) or the fallback (csv). Adding a format is one row here (and its
+// reader in internal.h).
+struct FormatEntry {
+  std::string_view name;
+  bool (*claims)(std::string_view line, int line_no);
+  void (*read)(ReadContext& ctx);
+};
+
+constexpr FormatEntry kFormats[] = {
+    {"trios-text", nullptr, ReadTriosTab},
+    {"trios-csv", nullptr, ReadTriosComma},
+    {"trios-lims", ClaimsTriosLims, ReadTriosLims},
+    {"rheocompass", ClaimsRheoCompass, ReadRheoCompass},
+    {"rspace", ClaimsRspace, ReadRspace},
+    {"rheowin", ClaimsRheoWin, ReadRheoWin},
+    {"csv", nullptr, ReadCsv},
+};
+
+const FormatEntry* FindFormat(std::string_view name) {
+  for (const auto& f : kFormats)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+// Looks at the first lines (decoded) and names the format: the first line that a format claims
+// (formats tried in registry order), else the TRIOS layout, else csv.
 std::string DetectFormat(std::string_view bytes, EncodingInfo enc, const std::string& path) {
   LineSource src(bytes.substr(0, std::min<std::size_t>(bytes.size(), 256 * 1024)), enc, path);
   std::string_view line;
@@ -50,18 +106,9 @@ std::string DetectFormat(std::string_view bytes, EncodingInfo enc, const std::st
     if (n == 1) {
       if (StartsWith(line, "Filename\t")) filename_tab = true;
       if (StartsWith(line, "Filename,")) filename_comma = true;
-      if (StartsWith(line, "Action Name;") || line.substr(0, 200).find("Time (action)(s)") != std::string_view::npos)
-        return "rspace";
     }
-    if (StartsWith(line, "[Version]") || StartsWith(line, "TA Instruments LIMS export") ||
-        StartsWith(line, "Variables\t") || StartsWith(line, "Data point\t"))
-      return "trios-lims";
-    if (IsRheoWinId(line)) return "rheowin";
-    for (std::string_view kw : {"Interval data:", "Interval données:", "Intervalldaten:", "Interval and data points:",
-                                "Intervalle et points de données:", "Intervall und Datenpunkte:", "Interval:",
-                                "Intervall:", "Result:", "Résultat:", "Ergebnis:", "Projet:", "Project:", "Projekt:"}) {
-      if (StartsWith(line, kw) || StartsWith(line, std::string("\"") + std::string(kw))) return "rheocompass";
-    }
+    for (const auto& f : kFormats)
+      if (f.claims && f.claims(line, n)) return std::string(f.name);
     if (IStartsWith(TrimView(line), "[step]") && TrimView(line).size() == 6) {
       trios_block = true;
       after_step = 0;
@@ -132,7 +179,14 @@ std::vector<std::vector<std::string>> SampleRows(const ReadContext& ctx, char de
   return out;
 }
 
-std::string_view FormatNames() { return "trios-text, trios-csv, trios-lims, rheocompass, rspace, rheowin, csv"; }
+std::string_view FormatNames() {
+  static const std::string names = [] {
+    std::string out;
+    for (const auto& f : kFormats) out += (out.empty() ? "" : ", ") + std::string(f.name);
+    return out;
+  }();
+  return names;
+}
 
 namespace {
 Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, bool mapped);
@@ -149,11 +203,8 @@ Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, cons
 
 namespace {
 Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, bool mapped) {
-  if (!options.format.empty()) {
-    bool ok = false;
-    for (auto f : kFormats) ok = ok || f == options.format;
-    if (!ok)
-      throw UsageError("--format: expected one of " + std::string(FormatNames()) + ", found \"" + options.format + "\"");
+  if (!options.format.empty() && !FindFormat(options.format)) {
+    throw UsageError("--format: expected one of " + std::string(FormatNames()) + ", found \"" + options.format + "\"");
   }
   if (options.delimiter && std::string_view(",;\t|").find(options.delimiter) == std::string_view::npos)
     throw UsageError(std::string("--delimiter: expected one of , ; TAB |, found \"") + options.delimiter + "\"");
@@ -169,20 +220,7 @@ Dataset Read(std::string_view bytes, const std::string& display_path, const Read
   src.set_release_consumed(mapped);
   ReadContext ctx(options, ds, src, bytes, enc);
   try {
-    if (ds.format == "trios-text" || ds.format == "trios-csv") {
-      ctx.delimiter = ds.format == "trios-text" ? '\t' : ',';
-      ReadTriosText(ctx);
-    } else if (ds.format == "trios-lims") {
-      ReadTriosLims(ctx);
-    } else if (ds.format == "rheocompass") {
-      ReadRheoCompass(ctx);
-    } else if (ds.format == "rspace") {
-      ReadRspace(ctx);
-    } else if (ds.format == "rheowin") {
-      ReadRheoWin(ctx);
-    } else {
-      ReadCsv(ctx);
-    }
+    FindFormat(ds.format)->read(ctx);
   } catch (const InputError& e) {
     // Errors raised below the readers (quoting, line length) do not know the dialect yet.
     if (e.message().find(" [dialect: ") != std::string::npos) throw;

@@ -1,5 +1,5 @@
 // Anton Paar RheoCompass text exports: standard ("Interval data:"), compact ("Interval:"), the
-// Excel re-save (quoted, TAB-padded, cp1252), English/French/German keywords (docs/formats.md 2a-2d).
+// Excel re-save (quoted, TAB-padded, cp1252), English/French/German keywords (../shared/docs/formats.md 2a-2d).
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -36,7 +36,7 @@ bool IsInvalidLabel(std::string_view cell) {
 }  // namespace
 
 void ReadRheoCompass(ReadContext& ctx) {
-  // Delimiter: TAB unless the keyword lines use ',' or ';' (docs/formats.md 2d).
+  // Delimiter: TAB unless the keyword lines use ',' or ';' (../shared/docs/formats.md 2d).
   const auto sample = SampleRows(ctx, '\t', 400);
   ctx.delimiter = '\t';
   for (const auto& r : sample) {

@@ -1,5 +1,5 @@
 // Thermo HAAKE RheoWin ASCII export: ';' with leading and trailing delimiters, "name in unit" or
-// "name / unit" headers, "segment|point" ids, a single space for a missing value (docs/formats.md 4).
+// "name / unit" headers, "segment|point" ids, a single space for a missing value (../shared/docs/formats.md 4).
 #include <string>
 #include <vector>
 

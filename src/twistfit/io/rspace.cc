@@ -1,5 +1,5 @@
 // Malvern/Netzsch Kinexus rSpace CSV: ';', decimal ',', "Name(unit)" headers, steps given by the
-// "Action Name" column (docs/formats.md 3). Rows are kept in file order.
+// "Action Name" column (../shared/docs/formats.md 3). Rows are kept in file order.
 #include <string>
 #include <vector>
 

@@ -1,4 +1,4 @@
-// TA Instruments TRIOS: text/CSV export ("[step]" blocks) and "Export to LIMS" (docs/formats.md 1a-1c).
+// TA Instruments TRIOS: text/CSV export ("[step]" blocks) and "Export to LIMS" (../shared/docs/formats.md 1a-1c).
 #include <string>
 #include <vector>
 

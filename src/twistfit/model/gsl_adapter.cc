@@ -1,11 +1,12 @@
-#include "gsl_adapter.h"
-
+// The GSL adapter of the model layer (declared in master_internal.h).
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include <gsl/gsl_sf_ellint.h>
 
 #include <cmath>
 #include <memory>
+
+#include "master_internal.h"
 
 namespace twistfit::model::gsl {
 namespace {

@@ -1,7 +1,7 @@
 // twistfit/model/hertz.h — Hertz normal contact of two elastic spheres (or sphere and plate).
 //
 // Units SI throughout: force N, lengths m, moduli Pa. Domain: P >= 0, R > 0, E* > 0.
-// Source: the seed paper (Eqs. 1-4) with its Eq. 2 corrected (exponent 1/3, docs/model.md);
+// Source: the seed paper (Eqs. 1-4) with its Eq. 2 corrected (exponent 1/3, ../shared/docs/model.md);
 // K. L. Johnson, Contact Mechanics (1985), Sec. 4.2.
 #pragma once
 

@@ -2,7 +2,7 @@
 //
 // After a turning point (beta*, M_e*) the elastic moment follows
 //   M_e(beta) = M_e* - 2 M_load((beta* - beta)/2)
-// (docs/model.md: the change of traction solves the loading problem with 2 mu, and
+// (../shared/docs/model.md: the change of traction solves the loading problem with 2 mu, and
 // M_load(beta; 2 mu) = 2 M_load(beta/2; mu)). With several reversals the memory rule of
 // Masing/Iwan applies: a branch that reaches the moment of an earlier, still open turning point
 // continues on the branch that was interrupted there (the loop closes). The stick radius of a

@@ -8,8 +8,6 @@
 namespace twistfit::model {
 namespace {
 
-constexpr std::string_view kNames[] = {"exact", "fast", "lubkin", "series"};
-
 MasterPoint EvaluateNonNegative(Evaluator e, double x) {
   switch (e) {
     case Evaluator::kExact: return internal::ExactMaster(x);
@@ -22,12 +20,10 @@ MasterPoint EvaluateNonNegative(Evaluator e, double x) {
 
 }  // namespace
 
-std::string_view EvaluatorName(Evaluator e) { return kNames[static_cast<int>(e)]; }
+std::string_view EvaluatorName(Evaluator e) { return NameOf<Evaluator>(kEvaluators, e); }
 
 std::optional<Evaluator> EvaluatorFromName(std::string_view name) {
-  for (int i = 0; i < 4; ++i)
-    if (kNames[i] == name) return static_cast<Evaluator>(i);
-  return std::nullopt;
+  return ValueOf<Evaluator>(kEvaluators, name);
 }
 
 MasterPoint EvaluateMaster(Evaluator e, double x) {

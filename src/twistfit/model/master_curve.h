@@ -5,7 +5,7 @@
 //   f  = M_e / (mu P a)                          dimensionless elastic moment
 //   kp = c/a                                     stick ratio, k = sqrt(1 - kp^2)
 //
-// parametric in kp (docs/model.md, seed Eqs. 10 and 12):
+// parametric in kp (../shared/docs/model.md, seed Eqs. 10 and 12):
 //   x(kp) = 3/(4 pi) (K(k) - E(k))
 //   f(kp) = (4/pi) int_kp^1 t^2 E(sqrt(1 - t^2)) dt
 //   f'(x) = (16/3) kp^3                          (so the stiffness is S_e = (16/3) G c^3)
@@ -25,7 +25,7 @@
 //            thread-safe); <= 1.7 ulp in f, <= 1.4 ulp x (1 + cond) in f'; ~13 ns. For fitting.
 //   lubkin — the seed's Eq. 10 + Eq. 12 literally: GSL K(k), E(k) from the modulus, Newton on
 //            them, GSL QAG quadrature for the two arcsin integrals. Kept to show where it fails
-//            (cancellation near full stick, no convergence for x > ~1.5): not for use.
+//            (cancellation near full stick, no convergence beyond x = 1.209): not for use.
 //   series — the corrected two-term Deresiewicz relations (Eqs. 14-18):
 //            s = 2 - sqrt(1 + 8x), f = 2/3 (1 - s^2), f' = (16/3) s/(2 - s), kp^2 = (4s - 1)/3.
 //            Valid (kp real) only for x <= 33/128; saturates at f = 2/3 (13 % above 3 pi/16)
@@ -37,11 +37,19 @@
 #include <span>
 #include <string_view>
 
+#include "twistfit/common/names.h"
+
 namespace twistfit::model {
 
 enum class Evaluator { kExact, kFast, kLubkin, kSeries };
 
-// "exact", "fast", "lubkin", "series".
+// The registry of evaluators: every one with its name, in the order messages list them. Parser,
+// printer and messages all use it (common/names.h: JoinNames(kEvaluators, ", ", " or ")).
+inline constexpr Named<Evaluator> kEvaluators[] = {
+    {Evaluator::kExact, "exact"}, {Evaluator::kFast, "fast"},
+    {Evaluator::kLubkin, "lubkin"}, {Evaluator::kSeries, "series"}};
+
+// "exact", "fast", "lubkin", "series" (NameOf / ValueOf on kEvaluators).
 std::string_view EvaluatorName(Evaluator e);
 std::optional<Evaluator> EvaluatorFromName(std::string_view name);
 // The default: the most accurate of the fast ones.

@@ -1,7 +1,7 @@
 // The `exact` evaluator: series expansions of x(kp), f(kp) about full stick and full slip,
 // summed in extended precision, with Newton for the stick ratio.
 //
-// Why not the seed's Eq. 12: it cancels catastrophically near full stick (docs/model.md).
+// Why not the seed's Eq. 12: it cancels catastrophically near full stick (../shared/docs/model.md).
 // Why not K(k), E(k) from the modulus: k = sqrt(1 - kp^2) rounds to 1 near full slip.
 // Why series: both x and f are integrals of complete elliptic integrals whose expansions
 // about m = k^2 = 0 (DLMF 19.5.1-2) and about kp = 0 (DLMF 19.12.1-2, with logarithms) can be

@@ -1,12 +1,11 @@
 // The `lubkin` evaluator: the seed paper's route, literally. Kept to show where it fails:
 // - K(k), E(k) from the modulus k = sqrt(1 - kp^2), which rounds to 1 near full slip, so the
-//   Newton solve of Eq. 10 for kp stalls (no convergence for x above ~1.5);
+//   Newton solve of Eq. 10 for kp stalls (fails now and then from x = 0.14, always beyond 1.209);
 // - Eq. 12 is a sum of terms of size ~7 that cancel to a moment of order 1 - kp near full stick.
 // Returns valid = false (and NaN) where Newton does not converge or the quadrature fails.
 #include <cmath>
 #include <numbers>
 
-#include "gsl_adapter.h"
 #include "master_internal.h"
 
 namespace twistfit::model::internal {

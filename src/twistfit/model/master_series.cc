@@ -1,5 +1,5 @@
 // The `series` evaluator: the corrected two-term Deresiewicz relations (seed Eqs. 14-18 with
-// the errata of docs/model.md), inverted in closed form:
+// the errata of ../shared/docs/model.md), inverted in closed form:
 //   s = 2 - sqrt(1 + 8x) = (1 - 3f/2)^(1/2),  f = 2/3 (1 - s^2),  kp^2 = (4s - 1)/3  (Eq. 15)
 //   f'(x) = (16/3) s/(2 - s)  (the inverse of the compliance, Eq. 18),  f'' = -(128/3)/(2 - s)^3
 // The stick radius vanishes at s = 1/4 (x = 33/128): beyond it the relations have no physical

@@ -1,6 +1,6 @@
 // twistfit/model/torsion.h — twisting moment of two viscoelastic spheres in Hertzian contact.
 //
-// Model (seed Eqs. 12, 29, 33; docs/model.md), SI units:
+// Model (seed Eqs. 12, 29, 33; ../shared/docs/model.md), SI units:
 //   x    = G a^2 beta / (mu P)
 //   M_e  = mu P a f(x)                               elastic moment           [N.m]
 //   S_e  = dM_e/dbeta = G a^3 f'(x) = (16/3) G c^3   elastic stiffness        [N.m/rad]

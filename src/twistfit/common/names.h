@@ -1,0 +1,55 @@
+// twistfit/common/names.h — one spelling per enumerator, and one way to split a list option.
+//
+// Contract: a registry is a table of {value, name} pairs (constexpr, in the order the names are
+// listed in messages). NameOf(table, v) is the printed name ("?" for a value not in the table),
+// ValueOf(table, name) the parse (exact, case-sensitive match; nullopt otherwise), and
+// JoinNames(table, ", ", " or ") the list for messages ("exact, fast, lubkin or series") or
+// JoinNames(table, "|") for help texts ("exact|fast|lubkin|series"). So a parser, a printer and
+// the messages cannot disagree.
+// SplitList("a,b,,c") = {"a", "b", "", "c"}: every item, empty ones included (the caller says
+// what an empty item means); SplitList("") = {""}. Views into `text`.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace twistfit {
+
+template <class E>
+struct Named {
+  E value;
+  std::string_view name;
+};
+
+template <class E>
+constexpr std::string_view NameOf(std::span<const Named<E>> table, E value) {
+  for (const auto& n : table)
+    if (n.value == value) return n.name;
+  return "?";
+}
+
+template <class E>
+constexpr std::optional<E> ValueOf(std::span<const Named<E>> table, std::string_view name) {
+  for (const auto& n : table)
+    if (n.name == name) return n.value;
+  return std::nullopt;
+}
+
+// The names joined by `sep`, the last two by `last_sep` (default: `sep`).
+template <class E>
+std::string JoinNames(std::span<const Named<E>> table, std::string_view sep,
+                      std::optional<std::string_view> last_sep = std::nullopt) {
+  std::string out;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (i > 0) out += (i + 1 == table.size() && last_sep) ? *last_sep : sep;
+    out += table[i].name;
+  }
+  return out;
+}
+
+std::vector<std::string_view> SplitList(std::string_view text, char sep = ',');
+
+}  // namespace twistfit
