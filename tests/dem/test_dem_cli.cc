@@ -90,6 +90,23 @@ TEST(DemCli, ReadsWhatFitWrites) {
   EXPECT_NE(ej["notes"].dump().find("eta is not determined"), std::string::npos);
 }
 
+TEST(DemCli, ReadsWhatBatchWrites) {
+  // The real producer of a batch directory: `twistfit batch` on the two bundled examples.
+  const std::string dir = TempPath("batch"), manifest = TempPath("manifest.csv");
+  const std::string ex = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/";
+  std::ofstream(manifest) << "sample,file,group,a\ns1," << ex << "apple_pair_slow.txt,apple,5mm\ns2," << ex
+                          << "apple_pair_fast.txt,apple,5mm\n";
+  const auto b = RunTwistfit("batch '" + manifest + "' --out '" + dir + "'");
+  if (b.err.find("not in this build") != std::string::npos) GTEST_SKIP() << "batch is not built";
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto r = RunTwistfit("dem '" + dir + "' --group apple --code lammps --nu 0.3 --tolerance 0.5 --json -" + kScene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["source"]["samples"], 2);
+  EXPECT_GT(j["material_uncertainty"]["G_Pa"]["sd"].get<double>(), 0);
+  EXPECT_NEAR(j["material"]["G_Pa"].get<double>() / 6.8e6, 1, 0.05);  // 2 x the pair's ~3.4 MPa
+}
+
 TEST(DemCli, NoLawWithinToleranceIsExitOneAndSaidPlainly) {
   const std::string fit = WriteFit("strict.json", "ok");
   const auto r = RunTwistfit("dem '" + fit + "' --code lammps --nu 0.3 --R 35mm --pair identical --P-range 5N:40N "
