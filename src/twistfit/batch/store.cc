@@ -81,6 +81,18 @@ void PutInfo(sqlite3* db, const RunInfo& info) {
 
 }  // namespace
 
+// The statements every sample uses, prepared once.
+struct Store::Statements {
+  explicit Statements(sqlite3* db)
+      : lookup(db, "SELECT status FROM results WHERE key = ?1"),
+        attach(db, "UPDATE samples SET result_key = ?1 WHERE idx = ?2"),
+        insert(db, "INSERT OR REPLACE INTO results(key, command, content_hash, file, options, status, message, summary, "
+                   "report, curve) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)"),
+        begin(db, "BEGIN IMMEDIATE"),
+        commit(db, "COMMIT") {}
+  Stmt lookup, attach, insert, begin, commit;
+};
+
 std::string ResultKey(const std::string& command, const std::string& content_hash, const std::string& file,
                       const std::string& options) {
   Sha256 h;
@@ -104,12 +116,15 @@ Store::Store(const std::string& path) : path_(path) {
   try {
     Exec("PRAGMA journal_mode=WAL");
     Exec("PRAGMA synchronous=NORMAL");
+    // Checkpoint (which fsyncs the database) every ~16 MB of log, not every 4 MB: fewer stalls.
+    Exec("PRAGMA wal_autocheckpoint=4000");
     Exec(kSchemaSql);
     const auto schema = GetMeta(db_, "schema");
     if (schema && *schema != kResultSchema)
       throw StoreError(path + ": a results store of another schema (" + *schema + "; this twistfit writes " +
                        kResultSchema + "); use a new --out");
     if (!schema) SetMeta(db_, "schema", kResultSchema);
+    st_ = std::make_unique<Statements>(db_);
   } catch (const StoreError& e) {
     sqlite3_close(db_);
     db_ = nullptr;
@@ -118,7 +133,10 @@ Store::Store(const std::string& path) : path_(path) {
   }
 }
 
-Store::~Store() { sqlite3_close(db_); }
+Store::~Store() {
+  st_.reset();  // statements first: sqlite3_close refuses a connection with live statements
+  sqlite3_close(db_);
+}
 
 void Store::Exec(const char* sql) {
   char* err = nullptr;
@@ -163,25 +181,34 @@ std::optional<RunInfo> Store::Info() {
 
 std::optional<std::string> Store::AttachIfStored(std::size_t idx, const std::string& key) {
   std::lock_guard<std::mutex> lock(mu_);
-  Stmt q(db_, "SELECT status FROM results WHERE key = ?1");
+  Stmt& q = st_->lookup;
+  q.Reset();
   q.Bind(1, key);
   if (!q.Step()) return std::nullopt;
-  Stmt(db_, "UPDATE samples SET result_key = ?1 WHERE idx = ?2").Bind(1, key).Bind(2, std::int64_t(idx)).Step();
-  return q.Text(0);
+  const std::string status = q.Text(0);
+  q.Reset();
+  Stmt& a = st_->attach;
+  a.Reset();
+  a.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
+  return status;
 }
 
 void Store::Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
                 const std::string& command, const std::string& options, const SampleResult& r) {
   const std::string summary = SummaryText(r), curve = CurveBlob(r.curve);
   std::lock_guard<std::mutex> lock(mu_);
-  Exec("BEGIN IMMEDIATE");
+  Statements& st = *st_;
+  st.begin.Reset();
+  st.begin.Step();
   try {
-    Stmt ins(db_, "INSERT OR REPLACE INTO results(key, command, content_hash, file, options, status, message, summary, "
-                  "report, curve) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+    Stmt& ins = st.insert;
+    ins.Reset();
     ins.Bind(1, key).Bind(2, command).Bind(3, content_hash).Bind(4, file).Bind(5, options).Bind(6, r.status);
     ins.Bind(7, r.message).Bind(8, summary).Bind(9, r.report).BindBlob(10, curve).Step();
-    Stmt(db_, "UPDATE samples SET result_key = ?1 WHERE idx = ?2").Bind(1, key).Bind(2, std::int64_t(idx)).Step();
-    Exec("COMMIT");
+    st.attach.Reset();
+    st.attach.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
+    st.commit.Reset();
+    st.commit.Step();
   } catch (...) {
     Exec("ROLLBACK");
     throw;

@@ -80,7 +80,9 @@ class Store {
 
  private:
   void Exec(const char* sql);
+  struct Statements;
   sqlite3* db_ = nullptr;
+  std::unique_ptr<Statements> st_;
   std::string path_;
   std::mutex mu_;
 };
