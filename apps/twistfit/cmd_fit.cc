@@ -13,6 +13,7 @@
 #include "fit_plot.h"
 #include "fit_report.h"
 #include "read_options.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/analysis/torsion_report.h"
@@ -40,19 +41,6 @@ struct FitCliOptions {
   io::ReadOptions read;
   std::string delimiter, decimal;
 };
-
-Dimension DimensionOf(const std::string& name) {
-  if (name == "mu") return Dimension::kDimensionless;
-  if (name == "G") return Dimension::kPressure;
-  if (name == "eta") return Dimension::kViscosity;
-  if (name == "a") return Dimension::kLength;
-  throw UsageError("unknown parameter \"" + name + "\"; expected mu, G, eta or a");
-}
-
-analysis::ParameterSetting& SettingOf(analysis::TorsionFitOptions& o, const std::string& name) {
-  DimensionOf(name);
-  return name == "mu" ? o.mu : name == "G" ? o.G : name == "eta" ? o.eta : o.a;
-}
 
 // "NAME=VALUE" -> (name, SI value)
 std::pair<std::string, std::string> SplitAssign(const std::string& text, const char* option) {
@@ -138,17 +126,17 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   if (!c.hertz.empty()) o.hertz = ParseHertz(c.hertz);
   for (const auto& f : c.fix) {
     const auto [k, v] = SplitAssign(f, "fix");
-    SettingOf(o, k).fixed = ParseQuantity(v, DimensionOf(k), "fix " + k);
+    analysis::ParameterSettingOf(o, k).fixed = ParseQuantity(v, analysis::ParameterDimension(k), "fix " + k);
   }
   for (const auto& s : c.start) {
     const auto [k, v] = SplitAssign(s, "start");
-    SettingOf(o, k).start = ParseQuantity(v, DimensionOf(k), "start " + k);
+    analysis::ParameterSettingOf(o, k).start = ParseQuantity(v, analysis::ParameterDimension(k), "start " + k);
   }
   for (const auto& b : c.bounds) {
     const auto [k, v] = SplitAssign(b, "bounds");
-    const auto [lo, hi] = ParseRange(v, DimensionOf(k), "bounds " + k);
-    SettingOf(o, k).lower = lo;
-    SettingOf(o, k).upper = hi;
+    const auto [lo, hi] = ParseRange(v, analysis::ParameterDimension(k), "bounds " + k);
+    analysis::ParameterSettingOf(o, k).lower = lo;
+    analysis::ParameterSettingOf(o, k).upper = hi;
   }
   if (!c.shared.empty()) {
     // --shared mu,G,eta: every other parameter is estimated per file.
@@ -157,7 +145,7 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
     while (start <= c.shared.size()) {
       const auto comma = c.shared.find(',', start);
       shared.push_back(c.shared.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      DimensionOf(shared.back());
+      analysis::ParameterDimension(shared.back());
       if (comma == std::string::npos) break;
       start = comma + 1;
     }

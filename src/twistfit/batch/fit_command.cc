@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/batch/command.h"
@@ -29,19 +30,6 @@ struct FitJob {
   std::optional<double> P;
   analysis::TorsionFitOptions fit;
 };
-
-Dimension DimensionOf(const std::string& name) {
-  if (name == "mu") return Dimension::kDimensionless;
-  if (name == "G") return Dimension::kPressure;
-  if (name == "eta") return Dimension::kViscosity;
-  if (name == "a") return Dimension::kLength;
-  throw UsageError("unknown parameter \"" + name + "\"; expected mu, G, eta or a");
-}
-
-analysis::ParameterSetting& SettingOf(analysis::TorsionFitOptions& o, const std::string& name) {
-  DimensionOf(name);
-  return name == "mu" ? o.mu : name == "G" ? o.G : name == "eta" ? o.eta : o.a;
-}
 
 // Splits "x;y;z" (the cell form of a repeatable flag) into its items.
 std::vector<std::string> Items(const std::string& text) {
@@ -100,10 +88,10 @@ double Positive(const std::string& text, Dimension d, const std::string& option)
 void ApplyParameterItems(analysis::TorsionFitOptions& o, const std::string& option, const std::string& text) {
   for (const auto& item : Items(text)) {
     const auto [k, v] = KeyValue(item, option);
-    analysis::ParameterSetting& s = SettingOf(o, k);
-    if (option == "fix") s.fixed = ParseQuantity(v, DimensionOf(k), "fix " + k);
-    else if (option == "start") s.start = ParseQuantity(v, DimensionOf(k), "start " + k);
-    else std::tie(s.lower, s.upper) = Range(v, DimensionOf(k), "bounds " + k);
+    analysis::ParameterSetting& s = analysis::ParameterSettingOf(o, k);
+    if (option == "fix") s.fixed = ParseQuantity(v, analysis::ParameterDimension(k), "fix " + k);
+    else if (option == "start") s.start = ParseQuantity(v, analysis::ParameterDimension(k), "start " + k);
+    else std::tie(s.lower, s.upper) = Range(v, analysis::ParameterDimension(k), "bounds " + k);
   }
 }
 
