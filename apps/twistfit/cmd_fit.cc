@@ -32,6 +32,7 @@ struct FitCliOptions {
   std::string a_bounds, hertz;
   std::vector<std::string> fix, bounds, start;
   std::string model = "auto", ci = "wald", evaluator, json, plot, shared;
+  std::string branch = "auto", window, torque_offset = "auto";
   int starts = 1;
   int bootstrap = 0;  // replicates; 0 = the engine's default
   bool ci_given = false;
@@ -93,6 +94,27 @@ analysis::HertzTie ParseHertz(const std::string& text) {
   return h;
 }
 
+// --window LO:HI: a time range (s, min, ...) or a twist range (rad, deg, mrad): the unit says
+// which; bare numbers are seconds.
+analysis::Window ParseWindow(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos) throw UsageError("--window: expected LO:HI (e.g. 2s:30s or 0rad:0.3rad), found \"" + text + "\"");
+  analysis::Window w;
+  try {
+    const auto [lo, hi] = ParseRange(text, Dimension::kTime, "window");
+    w.by_time = true, w.lo = lo, w.hi = hi;
+  } catch (const UsageError&) {
+    try {
+      const auto [lo, hi] = ParseRange(text, Dimension::kAngle, "window");
+      w.by_time = false, w.lo = lo, w.hi = hi;
+    } catch (const UsageError&) {
+      throw UsageError("--window: expected a time range (2s:30s) or a twist range (0rad:0.3rad, 0deg:15deg) with LO below HI, found \"" +
+                       text + "\"");
+    }
+  }
+  return w;
+}
+
 analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   analysis::TorsionFitOptions o;
   const auto model = analysis::ModelChoiceFromString(c.model);
@@ -136,8 +158,17 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
     o.a_min = lo, o.a_max = hi;
   }
   if (!c.hertz.empty()) o.hertz = ParseHertz(c.hertz);
+  // Contradictory options are not resolved silently (issue 9): each names both.
+  if (c.a.given() && !c.a_bounds.empty())
+    throw UsageError("--a " + c.a.text + " gives the contact radius, --a-bounds " + c.a_bounds +
+                     " a range for it: give one of the two (--a with --a-sd for an uncertain radius)");
   for (const auto& f : c.fix) {
     const auto [k, v] = SplitAssign(f, "fix");
+    if (k == "a" && c.a.given())
+      throw UsageError("--a " + c.a.text + " and --fix " + f + " both set a: give one of the two");
+    if (k == "eta" && c.model == "elastic")
+      throw UsageError("--model elastic has no eta, but --fix " + f + " sets it: drop one of the two (--model viscoelastic --fix " +
+                       f + " holds eta there)");
     SettingOf(o, k).fixed = ParseQuantity(v, DimensionOf(k), "fix " + k);
   }
   for (const auto& s : c.start) {
@@ -149,6 +180,16 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
     const auto [lo, hi] = ParseRange(v, DimensionOf(k), "bounds " + k);
     SettingOf(o, k).lower = lo;
     SettingOf(o, k).upper = hi;
+  }
+  const auto branch = analysis::BranchModeFromString(c.branch);
+  if (!branch) throw UsageError("--branch: expected auto, loading or unloading, found \"" + c.branch + "\"");
+  o.branch = *branch;
+  if (!c.window.empty()) o.window = ParseWindow(c.window);
+  if (c.torque_offset == "none") {
+    o.torque_offset = analysis::TorsionFitOptions::Offset::kNone;
+  } else if (c.torque_offset != "auto") {
+    o.torque_offset = analysis::TorsionFitOptions::Offset::kFixed;
+    o.torque_offset_value = ParseQuantity(c.torque_offset, Dimension::kTorque, "torque-offset");
   }
   if (!c.shared.empty()) {
     // --shared mu,G,eta: every other parameter is estimated per file.
@@ -169,6 +210,15 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
 
 int RunFit(const FitCliOptions& c) {
   CheckOutputPaths({{"--json", c.json}, {"--plot", c.plot, false, "gnuplot"}});
+  for (std::size_t i = 0; i < c.files.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k) {
+      std::error_code e1, e2;
+      const bool same = c.files[i] == c.files[k] || std::filesystem::equivalent(c.files[i], c.files[k], e1);
+      (void)e2;
+      if (same)
+        throw UsageError("file " + std::to_string(k + 1) + " (" + c.files[k] + ") and file " + std::to_string(i + 1) + " (" +
+                         c.files[i] + ") are the same file: a joint fit of a test with itself would double n and narrow the intervals");
+    }
   const analysis::TorsionFitOptions o = BuildOptions(c);
   io::ReadOptions read = c.read;
   FinishReadOptions(&read, c.delimiter, c.decimal);
@@ -220,6 +270,14 @@ void SetupFit(CLI::App* sub, int* exit_code) {
   sub->add_option("--starts", opt->starts, "Number of solver starts (multi-start)")->capture_default_str();
   sub->add_option("--bootstrap", opt->bootstrap, "Bootstrap intervals from N replicates (implies --ci bootstrap; default 400)");
   sub->add_option("--seed", opt->seed, "Seed of multi-start and bootstrap")->capture_default_str();
+  sub->add_option("--branch", opt->branch,
+                  "auto (the whole twist history, Masing at its turning points) | loading (the first run, from rest) | "
+                  "unloading (the first run, starting at a turning point)")
+      ->capture_default_str();
+  sub->add_option("--torque-offset", opt->torque_offset,
+                  "Torque zero offset: auto (fitted when the data support it or it matters) | none | a value (0.1mN.m)")
+      ->capture_default_str();
+  sub->add_option("--window", opt->window, "Fit only the points in a time (2s:30s) or twist (0rad:0.3rad) range");
   sub->add_option("--shared", opt->shared, "Joint fit: parameters shared by all files (the rest per file)");
   sub->add_option("--json", opt->json, "Write the JSON report here ('-' = stdout)");
   sub->add_option("--plot", opt->plot, "Draw data, fit and residuals to this SVG (gnuplot)");

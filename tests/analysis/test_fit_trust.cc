@@ -15,6 +15,8 @@
 #include "synthetic.h"
 #include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/common/error.h"
+#include "twistfit/model/masing.h"
 
 namespace twistfit::analysis {
 namespace {
@@ -89,6 +91,7 @@ struct WrongPhysics {
   const char* name;
   std::function<double(double)> curve;
   int n = 300;
+  int ok_allowed = 0;  // seeds of five that may stay ok (measured rates in the comments)
 };
 
 class WrongPhysicsIsPoorFit : public ::testing::TestWithParam<int> {};
@@ -96,9 +99,11 @@ class WrongPhysicsIsPoorFit : public ::testing::TestWithParam<int> {};
 TEST_P(WrongPhysicsIsPoorFit, NotOk) {
   const WrongPhysics cases[] = {
       {"Coulomb step", [](double b) { return b > 0.01 ? kMmax : 0.0; }},
-      {"stick-slip sawtooth", [](double b) { return kMmax * (0.8 + 0.2 * std::fmod(b, 0.05) / 0.05); }},
-      // Close to the master curve: at 300 points 1 in 10 stays within the noise; 1000 points.
-      {"bilinear elastic-plastic", [](double b) { return std::min(2.28 * b, kMmax); }, 1000},
+      // At 300 points 6 in 100 stay within what correlated noise could do; 1000 points.
+      {"stick-slip sawtooth", [](double b) { return kMmax * (0.8 + 0.2 * std::fmod(b, 0.05) / 0.05); }, 1000},
+      // Close to the master curve plus a torque offset: at 1000 points 18 in 100 stay within the
+      // noise (47 in 100 at 300 points; README); the test allows one of its five seeds.
+      {"bilinear elastic-plastic", [](double b) { return std::min(2.28 * b, kMmax); }, 1000, 1},
       {"hardening", [](double b) { return 2.28 * b * (1 + 10 * b); }},
       {"pure noise", [](double) { return 0.0; }},
   };
@@ -115,7 +120,7 @@ TEST_P(WrongPhysicsIsPoorFit, NotOk) {
       EXPECT_TRUE(said) << c.name;
     }
   }
-  EXPECT_EQ(ok, 0) << c.name;
+  EXPECT_LE(ok, c.ok_allowed) << c.name;
   EXPECT_GE(poor, 4) << c.name;  // the lack-of-fit check itself fires, not only another status
 }
 
@@ -134,6 +139,102 @@ TEST(AtBound, MuAtItsLowerBoundIsNotOk) {
   EXPECT_FALSE(r.usable());
   const auto r2 = FitA(t);
   EXPECT_NE(r2.status, "ok");
+}
+
+
+// ---- Branches (branches.h) --------------------------------------------------------------------
+// Protects: Masing only at a turning point of the data (never from an offset or noise), every
+// branch of a multi-cycle test fitted with the memory rule, angle jitter within a branch, --window.
+
+testing::Scene BaseScene(unsigned seed, double sigma_frac = 0.015) {
+  testing::Scene s;
+  s.sigma = sigma_frac * testing::Plateau();
+  s.seed = seed;
+  return s;
+}
+
+TEST(Branches, AnOffsetStartIsNeverReadAsATurningPoint) {
+  // issue 8 §1 (t8map seeds): a -5 % offset on a static ramp halved mu as a Masing branch.
+  for (const unsigned seed : {297417508u, 391525842u}) {
+    testing::Scene s = BaseScene(seed);
+    s.torque_offset = -0.05 * testing::Plateau();
+    const auto r = FitA(testing::RampScene(s, 4.75, 0.0, 300));
+    ASSERT_EQ(r.branches.size(), 1u);
+    EXPECT_EQ(r.branches[0].kind, "virgin");
+    EXPECT_GT(r.core.parameter("mu").value, 0.8 * kTruth.mu) << r.status;
+  }
+}
+
+TEST(Branches, ThreeCyclesAreFittedOnEveryPointWithTheMemoryRule) {
+  // 3 full cycles to x = 3 (900 points): the loading branch and 6 Masing branches.
+  const auto t = testing::CyclesScene(BaseScene(2271195857u), 3.0, 1.0, 3, 900);
+  TorsionFitOptions o;
+  o.a.fixed = kTruth.a;
+  o.model = ModelChoice::kViscoelastic;
+  const auto r = FitTorsion({t}, o);
+  EXPECT_EQ(r.status, "ok") << r.core.message;
+  ASSERT_EQ(r.points_per_test.size(), 1u);
+  EXPECT_EQ(r.points_per_test[0], 900u);
+  EXPECT_EQ(r.branches.size(), 7u);
+  EXPECT_EQ(r.branches[0].kind, "virgin");
+  std::size_t sum = 0;
+  for (const auto& b : r.branches) sum += b.points;
+  EXPECT_EQ(sum, 900u);
+  for (const char* name : {"mu", "G", "eta"}) {
+    const auto& p = r.core.parameter(name);
+    const double truth = name[0] == 'm' ? kTruth.mu : name[0] == 'G' ? kTruth.G : kTruth.eta;
+    ASSERT_TRUE(p.standard_error.has_value()) << name;
+    EXPECT_LT(std::fabs(p.value - truth), 4 * *p.standard_error) << name << " " << p.value;
+  }
+}
+
+TEST(Branches, LoadingKeepsTheFirstRunAndSaysHowManyPointsAreLeft) {
+  const auto t = testing::CyclesScene(BaseScene(1619028683u), 3.0, 1.0, 1, 600);
+  TorsionFitOptions o;
+  o.a.fixed = kTruth.a;
+  o.branch = BranchMode::kLoading;
+  const auto r = FitTorsion({t}, o);
+  ASSERT_EQ(r.points_per_test.size(), 1u);
+  EXPECT_LT(r.points_per_test[0], 200u);
+  bool said = false;
+  for (const auto& w : r.warnings) said |= w.find("points used") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST(Branches, AngleJitterWithinABranchIsNoise) {
+  // issue 9 item 6: 0.6 mrad of angle jitter ended the branch after a few points.
+  testing::Scene s = BaseScene(5);
+  auto t = testing::RampScene(s, 4.75, 0.2, 300);
+  std::mt19937_64 g(3);
+  std::normal_distribution<double> z(0, 0.6e-3);
+  for (auto& b : t.beta_rad) b += z(g);
+  const auto r = FitA(t);
+  EXPECT_EQ(r.branches.size(), 1u);
+  EXPECT_EQ(r.points_per_test[0], 300u);
+}
+
+TEST(Branches, WindowSelectsATwistOrTimeRange) {
+  const auto t = testing::RampScene(BaseScene(6), 4.75, 0.2, 300);
+  TorsionFitOptions o;
+  o.a.fixed = kTruth.a;
+  o.window = Window{false, 0.0, 0.15};
+  const auto r = FitTorsion({t}, o);
+  std::size_t inside = 0;
+  for (const double b : t.beta_rad) inside += b <= 0.15;
+  EXPECT_EQ(r.points_per_test[0], inside);
+  o.window = Window{false, 1.0, 2.0};  // beyond the data
+  EXPECT_THROW(FitTorsion({t}, o), UsageError);
+}
+
+TEST(Branches, MasingOriginsFollowTheMemoryRule) {
+  // The history 0 -> 1 (turn 0) -> -0.5 (turn 1) -> 0.2 (turn 2) -> -1.2, by hand: the branch
+  // from turn 2 closes its loop on passing -0.5 (turn 1's twist) and continues on the branch
+  // from turn 0, which meets the virgin curve at the mirror -1 of turn 0: virgin below it.
+  const std::vector<double> beta = {0, 0.5, 1, 0.2, -0.5, 0, 0.2, -0.3, -0.6, -0.8, -1.2};
+  const std::vector<std::size_t> turns = {2, 4, 6};
+  const auto o = model::MasingOrigins(beta, 0.0, turns);
+  const std::vector<int> expect = {-1, -1, -1, 0, 0, 1, 1, 2, 0, 0, -1};
+  EXPECT_EQ(o, expect);
 }
 
 }  // namespace

@@ -61,7 +61,11 @@ TEST(StabilityRegression, CleanTestsStayQuietlyOkAndRight) {
     const TorsionTest tests[4] = {BaseRamp(Base(seed)), QuarterScene(Base(seed), 4.75, 1.0, 300),
                                   UnloadingScene(Base(seed), 3.0, 1.0, 300), BaseRamp(ar)};
     for (const auto& t : tests) {
-      const auto r = ExpectHonest(t, t.source + " seed " + std::to_string(seed));
+      // A record that starts at a turning point is said so (--branch unloading): Masing is
+      // never inferred from the data's first torque (issue 8 §1).
+      TorsionFitOptions o = CliDefaults();
+      if (&t == &tests[2]) o.branch = analysis::BranchMode::kUnloading;
+      const auto r = ExpectHonest(t, t.source + " seed " + std::to_string(seed), false, o);
       EXPECT_EQ(r.status, "ok") << t.source << " seed " << seed;
       EXPECT_TRUE(r.warnings.empty()) << t.source << " seed " << seed << ": " << r.warnings.front();
     }

@@ -175,15 +175,20 @@ TEST(TorsionFit, HertzWithTheModulusFromGLeavesMuAndGConfounded) {
 }
 
 TEST(TorsionFit, MeasuredRadiusWithUncertaintyIsAPrior) {
+  // No torque offset here: with one, mu trades against it along the plateau and the comparison
+  // of the radius' share in mu's uncertainty would be lost.
   TorsionFitOptions o;
   o.a_prior_mean = 5.1e-3;
   o.a_prior_sd = 0.3e-3;
   o.model = ModelChoice::kViscoelastic;
+  o.torque_offset = TorsionFitOptions::Offset::kNone;
   const auto t = Ramp(kTruth, 0.2, 0.3, 300, 0.005 * kPlateau, 9);
   const auto r = FitTorsion({t}, o);
   ASSERT_TRUE(r.usable()) << r.core.message;
   EXPECT_EQ(Param(r, "a").status, fit::ParameterStatus::kPrior);
-  const auto fixed = FitTorsion({t}, WithA(5.1e-3));
+  TorsionFitOptions of = WithA(5.1e-3);
+  of.torque_offset = TorsionFitOptions::Offset::kNone;
+  const auto fixed = FitTorsion({t}, of);
   // The radius' uncertainty (6 %) dominates mu's: its interval is far wider than with a fixed.
   EXPECT_GT(*Param(r, "mu").standard_error, 5 * *Param(fixed, "mu").standard_error);
   ExpectWithinSe(r, "mu", kTruth.mu);
@@ -233,6 +238,7 @@ TEST(TorsionFit, UnloadingBranchFromATurningPointFollowsMasing) {
   }
   TorsionFitOptions o = WithA(kTruth.a);
   o.model = ModelChoice::kViscoelastic;
+  o.branch = BranchMode::kUnloading;  // only the user says that a record starts at a turning point
   const auto r = FitTorsion({t}, o);
   ASSERT_TRUE(r.usable()) << r.core.message;
   ASSERT_EQ(r.branches.size(), 1u);

@@ -130,6 +130,38 @@ TEST(FitCli, AStartOutsideTheBoundsIsAnErrorThatSaysWhichAndWhere) {
   EXPECT_NE(r.err.find("[0.001, 5]"), std::string::npos) << r.err;
 }
 
+// Issue 9 item 3: contradictory options are exit 2 and the message names both.
+TEST(FitCli, ContradictoryOptionsNameBoth) {
+  const std::string f = "'" + kSlow + "'";
+  struct C {
+    std::string args, a, b;
+  };
+  for (const C& c : {C{"--a 5mm --a-bounds 4mm:7mm", "--a 5mm", "--a-bounds 4mm:7mm"},
+                     C{"--a 5mm --fix a=6mm", "--a 5mm", "--fix a=6mm"},
+                     C{"--a 5mm --model elastic --fix eta=100", "--model elastic", "--fix eta=100"},
+                     C{"--a 5mm " + f, "file 1", "file 2"}}) {
+    const auto r = RunTwistfit("fit " + f + " " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_NE(r.err.find(c.a), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.b), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+  }
+}
+
+// Issue 9 items 4 and 7: the series forced beyond its validity is not ok (exit 1, the count in a
+// warning); the interval key names the level.
+TEST(FitCli, SeriesOutsideItsValidityAndTheLevelKey) {
+  const auto j = FitJson("'" + kSlow + "' --a 5mm --evaluator series", 1);
+  EXPECT_NE(j["status"], "ok");
+  bool said = false;
+  for (const auto& w : j["warnings"]) said |= w.get<std::string>().find("beyond the two-term series' validity") != std::string::npos;
+  EXPECT_TRUE(said) << j["warnings"].dump();
+  const auto k = FitJson("'" + kSlow + "' --a 5mm --level 0.9");
+  EXPECT_EQ(k["level"], 0.9);
+  EXPECT_TRUE(k["parameters"]["mu"].contains("ci90")) << k["parameters"]["mu"].dump();
+  EXPECT_FALSE(k["parameters"]["mu"].contains("ci95"));
+}
+
 TEST(FitCli, MissingFileIsAnInputError) {
   const auto r = RunTwistfit("fit /nonexistent/test.txt --a 5mm");
   EXPECT_EQ(r.exit_code, 2);

@@ -45,13 +45,14 @@ double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h
       e.push_back(std::fabs(line - b.torque[i]) / std::sqrt(1 + w * w + (1 - w) * (1 - w)));
     }
   if (e.size() < 3) return 0;
-  // Mean square of the lower 90 % (the largest tenth are where the curve bends or jumps):
-  // for Gaussian noise E[z^2 | |z| < z_0.95] = (0.9 - 2 z_0.95 phi(z_0.95))/0.9 = 0.622990.
-  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.9 * static_cast<double>(e.size())));
+  // Mean square of the lower 80 % (the largest fifth are where the curve bends or jumps):
+  // for Gaussian noise E[z^2 | |z| < z_0.9] = (0.8 - 2 z_0.9 phi(z_0.9))/0.8 = 0.4377246
+  // (python3 statistics.NormalDist).
+  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.8 * static_cast<double>(e.size())));
   std::nth_element(e.begin(), e.begin() + keep - 1, e.end());
   double ss = 0;
   for (auto it = e.begin(); it != e.begin() + keep; ++it) ss += *it * *it;
-  return std::sqrt(ss / static_cast<double>(keep) / 0.6229899);
+  return std::sqrt(ss / static_cast<double>(keep) / 0.4377245949036391);
 }
 }  // namespace
 

@@ -31,6 +31,7 @@ TorsionTest TestFromStep(const io::Dataset& ds, const io::Step& step, std::optio
   t.omega_rad_s = step.angular_velocity_rad_s;
   if (t.omega_rad_s.empty()) t.omega_rad_s.assign(t.beta_rad.size(), 0.0);
   t.P_N = P_override ? std::vector<double>(t.beta_rad.size(), *P_override) : step.normal_force_N;
+  if (P_override) t.P_channel_N = step.normal_force_N;
   return t;
 }
 

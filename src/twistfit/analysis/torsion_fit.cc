@@ -6,7 +6,10 @@
 #include <numeric>
 #include <span>
 
+#include "twistfit/analysis/branches.h"
+#include "twistfit/analysis/checks.h"
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
 #include "twistfit/model/torsion.h"
@@ -17,150 +20,15 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr const char* kBase[4] = {"mu", "G", "eta", "a"};
 
-// One test's loading branch, ready for the model.
-struct Branch {
-  TorsionFitResult::Branch info;
-  std::vector<double> dbeta, torque, omega, P;
-  std::vector<double> inv_P;  // 1/P, formed once: the residuals are evaluated many times
-};
-
-Branch SelectBranch(const TorsionTest& t) {
-  const std::size_t n = t.beta_rad.size();
-  std::vector<std::size_t> ok;  // points with every channel finite
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]) &&
-        (t.omega_rad_s.empty() || std::isfinite(t.omega_rad_s[i])))
-      ok.push_back(i);
-  if (ok.size() < 5)
-    throw UsageError(t.source + ": fewer than 5 points with twist, torque and normal force");
-  // The first monotone run of beta: it ends where beta retreats from its running extreme by more
-  // than 2 % of the distance covered (so that noise on the angle does not end it).
-  const double b0 = t.beta_rad[ok[0]];
-  std::size_t ext = 0;  // position in ok of the running extreme
-  int dir = 0;
-  for (std::size_t k = 1; k < ok.size(); ++k) {
-    const double d = t.beta_rad[ok[k]] - b0;
-    if (dir == 0) {
-      if (d != 0) dir = d > 0 ? 1 : -1, ext = k;
-      continue;
-    }
-    const double span = std::fabs(t.beta_rad[ok[ext]] - b0);
-    if (dir * (t.beta_rad[ok[k]] - t.beta_rad[ok[ext]]) > 0) {
-      ext = k;
-    } else if (dir * (t.beta_rad[ok[ext]] - t.beta_rad[ok[k]]) > 0.02 * span) {
-      break;
-    }
-  }
-  Branch br;
-  for (auto* v : {&br.dbeta, &br.torque, &br.omega, &br.P, &br.inv_P}) v->reserve(ext + 1);
-  br.info.first = ok[0];
-  br.info.last = ok[ext];
-  br.info.beta0 = b0;
-  br.info.torque0 = t.torque_Nm[ok[0]];
-  double range = 0;
-  for (std::size_t k = 0; k <= ext; ++k) {
-    const std::size_t i = ok[k];
-    br.dbeta.push_back(t.beta_rad[i] - b0);
-    br.torque.push_back(t.torque_Nm[i]);
-    br.omega.push_back(t.omega_rad_s.empty() ? 0.0 : t.omega_rad_s[i]);
-    br.P.push_back(t.P_N[i]);
-    range = std::max(range, std::fabs(t.torque_Nm[i] - br.info.torque0));
-  }
-  // A turning point: a sizeable moment at the first point with the branch heading towards the
-  // opposite sign. A virgin loading starts near zero, or with the viscous jump M_v(0), which has
-  // the sign of the motion.
-  const double travel = br.torque.back() - br.info.torque0;
-  const bool towards_opposite = travel * br.info.torque0 < 0;
-  br.info.kind = std::fabs(br.info.torque0) >= 0.05 * range && towards_opposite ? "masing" : "virgin";
-  if (br.info.kind == "virgin") br.info.torque0 = 0;
-  if (br.dbeta.size() < 5) throw UsageError(t.source + ": the loading branch has fewer than 5 points");
-  for (const double P : br.P) br.inv_P.push_back(1 / P);
-  return br;
-}
-
-// The physical parameter vector of one test from the engine's vector.
-struct Layout {
-  std::vector<std::string> names;  // engine parameters
-  int index[4][64];                // [base][test] -> engine index, -1 = not a parameter (a under Hertz)
-  int torque0[64];                 // [test] -> engine index of M* (Masing branches), else -1
-};
-
-// a = (3 P R/(4 E*))^(1/3), E* given or E* = 2 G/(1 - nu) (see the header).
-double HertzRadius(const HertzTie& h, double P, double G) {
-  return h.Estar > 0 ? std::cbrt(3 * P * h.R / (4 * h.Estar)) : std::cbrt(3 * P * h.R * (1 - h.nu) / (8 * G));
-}
-
-// The residuals and Jacobian of all tests. Points go in chunks of kChunk: the dimensionless
-// twists of a chunk are formed first and the master curve is evaluated in one batch call (the
-// `fast` evaluator's batch path pipelines); the moment and its gradient (torsion.h,
-// MomentGradient) follow inline. The chunk's scratch lives on the stack (4.5 kB per 128 points):
-// no heap traffic per evaluation, and it stays in L1.
-struct Evaluation {
-  static constexpr std::size_t kChunk = 128;
-  const std::vector<Branch>* branches;
-  const Layout* layout;
-  std::optional<HertzTie> hertz;
-  model::Evaluator ev;
-
-  // J: column-major, leading dimension `rows` (the engine's Model contract).
-  bool Eval(const double* th, double* r, double* J, std::size_t rows) const {
-    std::size_t row = 0;
-    for (std::size_t t = 0; t < branches->size(); ++t) {
-      const Branch& b = (*branches)[t];
-      int idx[4];
-      double v[4];
-      for (int k = 0; k < 4; ++k) {
-        idx[k] = layout->index[k][t];
-        v[k] = idx[k] >= 0 ? th[idx[k]] : 0;
-      }
-      const int i0 = layout->torque0[t];
-      const double M0 = i0 >= 0 ? th[i0] : 0.0;
-      const double fac = b.info.kind == "masing" ? 2.0 : 1.0;  // Masing: the loading curve with 2 mu
-      const double mu = fac * v[0], G = v[1], eta = v[2];
-      const std::size_t n = b.dbeta.size();
-      const double inv_mu = 1 / mu, inv_G = 1 / G;
-      const bool a_of_G = hertz && hertz->Estar <= 0;
-      model::Params pm{mu, G, eta, 0};
-      double x[kChunk], a[kChunk];
-      model::MasterPoint mp[kChunk];
-      for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
-        const std::size_t len = std::min(kChunk, n - c0);
-        for (std::size_t q = 0; q < len; ++q) {
-          const std::size_t i = c0 + q;
-          a[q] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
-          x[q] = (G * a[q]) * (a[q] * b.dbeta[i]) * (inv_mu * b.inv_P[i]);
-        }
-        model::EvaluateMaster(ev, std::span<const double>(x, len), std::span<model::MasterPoint>(mp, len));
-        for (std::size_t q = 0; q < len; ++q, ++row) {
-          const std::size_t i = c0 + q;
-          pm.a = a[q];
-          model::MomentGradient g;
-          const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], J ? &g : nullptr);
-          const double pred = M0 + m.total;
-          if (!std::isfinite(pred)) return false;
-          r[row] = b.torque[i] - pred;
-          if (!J) continue;
-          double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
-          if (a_of_G) d[1] -= d[3] * a[q] * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
-          for (int k = 0; k < 4; ++k)
-            if (idx[k] >= 0) J[idx[k] * rows + row] = -d[k];
-          if (i0 >= 0) J[i0 * rows + row] = -1;
-        }
-      }
-    }
-    return true;
-  }
-};
-
 // Lack of fit and parameters at bounds (lack_of_fit.h): an `ok` that the numbers do not
 // support becomes poor_fit / at_bound, with the reason in the warnings.
-void JudgeFit(const std::vector<Branch>& branches, TorsionFitResult& out) {
+void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
   const fit::FitResult& c = out.core;
   if (c.residuals.size() == static_cast<std::size_t>(c.n) && c.n > 0) {
     std::vector<BranchSeries> series;
     double sst = 0;
     for (const auto& b : branches) {
-      series.push_back({b.dbeta.data(), b.torque.data(), b.dbeta.size()});
+      series.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
       double mean = 0;
       for (const double y : b.torque) mean += y;
       mean /= static_cast<double>(b.torque.size());
@@ -183,34 +51,39 @@ void JudgeFit(const std::vector<Branch>& branches, TorsionFitResult& out) {
 
 struct Starts {
   double mu, G, eta, a;
+  double jump_share = 0;  // the torque at the start of the branch over the plateau (a viscous jump)
 };
 
 // Start values from the data: the plateau gives mu a, the initial slope G a^3, the torque at the
 // start of the branch (the viscous jump) eta.
-Starts DataStarts(const Branch& b, double a_ref, const std::optional<HertzTie>& hertz) {
-  const double fac = b.info.kind == "masing" ? 2.0 : 1.0;
+Starts DataStarts(const TestSeries& b, double a_ref, const std::optional<HertzTie>& hertz) {
+  // The first branch: virgin loading from rest, or (a record that starts at a turning point)
+  // a Masing branch from the first point, the loading curve with 2 mu.
+  const double fac = b.starts_at_turn ? 2.0 : 1.0;
+  const double M0 = b.starts_at_turn ? b.torque[0] : 0.0;
+  const std::size_t n1 = b.branches.empty() ? b.torque.size() : b.branches[0].points;
   double plateau = 0, Pm = 0;
-  for (std::size_t i = 0; i < b.torque.size(); ++i) {
-    plateau = std::max(plateau, std::fabs(b.torque[i] - b.info.torque0));
+  for (std::size_t i = 0; i < n1; ++i) {
+    plateau = std::max(plateau, std::fabs(b.torque[i] - M0));
     Pm += b.P[i];
   }
-  Pm /= static_cast<double>(b.P.size());
+  Pm /= static_cast<double>(n1);
   plateau /= fac;
   // Initial slope and intercept: least squares over the points below 30 % of the plateau.
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int m = 0;
-  for (std::size_t i = 0; i < b.torque.size(); ++i) {
-    const double y = std::fabs(b.torque[i] - b.info.torque0), x = std::fabs(b.dbeta[i]);
+  for (std::size_t i = 0; i < n1; ++i) {
+    const double y = std::fabs(b.torque[i] - M0), x = std::fabs(b.dbeta[i]);
     if (y > 0.3 * fac * plateau && m >= 3) break;
     sx += x, sy += y, sxx += x * x, sxy += x * y, ++m;
   }
   const double det = m * sxx - sx * sx;
   double slope = det > 0 ? (m * sxy - sx * sy) / det : 0;
   double intercept = m > 0 ? (sy - slope * sx) / m : 0;
-  if (!(slope > 0)) slope = plateau / std::max(1e-12, std::fabs(b.dbeta.back()));
+  if (!(slope > 0)) slope = plateau / std::max(1e-12, std::fabs(b.dbeta[n1 - 1]));
   double wbar = 0;
-  for (const double w : b.omega) wbar += std::fabs(w);
-  wbar /= static_cast<double>(b.omega.size());
+  for (std::size_t i = 0; i < n1; ++i) wbar += std::fabs(b.omega[i]);
+  wbar /= static_cast<double>(n1);
   Starts s;
   s.a = a_ref;
   s.mu = 16 * plateau / (3 * kPi * Pm * s.a);
@@ -222,6 +95,7 @@ Starts DataStarts(const Branch& b, double a_ref, const std::optional<HertzTie>& 
       s.mu = 16 * plateau / (3 * kPi * Pm * s.a);
     }
   }
+  s.jump_share = plateau > 0 ? std::fabs(intercept) / plateau : 0;
   const double tau = wbar > 0 && intercept > 0 ? intercept / (wbar * slope) : 1e-3;
   s.eta = s.G * std::clamp(tau, 1e-6, 1e3);
   return s;
@@ -232,7 +106,85 @@ double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), 
 struct Attempt {
   fit::FitResult res;
   Layout layout;
+  int restarts = 0;         // restarts tried after the data start
+  long restarted_from = -1;  // the restart that won (index into kRestarts), -1 = the first start
 };
+
+// Deterministic restarts over the identifiable combinations (torsion_fit.h): the slip torque
+// (mu a), the initial stiffness (G a^3) and the time constant eta/G, each moved by a factor
+// from the data start; `data_start` drops a user's --start (a far start stays where it began).
+struct Restart {
+  double mu = 1, G = 1, tau = 1;
+  bool data_start = false;
+};
+constexpr Restart kRestarts[] = {{1, 1, 1, true}, {1, 30, 1, true},      {1, 1.0 / 30, 1, true}, {1, 1, 30, true},
+                                 {1, 1, 1.0 / 30, true}, {2, 1, 1, true}, {0.5, 1, 1, true}};
+
+// A fit that may sit in a local minimum or off the data: not ok, a free parameter at a bound,
+// or a misfit beyond the noise (lack_of_fit.h).
+bool Suspicious(const Attempt& at, const std::vector<TestSeries>& series) {
+  const fit::FitResult& c = at.res;
+  if (c.status != fit::FitStatus::kOk && c.status != fit::FitStatus::kNotIdentifiable) return true;
+  for (const auto& p : c.parameters)
+    if (p.status == fit::ParameterStatus::kAtBound) return true;
+  if (c.residuals.size() != static_cast<std::size_t>(c.n)) return false;
+  std::vector<BranchSeries> bs;
+  for (const auto& b : series) bs.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
+  return CheckLackOfFit(bs, c.residuals, c.sse, c.dof, c.p, 0, c.residual_diagnostics.lag1_autocorrelation).misfit;
+}
+
+// The model choice keeps a nuisance term (eta, the torque offset) when its AICc is lower by more
+// than this (Burnham & Anderson: a difference below 2 is no support for the larger model).
+constexpr double kAiccMargin = 2;
+
+// The base parameters (mu, G, eta, a; shared or per test) that the smaller model `small` puts
+// outside the interval half-width of the larger `big` around big's estimate: "G" or "mu, G", ""
+// when none moves that far (a nuisance term that matters is kept even without AICc support).
+std::string MovedBeyondInterval(const Attempt& big, const Attempt& small) {
+  std::string out;
+  if (small.res.parameters.size() != small.layout.names.size()) return out;
+  for (const auto& p : big.res.parameters) {
+    const std::string base = p.name.substr(0, p.name.find('_'));
+    if (base != "mu" && base != "G" && base != "a") continue;
+    if (!p.ci || p.status != fit::ParameterStatus::kFree) continue;
+    const auto it = std::find(small.layout.names.begin(), small.layout.names.end(), p.name);
+    if (it == small.layout.names.end()) continue;
+    const double v = small.res.parameters[static_cast<std::size_t>(it - small.layout.names.begin())].value;
+    if (std::fabs(v - p.value) > 0.5 * (p.ci->upper - p.ci->lower)) out += (out.empty() ? "" : ", ") + p.name;
+  }
+  return out;
+}
+
+// a beats b: it converged (or is a not-identifiable fit like b) with a lower SSE.
+bool Better(const Attempt& a, const Attempt& b) {
+  const auto rank = [](const fit::FitResult& r) {
+    return r.status == fit::FitStatus::kOk || r.status == fit::FitStatus::kNotIdentifiable ? 0 : 1;
+  };
+  if (a.res.parameters.size() != a.layout.names.size()) return false;
+  if (rank(a.res) != rank(b.res)) return rank(a.res) < rank(b.res);
+  return a.res.sse < b.res.sse * (1 - 1e-9);
+}
+
+// Points whose dimensionless twist at the fitted parameters lies beyond the two-term series'
+// validity (x > 33/128, master_curve.h).
+std::size_t PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>& series,
+                               const std::optional<HertzTie>& hertz) {
+  std::size_t count = 0;
+  if (at.res.parameters.size() != at.layout.names.size()) return 0;
+  for (std::size_t t = 0; t < series.size(); ++t) {
+    const auto& b = series[t];
+    auto val = [&](int k) {
+      const int i = at.layout.index[k][t];
+      return i >= 0 ? at.res.parameters[i].value : 0.0;
+    };
+    model::Params p{val(0), val(1), val(2), val(3)};
+    for (std::size_t i = 0; i < b.dbeta.size(); ++i) {
+      if (hertz) p.a = HertzRadius(*hertz, b.P[i], p.G);
+      count += std::fabs(model::DimensionlessTwist(p, b.P[i], b.dbeta[i])) / b.fac[i] > model::kSeriesValidMaxX;
+    }
+  }
+  return count;
+}
 
 }  // namespace
 
@@ -251,6 +203,21 @@ std::optional<ModelChoice> ModelChoiceFromString(const std::string& s) {
   return std::nullopt;
 }
 
+const char* ToString(BranchMode m) {
+  switch (m) {
+    case BranchMode::kAuto: return "auto";
+    case BranchMode::kLoading: return "loading";
+    case BranchMode::kUnloading: return "unloading";
+  }
+  return "auto";
+}
+
+std::optional<BranchMode> BranchModeFromString(const std::string& s) {
+  for (const BranchMode m : {BranchMode::kAuto, BranchMode::kLoading, BranchMode::kUnloading})
+    if (s == ToString(m)) return m;
+  return std::nullopt;
+}
+
 Bounds DefaultBounds(const std::string& name) {
   if (name == "mu") return {1e-3, 5};
   if (name == "G") return {1e2, 1e11};
@@ -260,13 +227,18 @@ Bounds DefaultBounds(const std::string& name) {
 
 TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& o) {
   if (tests.empty()) throw UsageError("no test to fit");
-  if (tests.size() > 64) throw UsageError("at most 64 tests can be fitted jointly");
   const bool a_given = o.a.fixed || o.a_prior_mean;
   if (o.hertz && (a_given || o.a.start || o.a_min))
     throw UsageError("--hertz ties a to the load: do not give --a, --a-sd or --a-bounds with it");
   if (o.a_prior_sd && !o.a_prior_mean) throw UsageError("--a-sd needs --a (the measured contact radius)");
-  std::vector<Branch> branches;
-  for (const auto& t : tests) branches.push_back(SelectBranch(t));
+  // The data's own consistency (checks.h), then the branches of each test (branches.h).
+  DataCheck check;
+  std::vector<TestSeries> branches;
+  for (const auto& t : tests) {
+    const TorsionTest clean = CleanTest(t, check);
+    branches.push_back(BuildSeries(clean, o.branch, o.window));
+    CheckLoad(clean, branches.back().row, check);
+  }
   {  // a user's start must lie within the bounds that apply (given or physical defaults)
     const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
     for (int k = 0; k < 4; ++k) {
@@ -292,16 +264,23 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   const bool static_ramp = max_omega == 0;
 
   TorsionFitResult out;
-  for (const auto& b : branches) {
-    out.branches.push_back(b.info);
-    out.points_per_test.push_back(b.dbeta.size());
+  for (std::size_t t = 0; t < branches.size(); ++t) {
+    for (auto br : branches[t].branches) {
+      br.test = static_cast<int>(t);
+      out.branches.push_back(br);
+    }
+    out.points_per_test.push_back(branches[t].dbeta.size());
+    for (const auto& w : branches[t].notes) out.warnings.push_back(w);
   }
+  for (const auto& w : check.warnings) out.warnings.push_back(w);
 
   // The default physical bounds are enforced by a second solve only when the first, on the
   // open log scale, leaves them (or fails): finite bounds make Ceres add a projected line
   // search with an extra Jacobian per iteration (least_squares.h).
-  auto run_once = [&](bool viscous, model::Evaluator ev, bool default_bounds) {
+  bool offset_on = false;  // the model choice below switches the torque offset on
+  auto run_once = [&](bool viscous, model::Evaluator ev, bool default_bounds, const Restart& rs) {
     Attempt at;
+    at.layout = Layout(tests.size());
     Layout& L = at.layout;
     std::vector<fit::ParameterSpec> specs;
     const Starts st = DataStarts(branches[0], a_ref, o.hertz);
@@ -319,12 +298,14 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         s.lower = set[k]->lower.value_or(default_bounds ? d.lower : 0.0);
         s.upper = set[k]->upper.value_or(default_bounds ? d.upper : fit::kInf);
         s.transform = fit::Transform::kLog;
-        double start = set[k]->start.value_or(start_of[k]);
-        if (per && !set[k]->start) {  // each test's own data start
+        const bool user_start = set[k]->start && !rs.data_start;
+        double start = user_start ? *set[k]->start : start_of[k];
+        if (per && !user_start) {  // each test's own data start
           const Starts sc = DataStarts(branches[c], a_ref, o.hertz);
           const double own[4] = {sc.mu, sc.G, sc.eta, sc.a};
           start = own[k];
         }
+        if (!user_start) start *= k == 0 ? rs.mu : k == 1 ? rs.G : k == 2 ? rs.G * rs.tau : 1.0;
         if (set[k]->fixed) {
           s.fixed = true;
           start = *set[k]->fixed;
@@ -349,7 +330,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         }
         // Data starts are pulled inside the physical bounds; a user's start outside the bounds
         // is the engine's error to report (it names the parameter, the start and the bounds).
-        if (!s.fixed && !set[k]->start) start = Clamp(start, set[k]->lower.value_or(d.lower), set[k]->upper.value_or(d.upper));
+        if (!s.fixed && !user_start) start = Clamp(start, set[k]->lower.value_or(d.lower), set[k]->upper.value_or(d.upper));
         s.start = start;
         const int idx = static_cast<int>(specs.size());
         specs.push_back(s);
@@ -360,15 +341,29 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     // M* of every Masing branch is a nuisance parameter (the elastic moment at the turning
     // point): taking it from the first, noisy point would bias the fit.
     for (std::size_t t = 0; t < tests.size(); ++t) {
-      L.torque0[t] = -1;
-      if (branches[t].info.kind != "masing") continue;
+      if (!branches[t].starts_at_turn) continue;
       fit::ParameterSpec s;
       s.name = tests.size() > 1 ? "torque0_" + std::to_string(t + 1) : "torque0";
-      s.start = branches[t].info.torque0;
+      s.start = branches[t].torque[0];
       s.scale = std::max(std::fabs(s.start), 1e-300);
       L.torque0[t] = static_cast<int>(specs.size());
       specs.push_back(s);
     }
+    // The torque zero offset of each test (a nuisance parameter, linear, scaled to 1 % of the
+    // test's largest torque).
+    if (offset_on || o.torque_offset == TorsionFitOptions::Offset::kFixed)
+      for (std::size_t t = 0; t < tests.size(); ++t) {
+        if (branches[t].starts_at_turn) continue;  // a constant there is M* (torque0) already
+        fit::ParameterSpec s;
+        s.name = tests.size() > 1 ? "torque_offset_" + std::to_string(t + 1) : "torque_offset";
+        double top = 0;
+        for (const double y : branches[t].torque) top = std::max(top, std::fabs(y));
+        s.scale = std::max(0.01 * top, 1e-300);
+        s.fixed = o.torque_offset == TorsionFitOptions::Offset::kFixed;
+        s.start = s.fixed ? o.torque_offset_value : 0.0;
+        L.offset[t] = static_cast<int>(specs.size());
+        specs.push_back(s);
+      }
     for (const auto& s : specs) L.names.push_back(s.name);
     fit::Problem prob;
     prob.parameters = specs;
@@ -389,8 +384,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     at.res = fit::Fit(prob, o.engine);
     return at;
   };
-  auto run = [&](bool viscous, model::Evaluator ev) {
-    Attempt at = run_once(viscous, ev, false);
+  auto run_bounded = [&](bool viscous, model::Evaluator ev, const Restart& rs) {
+    Attempt at = run_once(viscous, ev, false, rs);
     bool inside = at.res.usable();
     for (std::size_t j = 0; inside && j < at.res.parameters.size(); ++j) {
       const std::string& name = at.res.parameters[j].name;
@@ -401,7 +396,28 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       inside = at.res.parameters[j].status == fit::ParameterStatus::kFixed || (v >= d.lower && v <= d.upper);
     }
     if (inside || at.res.status == fit::FitStatus::kInvalidProblem) return at;
-    return run_once(viscous, ev, true);
+    return run_once(viscous, ev, true, rs);
+  };
+  // The start from the data first; only a fit that looks wrong (not converged, a parameter at a
+  // bound, a misfit beyond the noise) is repeated from the deterministic restarts, and the
+  // lowest SSE wins. A good fit costs nothing extra.
+  auto run = [&](bool viscous, model::Evaluator ev) {
+    Attempt best = run_bounded(viscous, ev, Restart{});
+    // A viscous jump of a fifth of the plateau or more makes the initial slope, hence G's start,
+    // unreliable (the viscous moment decays as the elastic one rises): restart there too.
+    const bool big_jump = viscous && DataStarts(branches[0], a_ref, o.hertz).jump_share > 0.2;
+    if (best.res.status == fit::FitStatus::kInvalidProblem || (!big_jump && !Suspicious(best, branches))) return best;
+    for (const Restart& rs : kRestarts) {
+      if (!viscous && rs.tau != 1) continue;
+      Attempt at = run_bounded(viscous, ev, rs);
+      ++best.restarts;
+      if (Better(at, best)) {
+        at.restarts = best.restarts;
+        at.restarted_from = &rs - kRestarts;
+        best = std::move(at);
+      }
+    }
+    return best;
   };
 
   const model::Evaluator ev = o.evaluator.value_or(model::Evaluator::kFast);
@@ -422,11 +438,15 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     Attempt el = run(false, ev), ve = run(true, ev);
     const bool ve_ok = ve.res.usable() || ve.res.status == fit::FitStatus::kNotIdentifiable;
     const double d = el.res.aicc && ve.res.aicc ? *el.res.aicc - *ve.res.aicc : 0;
-    if (ve_ok && el.res.aicc && ve.res.aicc && d > 2) {
+    const std::string moved = ve_ok ? MovedBeyondInterval(ve, el) : "";
+    if (ve_ok && el.res.aicc && ve.res.aicc && (d > kAiccMargin || !moved.empty())) {
       chosen = std::move(ve);
       out.model_name = "viscoelastic";
-      out.model_reason = "AICc lower by " + FormatDouble(std::round(d * 100) / 100) +
-                         " than the elastic model (> 2): the viscous term is supported by the data";
+      out.model_reason = d > kAiccMargin ? "AICc lower by " + FormatDouble(std::round(d * 100) / 100) +
+                                               " than the elastic model (> 2): the viscous term is supported by the data"
+                                         : "AICc changes by " + FormatDouble(-std::round(d * 100) / 100) +
+                                               " only, but dropping eta would move " + moved +
+                                               " by more than its interval: the viscous term is kept";
     } else {
       chosen = std::move(el);
       out.model_name = "elastic";
@@ -435,6 +455,29 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                                    " (a decrease of more than 2 is needed): the simpler elastic model explains the data"
                              : "the viscoelastic fit did not converge";
     }
+  }
+  // The torque zero offset: kept when AICc drops by more than 2.
+  bool offset_possible = false;
+  for (const auto& b : branches) offset_possible |= !b.starts_at_turn;
+  if (o.torque_offset == TorsionFitOptions::Offset::kAuto && offset_possible && chosen.res.aicc &&
+      chosen.res.status != fit::FitStatus::kInvalidProblem) {
+    offset_on = true;
+    Attempt wo = run(out.model_name == "viscoelastic", ev);
+    const bool wo_ok = wo.res.status == chosen.res.status;  // no loss of identifiability
+    const double d = wo.res.aicc ? *chosen.res.aicc - *wo.res.aicc : 0;
+    // AICc alone decides here: an offset trades against eta's viscous jump and mu's plateau, so
+    // "it moves a parameter" would keep it exactly where it is confounded.
+    if (wo_ok && wo.res.aicc && d > kAiccMargin) {
+      chosen = std::move(wo);
+      out.model_reason += "; a torque zero offset lowers AICc by " + FormatDouble(std::round(d * 100) / 100) + " (> 2): fitted";
+    } else {
+      offset_on = false;
+      out.model_reason += "; no torque zero offset: " + (wo.res.aicc ? "AICc changes by " + FormatDouble(-std::round(d * 100) / 100) +
+                                                                           " (a decrease of more than 2 is needed)"
+                                                                     : std::string("the fit with one did not converge"));
+    }
+  } else if (o.torque_offset == TorsionFitOptions::Offset::kFixed) {
+    out.model_reason += "; torque zero offset held at " + FormatDouble(o.torque_offset_value) + " N.m (--torque-offset)";
   }
   out.evaluator = ev;
 
@@ -449,17 +492,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   };
   if (!o.evaluator && chosen.res.usable()) {
     // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
-    bool valid = true;
-    for (std::size_t t = 0; t < branches.size() && valid; ++t) {
-      const auto& b = branches[t];
-      auto val = [&](int k) { const int i = chosen.layout.index[k][t]; return i >= 0 ? chosen.res.parameters[i].value : 0.0; };
-      model::Params p{val(0), val(1), val(2), val(3)};
-      for (std::size_t i = 0; i < b.dbeta.size() && valid; ++i) {
-        if (o.hertz) p.a = HertzRadius(*o.hertz, b.P[i], p.G);
-        const double x = std::fabs(model::DimensionlessTwist(p, b.P[i], b.dbeta[i])) / (b.info.kind == "masing" ? 2 : 1);
-        valid = x <= model::kSeriesValidMaxX;
-      }
-    }
+    const bool valid = PointsBeyondSeries(chosen, branches, o.hertz) == 0;
     double dev = 0;
     if (valid) {
       const auto rf = predictions(chosen, model::Evaluator::kFast);
@@ -482,6 +515,12 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
 
   out.core = chosen.res;  // a copy: `chosen` is still used below
+  out.restarts = chosen.restarts;
+  if (chosen.restarts > 0)
+    out.model_reason += "; the fit from the data start looked wrong (not converged, at a bound or a misfit), so it was repeated from " +
+                        std::to_string(chosen.restarts) + " deterministic restarts: " +
+                        (chosen.restarted_from >= 0 ? "restart " + std::to_string(chosen.restarted_from + 1) + " reached a lower SSE"
+                                                    : std::string("none reached a lower SSE"));
   out.status = fit::ToString(out.core.status);
   if (out.core.status == fit::FitStatus::kInvalidProblem) out.status = "invalid";
   for (const auto& w : out.core.warnings) out.warnings.push_back(w);
@@ -500,7 +539,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     std::size_t row = 0;
     for (const auto& b : branches)
       for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
-        out.fitted_beta.push_back(b.dbeta[i] + b.info.beta0);
+        out.fitted_beta.push_back(b.beta[i]);
         out.fitted_torque.push_back(b.torque[i]);
         out.fitted.push_back(b.torque[i] - r[row]);
       }
@@ -597,6 +636,16 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
 
   JudgeFit(branches, out);
+  if (check.untrusted && out.status == "ok") out.status = "inconsistent_data";
+  if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
+    const std::size_t beyond = PointsBeyondSeries(chosen, branches, o.hertz);
+    if (beyond > 0) {
+      out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
+                             " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "
+                             "the slip torque there and biases mu; use --evaluator fast (the exact curve)");
+      if (out.status == "ok") out.status = "outside_validity";
+    }
+  }
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
   if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&

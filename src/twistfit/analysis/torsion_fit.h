@@ -71,11 +71,29 @@ struct TorsionTest {
   std::string file, step_name;
   int step_index = 0;
   std::string P_source = "channel", omega_source = "channel";
+  // The normal-force channel when --P replaced it in P_N (empty otherwise, or without a
+  // channel): the fit checks the stated load against it (checks.h).
+  std::vector<double> P_channel_N;
 };
 
 enum class ModelChoice { kAuto, kElastic, kViscoelastic };
 const char* ToString(ModelChoice m);  // "auto", "elastic", "viscoelastic"
 std::optional<ModelChoice> ModelChoiceFromString(const std::string& s);
+
+// Which part of a test's twist history is fitted (branches.h).
+enum class BranchMode {
+  kAuto,       // the whole history: virgin loading, then Masing branches at the data's turning points
+  kLoading,    // the first monotone run only, a virgin loading from rest
+  kUnloading,  // the first monotone run only, starting at a turning point (M* a nuisance parameter)
+};
+const char* ToString(BranchMode m);  // "auto", "loading", "unloading"
+std::optional<BranchMode> BranchModeFromString(const std::string& s);
+
+// --window: the points whose time [s] (by_time) or twist [rad] lies in [lo, hi].
+struct Window {
+  bool by_time = true;
+  double lo = 0, hi = 0;
+};
 
 struct ParameterSetting {
   std::optional<double> fixed;  // hold at this value
@@ -103,6 +121,13 @@ struct TorsionFitOptions {
   std::optional<double> a_min, a_max;              // --a-bounds
   std::optional<HertzTie> hertz;
   std::vector<std::string> per_test;  // parameter names estimated per test
+  BranchMode branch = BranchMode::kAuto;
+  std::optional<Window> window;
+  // Torque zero offset (--torque-offset): a nuisance parameter "torque_offset" [N.m] per test,
+  // kept by the model choice (auto), absent (none), or held at torque_offset_value (fixed).
+  enum class Offset { kAuto, kNone, kFixed };
+  Offset torque_offset = Offset::kAuto;
+  double torque_offset_value = 0;
   fit::FitOptions engine;             // interval method, level, starts, seed, ...
 };
 
@@ -138,13 +163,16 @@ struct TorsionFitResult {
   struct Branch {
     std::string kind;  // "virgin" | "masing"
     std::size_t first = 0, last = 0;  // indices in the test's arrays (inclusive)
-    double beta0 = 0, torque0 = 0;
+    double beta0 = 0, torque0 = 0;    // where the branch starts: twist, and M* of a free turning point
+    std::size_t points = 0;           // points fitted on this branch
+    int test = 0;                     // 0-based test index
   };
-  std::vector<Branch> branches;  // one per test
+  std::vector<Branch> branches;  // every branch of every test, in test and time order
   std::vector<std::size_t> points_per_test;  // fitted points of each test
   std::vector<double> fitted;    // model torque at the fitted points, concatenated over tests
   std::vector<double> fitted_beta;
   std::vector<double> fitted_torque;
+  int restarts = 0;  // deterministic restarts tried after the data start (0: it looked right)
   LackOfFit lack_of_fit;  // the checks of lack_of_fit.h (zero when they could not run)
   // Exit 0 (docs/cli.md): only `ok` is a result to use unattended.
   bool usable() const { return status == "ok"; }

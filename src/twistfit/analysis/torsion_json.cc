@@ -1,5 +1,7 @@
 // The `fit` JSON report (docs/cli.md). Never NaN: an absent quantity is an absent key.
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/fit/fit_json.h"
@@ -13,12 +15,19 @@ void PutIfFinite(Json& j, const char* key, double v) {
   if (std::isfinite(v)) j[key] = v;
 }
 
-Json Derived(const DerivedQuantity& q, const char* method) {
+// The interval key names its level (docs/cli.md): ci95, ci90, ci99.9.
+std::string CiKey(double level) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "ci%.10g", std::round(level * 1e6) / 1e4);
+  return buf;
+}
+
+Json Derived(const DerivedQuantity& q, const char* method, const std::string& key) {
   Json j;
   PutIfFinite(j, "value", q.value);
   if (q.standard_error) j["stderr"] = *q.standard_error;
   if (q.ci) {
-    j["ci95"] = {q.ci->lower, q.ci->upper};
+    j[key] = {q.ci->lower, q.ci->upper};
     if (q.ci->one_sided) j["ci_one_sided"] = true;
     j["ci_method"] = method;
   }
@@ -37,6 +46,8 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   j["dof"] = c.dof;
   j["model"] = {{"name", r.model_name}, {"evaluator", model::EvaluatorName(r.evaluator)}, {"reason", r.model_reason}};
   j["status"] = r.status;
+  j["level"] = c.confidence_level;
+  const std::string key = CiKey(c.confidence_level);
   j["warnings"] = r.warnings;
   Json params = Json::object();
   const bool not_id = r.a_reference.has_value();
@@ -47,7 +58,7 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
     if (!base_not_id) {
       if (p.standard_error) q["stderr"] = *p.standard_error;
       if (p.ci) {
-        q["ci95"] = {p.ci->lower, p.ci->upper};
+        q[key] = {p.ci->lower, p.ci->upper};
         if (p.ci->one_sided) q["ci_one_sided"] = true;
       }
     }
@@ -68,9 +79,9 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   j["parameters"] = params;
   if (r.a_reference) j["a_reference_m"] = *r.a_reference;
   const char* method = "delta";
-  j["derived"] = {{"torque_max_Nm", Derived(r.torque_max, method)},
-                  {"stiffness0_Nm_per_rad", Derived(r.stiffness0, method)},
-                  {"time_constant_s", Derived(r.time_constant, method)}};
+  j["derived"] = {{"torque_max_Nm", Derived(r.torque_max, method, key)},
+                  {"stiffness0_Nm_per_rad", Derived(r.stiffness0, method, key)},
+                  {"time_constant_s", Derived(r.time_constant, method, key)}};
   j["sse"] = c.sse;
   j["sigma"] = c.sigma;
   if (c.r2) j["r2"] = *c.r2;

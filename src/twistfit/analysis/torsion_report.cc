@@ -104,12 +104,23 @@ Json TestsJson(const std::vector<TorsionTest>& tests, const TorsionFitResult& r)
     Json j;
     j["file"] = x.file.empty() ? x.source : x.file;
     if (x.step_index > 0) j["step"] = {{"index", x.step_index}, {"name", x.step_name}};
-    if (t < r.branches.size() && t < r.points_per_test.size()) {
-      const auto& b = r.branches[t];
-      j["branch"] = b.kind;
+    // The test's branches (several for a multi-cycle history): kinds "+"-joined, rows from the
+    // first branch's first to the last branch's last.
+    std::string kind;
+    std::size_t first = 0, last = 0;
+    bool any = false;
+    for (const auto& b : r.branches) {
+      if (static_cast<std::size_t>(b.test) != t) continue;
+      kind += (any ? "+" : "") + b.kind;
+      if (!any) first = b.first;
+      last = b.last;
+      any = true;
+    }
+    if (any && t < r.points_per_test.size()) {
+      j["branch"] = kind;
       j["points_fitted"] = r.points_per_test[t];
-      j["P_N"] = ChannelUse(x.P_N, b.first, b.last, x.P_source);
-      j["omega_rad_s"] = ChannelUse(x.omega_rad_s, b.first, b.last, x.omega_source);
+      j["P_N"] = ChannelUse(x.P_N, first, last, x.P_source);
+      j["omega_rad_s"] = ChannelUse(x.omega_rad_s, first, last, x.omega_source);
     }
     out.push_back(j);
   }

@@ -6,53 +6,57 @@
 namespace twistfit::model {
 namespace {
 
-struct Turn {
-  double beta, me;  // turning point: twist and elastic moment
-};
-
 }  // namespace
+
+std::vector<int> MasingOrigins(std::span<const double> beta, double beta0, std::span<const std::size_t> turns) {
+  std::vector<int> origin(beta.size(), -1);
+  if (turns.empty()) return origin;
+  std::vector<int> open;  // indices into turns of the open turning points, oldest first
+  int dir = beta[turns[0]] > beta0 ? 1 : -1;  // direction of the current branch
+  std::size_t next = 0;                        // the next turning point to reach
+  for (std::size_t i = 0; i < beta.size(); ++i) {
+    if (next < turns.size() && i > turns[next]) {  // past a turning point: a new branch
+      open.push_back(static_cast<int>(next));
+      ++next;
+      dir = -dir;
+    }
+    while (!open.empty()) {
+      const bool nested = open.size() >= 2;
+      const double target = nested ? beta[turns[open[open.size() - 2]]] : 2 * beta0 - beta[turns[open.back()]];
+      const bool passed = dir > 0 ? beta[i] > target : beta[i] < target;
+      if (!passed) break;
+      open.pop_back();
+      if (nested) open.pop_back();
+    }
+    origin[i] = open.empty() ? -1 : open.back();
+  }
+  return origin;
+}
 
 void PredictHistory(const Params& p, double P, std::span<const double> beta,
                     std::span<const double> omega, Evaluator e, std::span<Moment> out) {
-  // Branch from turning point (beta_r, M_r): M_e = M_r + 2 M_load((beta - beta_r)/2) (M_load
-  // odd). The stack holds the open turning points; a branch that passes the twist of the turning
-  // point before its origin has closed that loop and continues on the older branch.
-  std::vector<Turn> turns;
+  // Turning points: every reversal of the twist (the point before the direction changes).
+  std::vector<std::size_t> turns;
   int last_dir = 0;
-  double prev_beta = 0, prev_me = 0;
+  for (std::size_t i = 1; i < beta.size(); ++i) {
+    const int dir = (beta[i] > beta[i - 1]) - (beta[i] < beta[i - 1]);
+    if (dir == 0) continue;
+    if (last_dir != 0 && dir != last_dir) turns.push_back(i - 1);
+    last_dir = dir;
+  }
+  const std::vector<int> origin = MasingOrigins(beta, 0.0, turns);
+  Params p2 = p;
+  p2.mu = 2 * p.mu;  // 2 M_load(d/2; mu) = M_load(d; 2 mu): the loading curve with doubled friction
   for (std::size_t i = 0; i < beta.size(); ++i) {
-    const double b = beta[i];
-    const int dir = (b > prev_beta) - (b < prev_beta);
-    if (dir != 0) {
-      if (last_dir != 0 && dir != last_dir) turns.push_back({prev_beta, prev_me});
-      last_dir = dir;
+    if (origin[i] < 0) {
+      out[i] = TwistMoment(p, P, beta[i], omega[i], e);
+      continue;
     }
-    while (!turns.empty()) {
-      // The branch from the newest turning point heads for the one before it (or, for the first
-      // reversal off the virgin curve, for its mirror image -beta_r, where it meets that curve).
-      const bool nested = turns.size() >= 2;
-      const double target = nested ? turns[turns.size() - 2].beta : -turns.back().beta;
-      const bool passed = last_dir > 0 ? b > target : b < target;
-      if (!passed) break;
-      turns.pop_back();
-      if (nested) turns.pop_back();
-    }
-    Moment m;
-    if (turns.empty()) {
-      m = TwistMoment(p, P, b, omega[i], e);
-    } else {
-      // 2 M_load(d/2; mu) = M_load(d; 2 mu): the branch is the loading curve with doubled friction.
-      const Turn& t = turns.back();
-      Params p2 = p;
-      p2.mu = 2 * p.mu;
-      const Moment rel = TwistMoment(p2, P, b - t.beta, omega[i], e);
-      m = rel;
-      m.elastic = t.me + rel.elastic;
-      m.total = m.elastic + m.viscous;
-    }
-    out[i] = m;
-    prev_beta = b;
-    prev_me = m.elastic;
+    const std::size_t t = turns[static_cast<std::size_t>(origin[i])];
+    const Moment rel = TwistMoment(p2, P, beta[i] - beta[t], omega[i], e);
+    out[i] = rel;
+    out[i].elastic = out[t].elastic + rel.elastic;
+    out[i].total = out[i].elastic + out[i].viscous;
   }
 }
 

@@ -18,6 +18,17 @@
 
 namespace twistfit::model {
 
+// The memory rule alone (geometry, no parameters): for a history from rest at beta0 whose
+// turning points are the points turns[0] < turns[1] < ... (indices of the extremes), the branch
+// each point is on: -1 the virgin loading curve (M_load(beta - beta0)), else k, the branch from
+// turning point turns[k] (M_e = M_e(turns[k]) + 2 M_load((beta - beta[turns[k]])/2)). A branch
+// from the newest open turning point heads for the one before it (the first one for the mirror
+// 2 beta0 - beta*, where it meets the virgin curve of the other sign); passing it closes the loop
+// and the point continues on the branch that was interrupted there. The direction of the branch
+// after turns[k] is opposite to the one before it; the first is the sign of beta[turns[0]] - beta0.
+// PredictHistory and the fit (analysis/branches.h) both use this one rule.
+std::vector<int> MasingOrigins(std::span<const double> beta, double beta0, std::span<const std::size_t> turns);
+
 // Moment along a twist history beta[i] (with twist rate omega[i], normal force P constant),
 // starting from the unloaded state at beta = 0. out.size() == beta.size() == omega.size().
 void PredictHistory(const Params& p, double P, std::span<const double> beta,

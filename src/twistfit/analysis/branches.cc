@@ -1,0 +1,151 @@
+#include "twistfit/analysis/branches.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/common/error.h"
+#include "twistfit/common/format.h"
+#include "twistfit/model/masing.h"
+
+namespace twistfit::analysis {
+namespace {
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+// The angle's own scatter: the twist against the point index, each point about the line
+// through its neighbours (lack_of_fit.h); 0 for a smooth record.
+double AngleScatter(const std::vector<double>& beta) {
+  std::vector<double> index(beta.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
+  return ModelFreeNoise({{index.data(), beta.data(), beta.size()}}).sd_lag1;
+}
+
+// Positions (in `beta`) of the confirmed turning points: the extreme of a run, once the twist has
+// retreated from it by more than max(2 % of the run's travel, 5 angle sd).
+std::vector<std::size_t> TurningPoints(const std::vector<double>& beta, double jitter) {
+  std::vector<std::size_t> turns;
+  if (beta.size() < 2) return turns;
+  std::size_t origin = 0, ext = 0;
+  int dir = 0;
+  const double floor_tol = 5 * jitter;
+  for (std::size_t k = 1; k < beta.size(); ++k) {
+    if (dir == 0) {
+      const double d = beta[k] - beta[origin];
+      if (std::fabs(d) > floor_tol) dir = d > 0 ? 1 : -1, ext = k;
+      continue;
+    }
+    if (dir * (beta[k] - beta[ext]) > 0) {
+      ext = k;
+      continue;
+    }
+    const double tol = std::max(0.02 * std::fabs(beta[ext] - beta[origin]), floor_tol);
+    if (dir * (beta[ext] - beta[k]) > tol) {
+      turns.push_back(ext);
+      origin = ext;
+      dir = -dir;
+      ext = k;  // the new run's extreme so far: the lowest (highest) point since the turn
+      for (std::size_t q = origin + 1; q <= k; ++q)
+        if (dir * (beta[q] - beta[ext]) > 0) ext = q;
+    }
+  }
+  return turns;
+}
+
+}  // namespace
+
+TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optional<Window>& window) {
+  TestSeries s;
+  s.source = t.source;
+  const std::size_t n = t.beta_rad.size();
+  s.total_rows = n;
+  if (window && window->by_time && t.time_s.size() != n)
+    throw UsageError(t.source + ": --window on time, but the test has no time channel (give a twist range, e.g. --window 0rad:0.3rad)");
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]) &&
+          (t.omega_rad_s.empty() || std::isfinite(t.omega_rad_s[i]))))
+      continue;
+    ++finite;
+    if (window) {
+      const double v = window->by_time ? t.time_s[i] : t.beta_rad[i];
+      if (!(v >= window->lo && v <= window->hi)) continue;
+    }
+    s.row.push_back(i);
+    s.beta.push_back(t.beta_rad[i]);
+    s.torque.push_back(t.torque_Nm[i]);
+    s.omega.push_back(t.omega_rad_s.empty() ? 0.0 : t.omega_rad_s[i]);
+    s.P.push_back(t.P_N[i]);
+  }
+  if (finite < 5)
+    throw UsageError(t.source + ": " + std::to_string(finite) + " points with twist, torque and normal force; at least 5 are needed");
+  if (s.row.size() < 5)
+    throw UsageError(t.source + ": --window " + (window->by_time ? "(time) " : "(twist) ") + Num(window->lo) + ":" +
+                     Num(window->hi) + " keeps " + std::to_string(s.row.size()) +
+                     " points; at least 5 are needed (see twistfit inspect for the ranges)");
+  s.beta0 = s.beta[0];
+  std::vector<std::size_t> turns = TurningPoints(s.beta, AngleScatter(s.beta));
+  std::size_t used = s.beta.size();
+  if (mode != BranchMode::kAuto && !turns.empty()) used = turns[0] + 1;  // the first monotone run only
+  const bool truncated = used < s.beta.size();
+  if (used < 5) {
+    throw UsageError(t.source + ": the twist reverses after " + std::to_string(used) + " points (row " +
+                     std::to_string(s.row[turns[0]] + 1) + ", at " + Num(s.beta[turns[0]]) +
+                     " rad), so the first monotone run has fewer than 5 points; fit the whole history (without --branch), "
+                     "or choose the part to fit with --window");
+  }
+  for (auto* v : {&s.row}) v->resize(used);
+  for (auto* v : {&s.beta, &s.torque, &s.omega, &s.P}) v->resize(used);
+  if (mode != BranchMode::kAuto) turns.clear();
+  s.starts_at_turn = mode == BranchMode::kUnloading;
+
+  const std::vector<int> origin = model::MasingOrigins(s.beta, s.beta0, turns);
+  for (const std::size_t k : turns) s.turns.push_back({k, s.beta[k], false, s.torque[k]});
+  if (s.starts_at_turn) s.turns.insert(s.turns.begin(), {0, s.beta0, true, s.torque[0]});
+  const int shift = s.starts_at_turn ? 1 : 0;
+  for (std::size_t i = 0; i < used; ++i) {
+    int o = origin[i] < 0 ? (s.starts_at_turn ? 0 : -1) : origin[i] + shift;
+    s.origin.push_back(o);
+    s.fac.push_back(o < 0 ? 1.0 : 2.0);
+    s.dbeta.push_back(s.beta[i] - (o < 0 ? s.beta0 : s.turns[static_cast<std::size_t>(o)].beta));
+    s.inv_P.push_back(1 / s.P[i]);
+  }
+  // Branches for the report: the runs between turning points.
+  std::size_t first = 0;
+  for (std::size_t j = 0; j <= turns.size(); ++j) {
+    const std::size_t last = j < turns.size() ? turns[j] : used - 1;
+    TorsionFitResult::Branch b;
+    b.kind = (j == 0 && !s.starts_at_turn) ? "virgin" : "masing";
+    b.first = s.row[first];
+    b.last = s.row[last];
+    b.points = last - first + 1;
+    b.beta0 = j == 0 ? s.beta0 : s.beta[turns[j - 1]];
+    b.torque0 = j == 0 && s.starts_at_turn ? s.torque[0] : 0;
+    s.branches.push_back(b);
+    first = last + 1;
+  }
+  if (mode == BranchMode::kAuto) {
+    // A start that looks like a turning point is not taken for one, but said.
+    const std::size_t n1 = s.branches[0].points;
+    double range = 0;
+    for (std::size_t i = 0; i < n1; ++i) range = std::max(range, std::fabs(s.torque[i] - s.torque[0]));
+    const bool opposite = (s.torque[n1 - 1] - s.torque[0]) * s.torque[0] < 0;
+    if (range > 0 && std::fabs(s.torque[0]) >= 0.05 * range && opposite && s.omega[0] * s.torque[0] <= 0)
+      s.notes.push_back(t.source + ": the first torque (" + Num(s.torque[0]) + " N.m, " + Num(100 * std::fabs(s.torque[0]) / range) +
+                        " % of the branch's range) heads for the opposite sign: fitted as a loading from rest (a zero "
+                        "offset or noise looks the same); if the record starts at a turning point, say --branch unloading");
+  }
+  if (static_cast<double>(used) < 0.8 * static_cast<double>(n))
+    s.notes.push_back(t.source + ": " + std::to_string(used) + " of " + std::to_string(n) + " points used (" +
+                      Num(100.0 * static_cast<double>(used) / static_cast<double>(n)) + " %)" +
+                      (finite < n ? "; " + std::to_string(n - finite) + " have a missing channel" : "") +
+                      (window ? "; --window selects the rest out" : "") +
+                      (truncated ? "; --branch " + std::string(ToString(mode)) + " keeps the first monotone run only" : ""));
+  return s;
+}
+
+}  // namespace twistfit::analysis

@@ -1,0 +1,56 @@
+// twistfit/analysis/branches.h — a test's points, split into the branches of its twist history.
+//
+// A test is fitted as one twist history in time order (docs/model.md, Masing rule with memory):
+//   * the first branch is the virgin loading from rest at beta_0 = the first point's twist:
+//     M = M_load(beta - beta_0) (torsion.h), the first torque being the model's (a viscous jump);
+//   * every turning point the DATA show (a reversal of the twist, confirmed once the twist has
+//     retreated from its extreme by more than max(2 % of the branch's travel, 5 sd of the angle's
+//     own scatter)) starts a Masing branch: M_e = M_e* + 2 M_load((beta - beta*)/2), with
+//     (beta*, M_e*) the model's own state at the turning point (so no extra parameter); the
+//     memory rule closes a loop when the twist passes the turning point before (or the mirror
+//     -beta* of the first one, where the branch meets the virgin curve) and continues on the
+//     branch that was interrupted there (model/masing.h, MasingOrigins).
+//   A torque that starts off zero, or heads the other way, is never read as a turning point: an
+//   offset or noise would otherwise halve mu. Only the user says that a record starts at a
+//   turning point (BranchMode::kUnloading): then its first monotone run is a Masing branch whose
+//   turning-point moment M* is a nuisance parameter.
+//   Angle jitter: a twist monotone within its noise is one branch (the tolerance above).
+//   Window: only points with time (or twist) in [lo, hi] are used.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "twistfit/analysis/torsion_fit.h"
+
+namespace twistfit::analysis {
+
+// One test, ready for the model: the points used, in time order.
+struct TestSeries {
+  std::string source;
+  std::vector<std::size_t> row;  // index in the test's arrays
+  std::vector<double> beta, torque, omega, P, inv_P;
+  // Per point: twist from its branch origin (beta - beta_0, or beta - beta*), the friction factor
+  // (1 virgin, 2 Masing) and the origin (-1 virgin, else an index into `turns`).
+  std::vector<double> dbeta, fac;
+  std::vector<int> origin;
+  struct Turn {
+    std::size_t point = 0;  // the point (index into the series) whose elastic moment is M_e*
+    double beta = 0;
+    bool free = false;      // M* is the nuisance parameter torque0 (BranchMode::kUnloading)
+    double torque = 0;      // the measured torque there (the start value of a free M*)
+  };
+  std::vector<Turn> turns;
+  std::vector<TorsionFitResult::Branch> branches;  // for the report (rows of the test)
+  double beta0 = 0;
+  bool starts_at_turn = false;   // kUnloading
+  std::size_t total_rows = 0;
+  std::vector<std::string> notes;  // warnings about the selection
+};
+
+// Throws UsageError (naming the test, why, and what to try) when fewer than 5 points remain.
+TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optional<Window>& window);
+
+}  // namespace twistfit::analysis

@@ -1,0 +1,116 @@
+#include "twistfit/analysis/checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace twistfit::analysis {
+namespace {
+
+std::string Pct(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g %%", 100 * v);
+  return buf;
+}
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+void Permute(TorsionTest& t, const std::vector<std::size_t>& order) {
+  for (auto* v : {&t.time_s, &t.beta_rad, &t.torque_Nm, &t.omega_rad_s, &t.P_N, &t.P_channel_N}) {
+    if (v->size() != order.size()) continue;
+    std::vector<double> w(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) w[i] = (*v)[order[i]];
+    *v = std::move(w);
+  }
+}
+
+}  // namespace
+
+TorsionTest CleanTest(const TorsionTest& in, DataCheck& out) {
+  TorsionTest t = in;
+  const std::size_t n = t.beta_rad.size();
+  if (t.time_s.size() == n && n >= 2) {
+    std::size_t back = 0, first_back = 0;
+    for (std::size_t i = 1; i < n; ++i)
+      if (t.time_s[i] < t.time_s[i - 1]) {
+        if (back++ == 0) first_back = i;
+      }
+    if (back == n - 1) {
+      std::vector<std::size_t> order(n);
+      for (std::size_t i = 0; i < n; ++i) order[i] = n - 1 - i;
+      Permute(t, order);
+      out.warnings.push_back(t.source + ": the time stamps decrease down the file: the rows are taken in time order (last row "
+                                        "first); if the clock is what is reversed, the fit describes the wrong history");
+    } else if (back > 0) {
+      out.untrusted = true;
+      out.warnings.push_back(t.source + ": time goes backwards at " + std::to_string(back) + " of " + std::to_string(n - 1) +
+                             " steps (first at row " + std::to_string(first_back + 1) +
+                             "): the rows are fitted in file order; check the export");
+    }
+    // Consecutive duplicates (same time, twist and torque): a logger repeating a sample.
+    std::vector<std::size_t> keep{0};
+    for (std::size_t i = 1; i < n; ++i)
+      if (!(t.time_s[i] == t.time_s[i - 1] && t.beta_rad[i] == t.beta_rad[i - 1] && t.torque_Nm[i] == t.torque_Nm[i - 1]))
+        keep.push_back(i);
+    if (keep.size() < n) {
+      out.warnings.push_back(t.source + ": " + std::to_string(n - keep.size()) +
+                             " duplicate rows (same time, twist and torque as the row before) dropped");
+      Permute(t, keep);
+    }
+  }
+  // Compression-sign convention: a negative normal-force channel.
+  std::size_t neg = 0, pos = 0;
+  for (const double P : t.P_N) neg += P < 0, pos += P > 0;
+  if (neg > 0 && pos == 0) {
+    for (double& P : t.P_N) P = -P;
+    for (double& P : t.P_channel_N) P = -P;
+    out.warnings.push_back(t.source + ": the normal force is negative at every point (a compression-sign convention): |P| is used");
+  } else if (neg > 0) {
+    out.untrusted = true;
+    out.warnings.push_back(t.source + ": the normal force changes sign (" + std::to_string(neg) + " negative, " +
+                           std::to_string(pos) + " positive points): the contact is not loaded throughout");
+  }
+  return t;
+}
+
+void CheckLoad(const TorsionTest& t, const std::vector<std::size_t>& rows, DataCheck& out) {
+  auto stats = [&](const std::vector<double>& P) {
+    std::vector<double> v;
+    for (const std::size_t i : rows)
+      if (i < P.size() && std::isfinite(P[i])) v.push_back(std::fabs(P[i]));
+    struct S {
+      double med, lo, hi;
+    } s{0, 0, 0};
+    if (v.empty()) return s;
+    // 5th and 95th percentiles: the channel's own noise must not read as a drift.
+    std::sort(v.begin(), v.end());
+    const std::size_t k = v.size() / 20;
+    s.lo = v[k], s.hi = v[v.size() - 1 - k], s.med = v[v.size() / 2];
+    return s;
+  };
+  if (t.P_source == "option" && !t.P_channel_N.empty()) {
+    const auto c = stats(t.P_channel_N), o = stats(t.P_N);
+    if (c.med > 0 && std::fabs(o.med - c.med) > 0.05 * c.med) {
+      out.untrusted = true;
+      out.warnings.push_back(t.source + ": --P " + Num(o.med) + " N and the normal-force channel (median " + Num(c.med) +
+                             " N) differ by " + Pct(std::fabs(o.med - c.med) / c.med) + " (more than 5 %): check the unit of --P, or drop it");
+    } else if (c.med > 0 && (c.hi - c.lo) > 0.05 * c.med) {
+      out.untrusted = true;
+      out.warnings.push_back(t.source + ": the normal-force channel varies by " + Pct((c.hi - c.lo) / c.med) + " (" + Num(c.lo) +
+                             " to " + Num(c.hi) + " N) along the fitted points while --P holds it constant: drop --P to use P "
+                             "point by point");
+    }
+    return;
+  }
+  const auto s = stats(t.P_N);
+  if (s.med > 0 && (s.hi - s.lo) > 0.05 * s.med)
+    out.warnings.push_back(t.source + ": the normal force varies by " + Pct((s.hi - s.lo) / s.med) + " (" + Num(s.lo) + " to " +
+                           Num(s.hi) + " N) along the fitted points: P is taken point by point (the Masing rule assumes a "
+                           "constant P)");
+}
+
+}  // namespace twistfit::analysis

@@ -1,0 +1,95 @@
+#include "twistfit/analysis/torsion_problem.h"
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+#include "twistfit/model/torsion.h"
+
+namespace twistfit::analysis {
+
+double HertzRadius(const HertzTie& h, double P, double G) {
+  return h.Estar > 0 ? std::cbrt(3 * P * h.R / (4 * h.Estar)) : std::cbrt(3 * P * h.R * (1 - h.nu) / (8 * G));
+}
+
+// Points go in chunks of kChunk: the dimensionless twists of a chunk are formed first and the
+// master curve is evaluated in one batch call (the `fast` evaluator's batch path pipelines); the
+// moment and its gradient (torsion.h, MomentGradient) follow inline. The chunk's scratch lives
+// on the stack: no heap traffic per evaluation. Turning points are few: their elastic moment and
+// its gradient (M_e*, then d/d mu, G, eta, a, torque0) are kept in a small stack array when
+// there are at most kTurns of them, else in a vector.
+bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) const {
+  constexpr std::size_t kChunk = 128, kTurns = 64;
+  std::size_t row = 0;
+  for (std::size_t t = 0; t < series->size(); ++t) {
+    const TestSeries& b = (*series)[t];
+    int idx[4];
+    double v[4];
+    for (int k = 0; k < 4; ++k) {
+      idx[k] = layout->index[k][t];
+      v[k] = idx[k] >= 0 ? th[idx[k]] : 0;
+    }
+    const int i0 = layout->torque0[t], ioff = layout->offset[t];
+    const double offset = ioff >= 0 ? th[ioff] : 0.0;
+    const double mu = v[0], G = v[1], eta = v[2];
+    const double inv_mu = 1 / mu, inv_G = 1 / G;
+    const bool a_of_G = hertz && hertz->Estar <= 0;
+    const std::size_t n = b.dbeta.size();
+    std::array<double, 6> turn_stack[kTurns];
+    std::vector<std::array<double, 6>> turn_heap;
+    std::array<double, 6>* turn = turn_stack;
+    if (b.turns.size() > kTurns) turn_heap.resize(b.turns.size()), turn = turn_heap.data();
+    std::size_t next_turn = 0;  // turning points in point order (branches.h)
+    // The free M* (a record that starts at a turning point) is known before any point.
+    if (!b.turns.empty() && b.turns[0].free) turn[0] = {i0 >= 0 ? th[i0] : 0.0, 0, 0, 0, 0, 1}, next_turn = 1;
+    double x[kChunk], a[kChunk];
+    model::MasterPoint mp[kChunk];
+    for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
+      const std::size_t len = std::min(kChunk, n - c0);
+      for (std::size_t q = 0; q < len; ++q) {
+        const std::size_t i = c0 + q;
+        a[q] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
+        x[q] = (G * a[q]) * (a[q] * b.dbeta[i]) * (inv_mu / b.fac[i] * b.inv_P[i]);
+      }
+      model::EvaluateMaster(ev, std::span<const double>(x, len), std::span<model::MasterPoint>(mp, len));
+      for (std::size_t q = 0; q < len; ++q, ++row) {
+        const std::size_t i = c0 + q;
+        const double fac = b.fac[i];
+        const model::Params pm{fac * mu, G, eta, a[q]};
+        model::MomentGradient g;
+        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], J ? &g : nullptr);
+        const int o = b.origin[i];
+        const std::array<double, 6>* ds = o >= 0 ? &turn[o] : nullptr;
+        const double Mstar = ds ? (*ds)[0] : 0.0;
+        const double pred = offset + Mstar + m.total;
+        if (!std::isfinite(pred)) return false;
+        r[row] = b.torque[i] - pred;
+        // Store the elastic state of a turning point for the branch that starts after it.
+        const bool is_turn = next_turn < b.turns.size() && b.turns[next_turn].point == i;
+        double d[4] = {fac * g.d_mu, g.d_G, g.d_eta, g.d_a};
+        if (a_of_G) d[1] -= d[3] * a[q] * inv_G / 3;  // a = a(G): da/dG = -a/(3G)
+        if (is_turn) {
+          std::array<double, 6>& st = turn[next_turn++];
+          st[0] = Mstar + m.elastic;
+          if (J) {
+            // The elastic part of the gradient (torsion.h with eta = 0), chained like d.
+            const double xf1 = x[q] * mp[q].dfdx;
+            double e[4] = {fac * b.P[i] * a[q] * (mp[q].f - xf1), pm.mu * b.P[i] * a[q] * xf1 * inv_G, 0,
+                           pm.mu * b.P[i] * (mp[q].f + 2 * xf1)};
+            if (a_of_G) e[1] -= e[3] * a[q] * inv_G / 3;
+            for (int k = 0; k < 4; ++k) st[1 + k] = e[k] + (ds ? (*ds)[1 + k] : 0);
+            st[5] = ds ? (*ds)[5] : 0;
+          }
+        }
+        if (!J) continue;
+        for (int k = 0; k < 4; ++k)
+          if (idx[k] >= 0) J[idx[k] * rows + row] = -(d[k] + (ds ? (*ds)[1 + k] : 0));
+        if (i0 >= 0) J[i0 * rows + row] = ds ? -(*ds)[5] : 0;
+        if (ioff >= 0) J[ioff * rows + row] = -1;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace twistfit::analysis
