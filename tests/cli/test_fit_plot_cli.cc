@@ -189,7 +189,8 @@ TEST(FitPlot, ResidualPanelsLineUpWithTheirDataPanelsAndTheTimeViewShowsTheWhole
   }
   const std::string csv = Temp("reversal.csv");
   WriteRows(csv, rows);
-  const std::string svg = Plot("'" + csv + "' --a 5mm", "reversal.svg");
+  // --branch loading: the first monotone run only (the default fits the whole history).
+  const std::string svg = Plot("'" + csv + "' --a 5mm --branch loading", "reversal.svg");
   std::filesystem::remove(csv);
   EXPECT_EQ(Count(svg, "<text>not fitted</text>"), 1);
   EXPECT_NE(svg.find("(301 of 401 points fitted, virgin branch)"), std::string::npos);

@@ -124,9 +124,11 @@ struct TorsionFitOptions {
   BranchMode branch = BranchMode::kAuto;
   std::optional<Window> window;
   // Torque zero offset (--torque-offset): a nuisance parameter "torque_offset" [N.m] per test,
-  // kept by the model choice (auto), absent (none), or held at torque_offset_value (fixed).
+  // kept by the model choice when AICc drops by more than 2 (auto), absent (none, the default:
+  // on a ramp the offset trades against mu along the plateau, and a chance AICc gain moved mu by
+  // a third on a low-noise batch sample), or held at torque_offset_value (fixed).
   enum class Offset { kAuto, kNone, kFixed };
-  Offset torque_offset = Offset::kAuto;
+  Offset torque_offset = Offset::kNone;
   double torque_offset_value = 0;
   fit::FitOptions engine;             // interval method, level, starts, seed, ...
 };
