@@ -11,5 +11,6 @@ void SetupPredict(CLI::App& app, int* exit_code);
 void SetupInspect(CLI::App& app, int* exit_code);
 void SetupConvert(CLI::App& app, int* exit_code);
 void SetupFit(CLI::App& app, int* exit_code);
+void SetupSlip(CLI::App& app, int* exit_code);
 
 }  // namespace twistfit::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
 #endif
 #ifdef TWISTFIT_HAVE_ANALYSIS
   twistfit::cli::SetupFit(app, &exit_code);
+  twistfit::cli::SetupSlip(app, &exit_code);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,2 +1,3 @@
 twistfit_add_test(test_torsion_fit SOURCES test_torsion_fit.cc LIBS twistfit::analysis)
 twistfit_add_test(test_synthetic SOURCES test_synthetic.cc LIBS twistfit::analysis)
+twistfit_add_test(test_slip SOURCES test_slip.cc LIBS twistfit::analysis)

@@ -68,7 +68,7 @@ std::vector<double> MovingMedian(const std::vector<double>& v, std::size_t h) {
   return out;
 }
 
-Noise SerialNoise(const std::vector<double>& e, std::size_t params) {
+Noise SerialNoise(const std::vector<double>& e, std::size_t params, double rho_floor) {
   Noise r;
   const std::size_t n = e.size();
   if (n < params + 2) return r;
@@ -77,9 +77,17 @@ Noise SerialNoise(const std::vector<double>& e, std::size_t params) {
     ss += e[i] * e[i];
     if (i) s1 += e[i] * e[i - 1];
   }
-  r.sd = std::sqrt(ss / static_cast<double>(n - params));
-  r.rho = ss > 0 ? std::clamp(s1 / ss, 0.0, 0.99) : 0.0;
-  r.n_eff = std::max(1.0, static_cast<double>(n) * (1 - r.rho) / (1 + r.rho));
+  // The lag-1 autocorrelation about an estimated mean is biased low by (1 + 4 rho)/n for AR(1)
+  // (Kendall 1954; Marriott and Pope 1954): corrected to first order, which matters for the
+  // offset's few points.
+  const double r1 = ss > 0 ? s1 / ss : 0.0;
+  r.rho = r1 <= 0 ? 0.0 : std::clamp(r1 + (1 + 4 * r1) / static_cast<double>(n), 0.0, 0.99);
+  r.rho = std::max(r.rho, std::min(rho_floor, 0.99));
+  const double dn = static_cast<double>(n);
+  r.n_eff = std::max(1.0, dn * (1 - r.rho) / (1 + r.rho));
+  // Residuals about fitted parameters of a correlated series have E[ss] ~ sigma^2 (n - p n/n_eff)
+  // (each fitted parameter absorbs n/n_eff points' worth of variance), not sigma^2 (n - p).
+  r.sd = std::sqrt(ss / std::max(dn - static_cast<double>(params) * dn / r.n_eff, 0.5 * dn / r.n_eff));
   r.se_mean = r.sd / std::sqrt(r.n_eff);
   r.dof = std::max(1.0, std::floor(r.n_eff) - static_cast<double>(params));
   return r;
@@ -169,6 +177,7 @@ struct Prepared {
   std::vector<std::size_t> idx;  // indices into the test's arrays
   std::vector<double> u, m, P;   // twist from the start of motion [rad], torque [N.m], P [N] (signed)
   std::vector<char> contact;     // |P| >= kContactFraction * P_ref
+  std::vector<double> offset_resid;  // torque - offset at the offset's points
   double P_ref = 0;              // median |P| of the test
   std::size_t h = 2;             // half-width of the moving median
 };
@@ -188,7 +197,7 @@ void CheckTest(const TorsionTest& t) {
 // unloaded points at either end; `finite` lists usable indices. Returns the position in
 // `finite` where the loading branch starts.
 std::size_t EstimateOffset(const TorsionTest& t, const std::vector<std::size_t>& finite, double range, double P_ref,
-                           const SlipOptions& o, SlipRepeat& r) {
+                           const SlipOptions& o, SlipRepeat& r, std::vector<double>& resid) {
   const std::size_t nf = finite.size();
   const double b0 = t.beta_rad[finite[0]], tol = 1e-4 * range;
   std::size_t rest = 0;
@@ -222,9 +231,9 @@ std::size_t EstimateOffset(const TorsionTest& t, const std::vector<std::size_t>&
   double mean = 0;
   for (double x : v) mean += x;
   mean /= static_cast<double>(v.size());
-  std::vector<double> e(v.size());
-  for (std::size_t k = 0; k < v.size(); ++k) e[k] = v[k] - mean;
-  const Noise nz = slip::SerialNoise(e, 1);
+  resid.resize(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) resid[k] = v[k] - mean;
+  const Noise nz = slip::SerialNoise(resid, 1);
   r.torque_offset = SlipValue{mean, nz.se_mean, nz.dof};
   r.torque_offset_source = src;
   r.torque_offset_points = v.size();
@@ -253,7 +262,7 @@ Prepared Prepare(const TorsionTest& t, const SlipOptions& o, SlipRepeat& r) {
   if (!(range > 0)) throw InputError({Where(t), 0, 0}, "the twist angle never changes: expected a twist ramp");
   r.sign = far >= t.beta_rad[finite[0]] ? 1 : -1;
   if (r.sign < 0) r.warnings.push_back("the twist is negative: twist and torque are mirrored (values reported as magnitudes)");
-  const std::size_t start = EstimateOffset(t, finite, range, p.P_ref, o, r);
+  const std::size_t start = EstimateOffset(t, finite, range, p.P_ref, o, r, p.offset_resid);
   const double s = r.sign, b0 = s * t.beta_rad[finite[start]], off = r.torque_offset.value;
   const double tol_rev = 1e-3 * range;
   double runmax = b0;
@@ -294,7 +303,9 @@ std::optional<std::size_t> FindPeak(const Prepared& p, const std::vector<double>
     if (p.contact[j] && sm[j] > sm[jp]) jp = j;
   if (!(sm[jp] - plateau > std::max(5 * se_sm, 0.01 * plateau))) return std::nullopt;
   if (jp + p.h >= sm.size()) return std::nullopt;  // still rising at the end: not a peak
-  const double band = std::max(3 * se_sm, 0.005 * plateau);
+  // Settled: the moving median back within one of its standard deviations (or 0.2 %) of the
+  // plateau; what is left of the decay then biases the window mean by far less than its noise.
+  const double band = std::max(se_sm, 0.002 * plateau);
   std::size_t js = jp;
   while (js < sm.size() && sm[js] > plateau + band) ++js;
   if (js == sm.size()) {
@@ -305,30 +316,30 @@ std::optional<std::size_t> FindPeak(const Prepared& p, const std::vector<double>
   return js;
 }
 
-// Corrected plateau of the window and the scatter of the smoothed torque about it.
-double WindowPlateau(const Prepared& p, const Pick& k, double* se_sm) {
+// The window's plateau, corrected for the approach (slip.h).
+double WindowPlateau(const Prepared& p, const Pick& k) {
   double sm_m = 0, sq = 0;
   std::vector<double> q(k.pos.size());
   for (std::size_t i = 0; i < k.pos.size(); ++i) {
     q[i] = k.beta_s > 0 ? slip::PlateauFraction(p.u[k.pos[i]] / k.beta_s) : 1.0;
     sm_m += p.m[k.pos[i]], sq += q[i];
   }
-  const double plateau = sm_m / sq;
-  std::vector<double> e(k.pos.size());
-  for (std::size_t i = 0; i < k.pos.size(); ++i) e[i] = p.m[k.pos[i]] - plateau * q[i];
-  const Noise nz = slip::SerialNoise(e, 1);
-  *se_sm = nz.sd * std::sqrt((1 + nz.rho) / (1 - nz.rho) / static_cast<double>(2 * p.h + 1));
-  return plateau;
+  return sm_m / sq;
 }
 
+// The plateau's first estimate (median torque of the last quarter of the twist) and the
+// standard deviation of the moving median's noise there: residuals about a line (so that a
+// decaying overshoot or a drift does not count as noise), inflated for AR(1) correlation.
 double TailPlateau(const Prepared& p, double* se_sm) {
-  std::vector<double> tail, d;
+  std::vector<double> tail, u;
   const double umax = p.u.back();
   for (std::size_t j = 0; j < p.u.size(); ++j)
-    if (p.contact[j] && p.u[j] >= 0.75 * umax) tail.push_back(p.m[j]);
-  for (std::size_t j = 1; j < tail.size(); ++j) d.push_back(std::abs(tail[j] - tail[j - 1]));
-  // robust noise: the median absolute first difference / (0.6745 sqrt 2)
-  *se_sm = Median(d) / (0.6745 * std::sqrt(2.0)) / std::sqrt(static_cast<double>(2 * p.h + 1));
+    if (p.contact[j] && p.u[j] >= 0.75 * umax) tail.push_back(p.m[j]), u.push_back(p.u[j]);
+  *se_sm = 0;
+  if (tail.size() >= 5) {
+    const slip::Line line = slip::FitLine(u, tail);
+    *se_sm = line.noise.sd * std::sqrt((1 + line.noise.rho) / (1 - line.noise.rho) / static_cast<double>(2 * p.h + 1));
+  }
   return Median(tail);
 }
 
@@ -360,7 +371,7 @@ Pick AutoWindow(const Prepared& p) {
                   " twist scales; the branch ends at " + Fmt(p.u.back() / k.beta_s) + ")";
       return k;
     }
-    plateau = WindowPlateau(p, k, &se_sm);
+    plateau = WindowPlateau(p, k);
   }
   return k;
 }
@@ -377,10 +388,11 @@ Pick GivenWindow(const TorsionTest& t, const Prepared& p, double lo, double hi) 
                                            std::to_string(k.pos.size()));
   const std::vector<double> sm = slip::MovingMedian(p.m, p.h);
   double se_sm = 0, plateau = 0;
+  TailPlateau(p, &se_sm);
   for (std::size_t j : k.pos) plateau += p.m[j];
   plateau /= static_cast<double>(k.pos.size());
   if (plateau > 0) k.beta_s = slip::TwistScale(p.u, sm, plateau);
-  plateau = WindowPlateau(p, k, &se_sm);
+  plateau = WindowPlateau(p, k);
   Pick probe = k;
   FindPeak(p, sm, plateau, se_sm, probe);
   if (probe.peak && *probe.peak < k.pos.front()) k.peak = probe.peak;
@@ -414,6 +426,12 @@ TorqueParts MeasureWindow(const TorsionTest& t, const Prepared& p, const Pick& k
   r.lag1_autocorrelation = nz.rho, r.effective_points = nz.n_eff;
   TorqueParts parts;
   parts.noise = {nz.se_mean / mean_q, nz.dof};
+  if (p.offset_resid.size() >= 3) {
+    // The same instrument noise at rest: the window's (better determined) correlation is a floor
+    // for the offset's few points.
+    const Noise off = slip::SerialNoise(p.offset_resid, 1, nz.rho);
+    r.torque_offset.sd = off.se_mean, r.torque_offset.dof = off.dof;
+  }
   parts.offset = {r.torque_offset.sd, r.torque_offset.dof};
   if (k.beta_s > 0)
     parts.correction = {0.5 * std::abs(plateau_at(k.beta_s * slip::kTwistScaleFactor) - plateau_at(k.beta_s / slip::kTwistScaleFactor)),

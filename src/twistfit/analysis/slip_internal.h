@@ -33,13 +33,14 @@ double PlateauFraction(double x);
 // Centred moving median of half-width h (shrinking at the ends).
 std::vector<double> MovingMedian(const std::vector<double>& v, std::size_t h);
 
-// Residual scatter with AR(1) serial correlation: sd (dof n - params), lag-1 autocorrelation
-// rho clipped to [0, 0.99], n_eff = n (1 - rho)/(1 + rho), se_mean = sd/sqrt(n_eff),
+// Residual scatter with AR(1) serial correlation: lag-1 autocorrelation r1 corrected for its
+// bias, rho = r1 + (1 + 4 r1)/n (0 when r1 <= 0), at least rho_floor, at most 0.99;
+// n_eff = n (1 - rho)/(1 + rho); sd^2 = ss/(n - params n/n_eff); se_mean = sd/sqrt(n_eff);
 // dof = floor(n_eff) - params (>= 1).
 struct Noise {
   double sd = 0, rho = 0, n_eff = 0, se_mean = 0, dof = 1;
 };
-Noise SerialNoise(const std::vector<double>& residuals, std::size_t params);
+Noise SerialNoise(const std::vector<double>& residuals, std::size_t params, double rho_floor = 0);
 
 // Least-squares line m = c + slope u, slope's standard error with the AR(1) inflation.
 struct Line {

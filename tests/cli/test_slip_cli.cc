@@ -1,0 +1,130 @@
+// `twistfit slip` through the built binary: the JSON keys of docs/cli.md, exit codes (0 only for
+// ok, 1 for no_full_slip, 2 for bad input), the plot, on the TRIOS-text examples
+// (data/examples, scripts/make_examples.py: seed Fig. 3, mu 0.27, P 20.05 N, a 5 mm, ramps to
+// 0.3 rad = 4.8 twist scales, deep into slip) and a RheoCompass-layout file (tests/cli/data).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "run.h"
+
+namespace twistfit {
+namespace {
+
+using testing::ReadFile;
+using testing::RunTwistfit;
+const std::string kSlow = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_slow.txt";
+const std::string kFast = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_fast.txt";
+const std::string kRheoCompass = std::string(TWISTFIT_SOURCE_DIR) + "/tests/cli/data/slip_rheocompass_two_steps.csv";
+constexpr double kMu = 0.27;
+
+nlohmann::json SlipJson(const std::string& args, int expected_exit = 0) {
+  const auto r = RunTwistfit("slip " + args + " --json -");
+  EXPECT_EQ(r.exit_code, expected_exit) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+std::string Temp(const std::string& name) { return ::testing::TempDir() + "slip_" + std::to_string(::getpid()) + "_" + name; }
+
+// The first `rows` data rows of a TRIOS text export (header lines kept), optionally without
+// the normal-force column (the last one).
+std::string Truncated(const std::string& src, int rows, bool drop_force, const std::string& name) {
+  std::ifstream in(src);
+  std::ofstream out(Temp(name));
+  std::string line;
+  int data = -3;  // [step], step name, names row, units row precede the data
+  bool in_step = false;
+  while (std::getline(in, line)) {
+    if (line == "[step]") in_step = true;
+    if (in_step && ++data > rows) break;
+    if (drop_force && in_step && data >= -1) line = line.substr(0, line.rfind('\t'));
+    out << line << '\n';
+  }
+  return Temp(name);
+}
+
+// Protects: the documented keys, mu within 1 % of the truth with an interval that covers it,
+// the window report, exit code 0.
+TEST(SlipCli, JsonHasTheDocumentedKeysAndRecoversMu) {
+  const auto j = SlipJson("'" + kSlow + "' --a 5mm --a-sd 0.1mm");
+  EXPECT_EQ(j["schema"], "twistfit.slip/1");
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_TRUE(j["warnings"].is_array());
+  const double mu = j["mu"]["value"];
+  EXPECT_NEAR(mu, kMu, 0.01 * kMu);
+  EXPECT_LE(j["mu"]["ci95"][0].get<double>(), kMu);
+  EXPECT_GE(j["mu"]["ci95"][1].get<double>(), kMu);
+  for (const char* k : {"torque_slip_Nm", "P_N", "a_m"}) EXPECT_TRUE(j[k].contains("value")) << k;
+  EXPECT_NEAR(j["P_N"]["value"].get<double>(), 20.05, 0.01);
+  EXPECT_EQ(j["a_m"]["value"], 0.005);
+  for (const char* k : {"start_rad", "end_rad", "start_s", "end_s", "points"}) EXPECT_TRUE(j["window"].contains(k)) << k;
+  EXPECT_DOUBLE_EQ(j["window"]["end_rad"].get<double>(), 0.3);
+  EXPECT_GT(j["window"]["points"].get<int>(), 100);
+  for (const char* k : {"torque", "P", "a"}) EXPECT_TRUE(j["uncertainty_budget"].contains(k)) << k;
+  EXPECT_EQ(j["uncertainty_budget"]["dominant"], "a");  // a known to 2 %
+  EXPECT_TRUE(j["torque_offset_Nm"].is_number());
+  EXPECT_EQ(j["repeats"].size(), 1u);
+}
+
+// Protects: two files are two repeats with a mean; the table names the window.
+TEST(SlipCli, RepeatsAndTable) {
+  const auto j = SlipJson("'" + kSlow + "' '" + kFast + "' --a 5mm");
+  EXPECT_EQ(j["repeats"].size(), 2u);
+  EXPECT_EQ(j["mu"]["n"], 2);
+  EXPECT_NEAR(j["mu"]["value"].get<double>(), kMu, 0.01 * kMu);
+  const auto r = RunTwistfit("slip '" + kSlow + "' --a 5mm");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("window (auto): twist"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("uncertainty budget"), std::string::npos);
+}
+
+// Protects: a test that stops short of slip is no_full_slip with exit 1 and the labelled
+// extrapolated estimate; the JSON has no headline mu.
+TEST(SlipCli, StopsShortIsNoFullSlipExit1) {
+  const std::string f = Truncated(kSlow, 16, false, "short.txt");
+  const auto j = SlipJson("'" + f + "' --a 5mm", 1);
+  EXPECT_EQ(j["status"], "no_full_slip");
+  EXPECT_FALSE(j.contains("mu"));
+  ASSERT_TRUE(j.contains("extrapolated")) << j.dump(1);
+  EXPECT_NE(j["extrapolated"]["note"].get<std::string>().find("extrapolated"), std::string::npos);
+  std::filesystem::remove(f);
+}
+
+// Protects: bad input exits 2 with the reason: no normal force and no --P; a window with fewer
+// than 5 points (named); no contact radius.
+TEST(SlipCli, BadInputExit2) {
+  const std::string f = Truncated(kSlow, 400, true, "noforce.txt");
+  auto r = RunTwistfit("slip '" + f + "' --a 5mm");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("normal-force"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--P"), std::string::npos) << r.err;
+  r = RunTwistfit("slip '" + f + "' --a 5mm --P 20.05N --json -");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["P_N"]["source"], "option");
+  std::filesystem::remove(f);
+  r = RunTwistfit("slip '" + kSlow + "' --a 5mm --window 0.1:0.102");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--window 0.1:0.102"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at least 5 points"), std::string::npos) << r.err;
+  r = RunTwistfit("slip '" + kSlow + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--a"), std::string::npos) << r.err;
+}
+
+// Protects: --window overrides (in any angle unit) and --plot writes an SVG with the window.
+TEST(SlipCli, GivenWindowAndPlot) {
+  const std::string svg = Temp("slip.svg");
+  const auto j = SlipJson("'" + kSlow + "' --a 5mm --window 6deg:15deg --plot '" + svg + "'");
+  EXPECT_EQ(j["window"]["automatic"], false);
+  EXPECT_GE(j["window"]["start_rad"].get<double>(), 6 * 3.141592653589793 / 180 - 1e-12);
+  EXPECT_NEAR(j["mu"]["value"].get<double>(), kMu, 0.01 * kMu);
+  const std::string s = ReadFile(svg);
+  EXPECT_NE(s.find("<svg"), std::string::npos);
+  EXPECT_NE(s.find("full-slip window"), std::string::npos);
+  std::filesystem::remove(svg);
+}
+
+}  // namespace
+}  // namespace twistfit
