@@ -213,9 +213,8 @@ int RunSlip(const SlipCliOptions& c) {
 
 }  // namespace
 
-void SetupSlip(CLI::App& app, int* exit_code) {
+void SetupSlip(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<SlipCliOptions>();
-  CLI::App* sub = app.add_subcommand("slip", "Friction coefficient mu from the full-slip (sliding) torque, mu = 16 M/(3 pi P a)");
   sub->add_option("files", opt->files, "Rheometer exports (each test is a repeat)")->required();
   sub->add_option("--step", opt->step, "Step to use: number or exact name (default: every step with angle and torque)");
   sub->add_option("--P", opt->P.text, "Normal force, overriding the file's channel (e.g. 20N)");
