@@ -22,6 +22,8 @@ constexpr Command kCommands[] = {
     {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", twistfit::cli::SetupFit},
     {"slip", "friction coefficient from the full-slip torque", twistfit::cli::SetupSlip},
 #endif
+    {"dem", "contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM), with each twisting law's error",
+     twistfit::cli::SetupDem},
 };
 
 }  // namespace
