@@ -25,6 +25,8 @@ void SetupInspect(CLI::App* sub, int* exit_code);
 void SetupConvert(CLI::App* sub, int* exit_code);
 void SetupFit(CLI::App* sub, int* exit_code);
 void SetupSlip(CLI::App* sub, int* exit_code);
+void SetupBatch(CLI::App* sub, int* exit_code);
+void SetupMerge(CLI::App* sub, int* exit_code);
 void SetupDem(CLI::App* sub, int* exit_code);
 
 }  // namespace twistfit::cli

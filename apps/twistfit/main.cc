@@ -22,6 +22,11 @@ constexpr Command kCommands[] = {
     {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", twistfit::cli::SetupFit},
     {"slip", "friction coefficient from the full-slip torque", twistfit::cli::SetupSlip},
 #endif
+#ifdef TWISTFIT_HAVE_BATCH
+    {"batch", "fit many samples (a manifest or a directory) into a results store, with group statistics",
+     twistfit::cli::SetupBatch},
+    {"merge", "combine the shard outputs of one batch (--shard K/N) into one directory", twistfit::cli::SetupMerge},
+#endif
     {"dem", "contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM), with each twisting law's error",
      twistfit::cli::SetupDem},
 };
