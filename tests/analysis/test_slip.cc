@@ -10,6 +10,7 @@
 #include <random>
 #include <sstream>
 
+#include "shared_data.h"
 #include "synthetic.h"
 #include "twistfit/analysis/slip.h"
 #include "twistfit/analysis/slip_internal.h"
@@ -119,8 +120,9 @@ TEST(Slip, DeepSlipRecoversMuAndOffset) {
 // and the plateau fraction, against the 25-digit table ../shared/reference/master_curve.csv
 // (mpmath) and the asymptote 3 pi/16 - f ~ 4 kp^3/(3 pi), kp ~ 4 exp(-1 - 4 pi x/3).
 TEST(Slip, ModelConstantsAgreeWithTheReferenceTable) {
-  std::ifstream in(std::string(TWISTFIT_SHARED_DIR) + "/reference/master_curve.csv");
-  if (!in) GTEST_SKIP() << "no ../shared/reference/master_curve.csv";
+  const std::string path = std::string(TWISTFIT_SHARED_DIR) + "/reference/master_curve.csv";
+  TWISTFIT_REQUIRE_SHARED(path, "the 25-digit master-curve table");
+  std::ifstream in(path);
   std::string line;
   std::vector<double> xs, fs;
   while (std::getline(in, line)) {
@@ -187,6 +189,48 @@ TEST(Slip, IntervalsCoverOverSeededReplicates) {
     EXPECT_LE(covered, 0.995 * reps) << "rho " << rho;
     if (rho == 0) EXPECT_EQ(within1, reps);
   }
+}
+
+// Protects: a torque-controlled ramp, where the torque rises linearly in time, the twist follows
+// the exact curve inverted (running away as the torque nears the plateau), then slides at a
+// constant rate: few points in full slip, spread over a wide twist; mu to 1 %.
+TEST(Slip, TorqueRampWithRunaway) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const double sigma = 0.01 * kPlateau;
+  TorsionTest t;
+  t.source = "torque ramp";
+  auto add = [&](double beta, double M) {
+    t.time_s.push_back(static_cast<double>(t.time_s.size()) * 0.05);
+    t.beta_rad.push_back(beta);
+    t.omega_rad_s.push_back(0);
+    t.torque_Nm.push_back(M + sigma * z(rng));
+    t.P_N.push_back(kP + 0.01 * kP * z(rng));
+  };
+  for (int i = 0; i < 30; ++i) add(0, 0);
+  auto x_of_fraction = [](double q) {  // f(x) = q 3 pi/16 on the exact curve
+    double lo = 0, hi = 10;
+    for (int k = 0; k < 100; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (model::EvaluateMaster(model::Evaluator::kExact, mid).f < q * model::kFullSlipF ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const int rise = 400;
+  for (int i = 1; i <= rise; ++i) {
+    const double q = 0.9999 * i / rise;
+    add(x_of_fraction(q) * kTwistScale, q * kPlateau);
+  }
+  const double b_end = t.beta_rad.back();
+  for (int i = 1; i <= 60; ++i) {
+    const double beta = b_end + (0.5 - b_end) * i / 60;
+    add(beta, model::TwistMoment(kTruth, kP, beta, 0, model::Evaluator::kExact).total);
+  }
+  const SlipResult s = SlipAnalysis({t}, WithA());
+  ASSERT_EQ(s.status, "ok") << (s.warnings.empty() ? "" : s.warnings.front());
+  EXPECT_NEAR(s.repeats[0].mu.value, kTruth.mu, 0.01 * kTruth.mu);
+  EXPECT_TRUE(Covers(s.repeats[0].mu, kTruth.mu));
+  EXPECT_NEAR(s.repeats[0].twist_scale_rad, kTwistScale, 0.05 * kTwistScale);
 }
 
 // Protects: a ramp that stops short of slip (x = 0.3 at the end) is no_full_slip, with the

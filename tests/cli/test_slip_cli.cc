@@ -126,5 +126,31 @@ TEST(SlipCli, GivenWindowAndPlot) {
   std::filesystem::remove(svg);
 }
 
+// Protects: the RheoCompass layout (UTF-16LE, TAB, CRLF; two intervals = two slip steps of one
+// file; twist in mrad, torque in mN·m; made by scripts/make_slip_samples.py from the exact curve
+// computed with mpmath, truth mu 0.26 and 0.28, P 15 N, a 4 mm, offset 0.05 mN.m): one mu per
+// step within 1 % and covered, the offset from the resting start, their mean; --step picks one.
+TEST(SlipCli, RheoCompassTwoStepsAreTwoRepeats) {
+  const auto j = SlipJson("'" + kRheoCompass + "' --a 4mm");
+  ASSERT_EQ(j["repeats"].size(), 2u);
+  const double truth[] = {0.26, 0.28};
+  for (int k = 0; k < 2; ++k) {
+    const auto& r = j["repeats"][k];
+    EXPECT_EQ(r["status"], "ok");
+    EXPECT_NEAR(r["mu"]["value"].get<double>(), truth[k], 0.01 * truth[k]);
+    EXPECT_LE(r["mu"]["ci95"][0].get<double>(), truth[k]);
+    EXPECT_GE(r["mu"]["ci95"][1].get<double>(), truth[k]);
+    EXPECT_EQ(r["torque_offset"]["source"], "rest_start");
+    EXPECT_NEAR(r["torque_offset_Nm"].get<double>(), 0.05e-3, 4 * r["torque_offset"]["sd"].get<double>());
+    EXPECT_NEAR(r["P_N"]["value"].get<double>(), 15, 0.05);
+    EXPECT_DOUBLE_EQ(r["window"]["end_rad"].get<double>(), 0.4);
+  }
+  EXPECT_EQ(j["mu"]["n"], 2);
+  EXPECT_NEAR(j["mu"]["value"].get<double>(), 0.27, 0.005);
+  const auto one = SlipJson("'" + kRheoCompass + "' --a 4mm --step 2");
+  EXPECT_EQ(one["repeats"].size(), 1u);
+  EXPECT_NEAR(one["mu"]["value"].get<double>(), 0.28, 0.01 * 0.28);
+}
+
 }  // namespace
 }  // namespace twistfit

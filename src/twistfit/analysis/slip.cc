@@ -56,14 +56,15 @@ double PlateauFraction(double x) {
 }
 
 std::vector<double> MovingMedian(const std::vector<double>& v, std::size_t h) {
-  std::vector<double> out(v.size()), buf;
-  buf.reserve(2 * h + 1);
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const std::size_t lo = i >= h ? i - h : 0, hi = std::min(v.size() - 1, i + h);
-    buf.assign(v.begin() + static_cast<std::ptrdiff_t>(lo), v.begin() + static_cast<std::ptrdiff_t>(hi + 1));
-    const auto mid = buf.begin() + static_cast<std::ptrdiff_t>(buf.size() / 2);
-    std::nth_element(buf.begin(), mid, buf.end());
-    out[i] = *mid;
+  // A sorted copy of the window, updated by one removal and one insertion per step: O(n h).
+  std::vector<double> out(v.size()), win;
+  win.reserve(2 * h + 2);
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < std::min(n, h); ++i) win.insert(std::upper_bound(win.begin(), win.end(), v[i]), v[i]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + h < n) win.insert(std::upper_bound(win.begin(), win.end(), v[i + h]), v[i + h]);
+    if (i > h) win.erase(std::lower_bound(win.begin(), win.end(), v[i - h - 1]));
+    out[i] = win[win.size() / 2];
   }
   return out;
 }
@@ -280,7 +281,7 @@ Prepared Prepare(const TorsionTest& t, const SlipOptions& o, SlipRepeat& r) {
     p.P.push_back(t.P_N[i]);
     p.contact.push_back(o.P_from_option || std::abs(t.P_N[i]) >= slip::kContactFraction * p.P_ref);
   }
-  p.h = std::max<std::size_t>(2, p.u.size() / 100);
+  p.h = std::clamp<std::size_t>(p.u.size() / 100, 2, 10);
   r.branch_first = p.idx.front(), r.branch_last = p.idx.back();
   return p;
 }
@@ -546,7 +547,7 @@ void Extrapolate(const TorsionTest& t, const Prepared& p, double P, SlipRepeat& 
     if (t.time_s.size() == t.beta_rad.size()) lt.time_s.push_back(t.time_s[i]);
   }
   TorsionFitOptions fo;
-  fo.evaluator = model::Evaluator::kExact;
+  fo.evaluator = model::Evaluator::kFast;  // the exact curve to <= 4 ulp (master_curve.h), 20x faster
   fo.a.fixed = r.a.value;
   fo.engine.confidence_level = level;
   try {

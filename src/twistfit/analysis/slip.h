@@ -15,8 +15,8 @@
 //   1. the plateau level is first taken as the median torque of the last quarter of the twist;
 //   2. the twist scale beta_s = mu P/(G a^2) (x = beta/beta_s in the master curve) is the median
 //      over the levels L = 0.5, 0.65, 0.8 of u_L / x_L, where u_L is the twist at which the
-//      moving median of the torque first reaches L times the plateau and f(x_L) = L 3 pi/16 on
-//      the exact curve;
+//      moving median of the torque (half-width n/100 points, 2 to 10) first reaches L times the
+//      plateau and f(x_L) = L 3 pi/16 on the exact curve;
 //   3. the window starts where the model says the remaining deficit 1 - f(x)/f(inf) is below
 //      1e-3 (x >= x_1e-3, about 0.6 twist scales; near the plateau 3 pi/16 - f ~ 4 kp^3/(3 pi),
 //      kp ~ 4 exp(-1 - 4 pi x/3)), and after a stick-slip overshoot has settled: a peak of the
@@ -33,7 +33,8 @@
 //   S0 = 256 M_slip/(9 pi beta_s), means a stick ratio kp = (S/S0)^(1/3) <= 0.3 (so the stick
 //   region has vanished to within what the data resolve). Otherwise the status is no_full_slip
 //   and, when the loading curve allows it, `extrapolated` holds mu from a fit of the loading
-//   curve with the exact model (FitTorsion, a held at the given value): the plateau the curve
+//   curve with the exact model (FitTorsion with the `fast` evaluator, the exact curve to <= 4 ulp;
+//   a held at the given value): the plateau the curve
 //   heads for, labelled as such, never the headline mu.
 //
 // UNCERTAINTY (GUM: first-order propagation, Welch-Satterthwaite degrees of freedom)
