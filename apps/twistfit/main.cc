@@ -20,6 +20,7 @@ constexpr Command kCommands[] = {
 #endif
 #ifdef TWISTFIT_HAVE_ANALYSIS
     {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", twistfit::cli::SetupFit},
+    {"slip", "friction coefficient from the full-slip torque", twistfit::cli::SetupSlip},
 #endif
 #ifdef TWISTFIT_HAVE_BATCH
     {"batch", "fit many samples (a manifest or a directory) into a results store, with group statistics",
