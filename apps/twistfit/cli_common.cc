@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include "twistfit/common/atomic_file.h"
 #include "twistfit/common/error.h"
+#include "twistfit/common/format.h"
 
 namespace twistfit::cli {
 namespace {
@@ -49,7 +51,49 @@ void CheckOne(const OutputPath& o) {
                      std::string(o.option) + ")");
 }
 
+struct UnitHint {
+  Dimension d;
+  const char* si_words;                  // how "a bare number is in ..." reads
+  std::vector<const char*> suggestions;  // tried in order
+};
+
+const UnitHint* HintFor(Dimension d) {
+  static const std::vector<UnitHint> kHints = {
+      {Dimension::kLength, "metres", {"mm", "um", "cm"}},
+      {Dimension::kForce, "newtons", {"mN", "kN"}},
+      {Dimension::kPressure, "pascals", {"kPa", "MPa", "GPa"}},
+      {Dimension::kViscosity, "Pa.s", {"mPa.s", "kPa.s"}},
+      {Dimension::kTorque, "N.m", {"mN.m", "uN.m"}},
+      {Dimension::kAngle, "radians", {"mrad", "deg"}},
+      {Dimension::kAngularVelocity, "rad/s", {"mrad/s", "rpm"}},
+      {Dimension::kTime, "seconds", {"ms", "min"}},
+  };
+  for (const auto& h : kHints)
+    if (h.d == d) return &h;
+  return nullptr;
+}
+
 }  // namespace
+
+void CheckBareNumber(std::string_view option, std::string_view text, Dimension d, double lo, double hi) {
+  const UnitHint* hint = HintFor(d);
+  if (!hint || text.empty()) return;
+  double v = 0;
+  const auto res = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (res.ec != std::errc() || res.ptr != text.data() + text.size()) return;  // has a unit (or is not a number)
+  if (v >= lo && v <= hi) return;
+  for (const char* unit : hint->suggestions) {
+    const auto scale = UnitScale(unit, d);
+    if (!scale || !(v * *scale >= lo && v * *scale <= hi)) continue;
+    const std::string si(SiUnitName(d));
+    std::string name(option);
+    while (!name.empty() && name.front() == '-') name.erase(0, 1);
+    throw UsageError(std::string(option) + " " + std::string(text) + ": a number without a unit is in " + hint->si_words +
+                     ", so this is " + FormatHuman(v) + " " + si + ", outside the range of " + name + " [" +
+                     FormatHuman(lo) + " " + si + ", " + FormatHuman(hi) + " " + si + "]; did you mean " +
+                     std::string(option) + " " + std::string(text) + unit + "?");
+  }
+}
 
 void CheckOutputPaths(std::initializer_list<OutputPath> outputs) {
   namespace fs = std::filesystem;

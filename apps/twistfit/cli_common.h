@@ -23,6 +23,12 @@ struct QuantityOption {
   }
 };
 
+// A quantity given without a unit is SI. When `text` is such a bare number and its value lies
+// outside [lo, hi] (SI), but the same number in a common unit of `d` would lie inside, throws
+// UsageError: "--a 5: a number without a unit is in metres, so this is 5 m, outside the range of
+// a [1e-5 m, 0.2 m]; did you mean --a 5mm?". Otherwise does nothing (the fit checks its ranges).
+void CheckBareNumber(std::string_view option, std::string_view text, Dimension d, double lo, double hi);
+
 // An output file a command will write, checked before any work is done.
 struct OutputPath {
   std::string_view option;       // "--json", "-o": named in the message

@@ -27,19 +27,38 @@ void Cell(std::string& out, const std::vector<double>& v, std::size_t i) {
   if (i < v.size() && !std::isnan(v[i])) out += FormatDouble(v[i]);
 }
 
+bool HasTorque(const io::Step& s) {
+  for (const auto& c : s.columns)
+    if (c.used && c.quantity == io::Quantity::kTorque) return true;
+  return false;
+}
+
+// --step named a step without a torque column: say which columns it has and which steps have torque.
+[[noreturn]] void NoTorque(const io::Dataset& ds, const io::Step& s) {
+  std::string cols, with;
+  for (const auto& c : s.columns) cols += (cols.empty() ? "\"" : ", \"") + c.name + "\"";
+  for (const auto& t : ds.steps)
+    if (HasTorque(t)) with += (with.empty() ? "" : ", ") + std::to_string(t.index);
+  throw InputError({ds.path, 0, 0}, "--step " + std::to_string(s.index) + ": expected a torque column in step " +
+                                        std::to_string(s.index) + " (" + s.name + "), found none; its columns: " + cols +
+                                        (with.empty() ? "; no step of the file has torque"
+                                                      : "; steps with torque: " + with) +
+                                        " (or name the column with --torque-column)");
+}
 
 int RunConvert(ConvertOptions& o) {
   CheckOutputPaths({{"-o", o.out}});
   FinishReadOptions(&o.read, o.delimiter, o.decimal);
   const io::Dataset ds = io::ReadFile(o.file, o.read);
+  if (!o.read.step.empty())  // the step asked for must have torque (before any warning about the file)
+    for (const auto& s : ds.steps)
+      if (s.has_data && !HasTorque(s)) NoTorque(ds, s);
   PrintWarnings(ds);
   std::string csv = "step,time_s,angle_rad,angular_velocity_rad_s,torque_Nm,normal_force_N\n";
   std::size_t written = 0;
   for (const auto& s : ds.steps) {
     if (!s.has_data) continue;
-    bool torque = false;
-    for (const auto& c : s.columns) torque = torque || (c.used && c.quantity == io::Quantity::kTorque);
-    if (o.read.step.empty() && !torque) continue;
+    if (!HasTorque(s)) continue;
     const std::string idx = std::to_string(s.index);
     for (std::size_t i = 0; i < s.rows; ++i) {
       csv += idx;
@@ -57,7 +76,7 @@ int RunConvert(ConvertOptions& o) {
   if (!written)
     throw InputError({ds.path, 0, 0}, "expected at least one step with a torque column, found none (" +
                                           std::to_string(ds.steps.size()) +
-                                          " step(s); see `twistfit inspect`, or use --step or --torque-column)");
+                                          " step(s); see `twistfit inspect`, or name the torque column with --torque-column)");
   WriteOutput(o.out, csv);
   return 0;
 }

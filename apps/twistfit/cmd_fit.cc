@@ -158,6 +158,8 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
 
 int RunFit(const FitCliOptions& c) {
   CheckOutputPaths({{"--json", c.json}, {"--plot", c.plot, false, "gnuplot"}});
+  if (c.a_bounds.empty())
+    CheckBareNumber("--a", c.a.text, Dimension::kLength, analysis::DefaultBounds("a").lower, analysis::DefaultBounds("a").upper);
   const analysis::TorsionFitOptions o = BuildOptions(c);
   io::ReadOptions read = c.read;
   FinishReadOptions(&read, c.delimiter, c.decimal);

@@ -1,2 +1,2 @@
-# common: every row of the units table against its definition; atomic writes under a fault.
-twistfit_add_test(test_common SOURCES test_units.cc test_atomic_file.cc LIBS twistfit::common)
+# common: every row of the units table against its definition; atomic writes under a fault; number printing.
+twistfit_add_test(test_common SOURCES test_units.cc test_atomic_file.cc test_format.cc LIBS twistfit::common)

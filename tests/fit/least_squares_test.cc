@@ -470,6 +470,20 @@ TEST(Validate, StartOutsideBoundsSaysWhichAndWhere) {
   EXPECT_EQ(r.message, "parameter 'b': start 1.5 is outside its bounds [0, 1]");
 }
 
+// A fixed parameter's value was given by the user: "the given value", and 6 digits, not the
+// round-trip form of the doubles (issue 9: 4.9999999999999996e-06, 0.0010000000000000002).
+TEST(Validate, FixedValueOutsideBoundsIsTheGivenValueInSixDigits) {
+  const Data d = LineData(10, 0, 1, 0.1, 14);
+  Problem pb = Line(d.x, d.y);
+  pb.parameters[1].lower = 0.0010000000000000002;
+  pb.parameters[1].upper = 999999999.9999993;
+  pb.parameters[1].start = 4.9999999999999996e-06;
+  pb.parameters[1].fixed = true;
+  const FitResult r = Fit(pb);
+  EXPECT_EQ(r.status, FitStatus::kInvalidProblem);
+  EXPECT_EQ(r.message, "parameter 'b': the given value 5e-6 is outside its bounds [0.001, 1e9]");
+}
+
 TEST(Validate, OptionsNameFieldValueAndRule) {
   FitOptions opt;
   opt.confidence_level = 1.5;

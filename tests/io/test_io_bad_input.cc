@@ -277,7 +277,7 @@ TEST(BadInput, UnknownFormatAndStep) {
             "usage: --format: expected one of trios-text, trios-csv, trios-lims, rheocompass, rspace, rheowin, csv, "
             "found \"xls\"");
   EXPECT_EQ(ErrorOf("time (s),torque (N.m)\n1,2\n", Opts([](ReadOptions& o) { o.step = "9"; })),
-            "usage: --step: expected a step number or name, found \"9\"; steps: 1 \"data\"");
+            "usage: --step 9: b.csv has no such step; its steps: 1 \"data\"");
 }
 
 }  // namespace

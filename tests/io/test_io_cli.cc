@@ -105,7 +105,7 @@ TEST(Cli, ConvertWithoutTorqueFails) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "twistfit: error: " + path +
                        ": expected at least one step with a torque column, found none (1 step(s); see `twistfit "
-                       "inspect`, or use --step or --torque-column)\n");
+                       "inspect`, or name the torque column with --torque-column)\n");
 }
 
 TEST(Cli, UsageErrorsExitTwo) {

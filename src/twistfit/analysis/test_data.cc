@@ -6,6 +6,15 @@
 #include "twistfit/io/reader.h"
 
 namespace twistfit::analysis {
+namespace {
+constexpr std::size_t kMinPoints = 5;  // more points than the 4 parameters of the model
+
+[[noreturn]] void TooFewPoints(const io::Dataset& ds, const io::Step& s) {
+  throw InputError({ds.path, 0, 0}, "step " + std::to_string(s.index) + " (" + s.name + "): " + std::to_string(s.rows) +
+                                        (s.rows == 1 ? " point" : " points") + "; at least " +
+                                        std::to_string(kMinPoints) + " are needed");
+}
+}  // namespace
 
 TorsionTest TestFromStep(const io::Dataset& ds, const io::Step& step, std::optional<double> P_override) {
   const std::string where = ds.path + " step " + std::to_string(step.index) + " (" + step.name + ")";
@@ -18,6 +27,7 @@ TorsionTest TestFromStep(const io::Dataset& ds, const io::Step& step, std::optio
   if (step.normal_force_N.empty() && !P_override)
     throw InputError({ds.path, 0, 0}, "step " + std::to_string(step.index) + " (" + step.name +
                                           "): no normal-force column; give the load with --P (e.g. --P 20N)");
+  if (step.rows < kMinPoints) TooFewPoints(ds, step);
   TorsionTest t;
   t.source = where;
   t.time_s = step.time_s;
@@ -38,8 +48,13 @@ std::vector<TorsionTest> TestsFromDataset(const io::Dataset& ds, const std::stri
     out.push_back(TestFromStep(ds, *s, P_override));
     return out;
   }
-  for (const auto& s : ds.steps)
-    if (!s.angle_rad.empty() && !s.torque_Nm.empty() && s.rows >= 5) out.push_back(TestFromStep(ds, s, P_override));
+  const io::Step* short_step = nullptr;  // the longest step with angle and torque but too few rows
+  for (const auto& s : ds.steps) {
+    if (s.angle_rad.empty() || s.torque_Nm.empty()) continue;
+    if (s.rows >= kMinPoints) out.push_back(TestFromStep(ds, s, P_override));
+    else if (!short_step || s.rows > short_step->rows) short_step = &s;
+  }
+  if (out.empty() && short_step) TooFewPoints(ds, *short_step);
   if (out.empty())
     throw InputError({ds.path, 0, 0}, "expected a step with twist angle and torque, found none (see twistfit inspect)");
   return out;

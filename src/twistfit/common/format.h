@@ -1,7 +1,11 @@
-// twistfit/common/format.h — numbers for machines.
+// twistfit/common/format.h — numbers for machines, and numbers for people.
 //
 // Contract: FormatDouble(v) is the shortest decimal string that std::from_chars parses back to
-// exactly v (std::to_chars, shortest round-trip). Non-finite values print as "nan", "inf", "-inf".
+// exactly v (std::to_chars, shortest round-trip): for CSV, JSON and anything parsed again.
+// FormatHuman(v) rounds to 6 significant digits (printf "%.6g") and writes the exponent without
+// '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
+// 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
+// and tables a person reads. Non-finite values print as "nan", "inf", "-inf" in both.
 #pragma once
 
 #include <string>
@@ -9,5 +13,6 @@
 namespace twistfit {
 
 std::string FormatDouble(double v);
+std::string FormatHuman(double v);
 
 }  // namespace twistfit

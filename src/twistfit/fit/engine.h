@@ -18,7 +18,7 @@ namespace twistfit::fit::internal {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-inline std::string Num(double v) { return FormatDouble(v); }
+inline std::string Num(double v) { return FormatHuman(v); }  // messages: 6 digits (format.h)
 
 // Prior residuals are re-scaled by the data's s until it changes by less than this.
 inline constexpr double kPriorScaleTolerance = 1e-6;

@@ -135,12 +135,14 @@ std::string Problem::Validate() const {
     if (ps.name.empty()) return who + ": name is empty";
     for (std::size_t k = 0; k < j; ++k)
       if (parameters[k].name == ps.name) return who + ": name is used twice";
-    if (!std::isfinite(ps.start)) return who + ": start " + Num(ps.start) + " is not finite";
+    // A fixed parameter's start is the value the user gave: call it that.
+    const std::string start = ps.fixed ? ": the given value " : ": start ";
+    if (!std::isfinite(ps.start)) return who + start + Num(ps.start) + " is not finite";
     if (std::isnan(ps.lower) || std::isnan(ps.upper) || !(ps.lower <= ps.upper))
       return who + ": bounds [" + Num(ps.lower) + ", " + Num(ps.upper) +
              "] are not ordered (need lower <= upper)";
     if (!(ps.lower <= ps.start && ps.start <= ps.upper))
-      return who + ": start " + Num(ps.start) + " is outside its bounds [" + Num(ps.lower) + ", " +
+      return who + start + Num(ps.start) + " is outside its bounds [" + Num(ps.lower) + ", " +
              Num(ps.upper) + "]";
     if (!ps.fixed && ps.lower == ps.upper)
       return who + ": bounds [" + Num(ps.lower) + ", " + Num(ps.upper) +
@@ -148,7 +150,7 @@ std::string Problem::Validate() const {
     if (!(ps.scale >= 0) || !std::isfinite(ps.scale))
       return who + ": scale " + Num(ps.scale) + " must be finite and >= 0 (0 = automatic)";
     if (ps.transform == Transform::kLog) {
-      if (!(ps.start > 0)) return who + ": start " + Num(ps.start) + " must be > 0 for Transform::kLog";
+      if (!(ps.start > 0)) return who + start + Num(ps.start) + " must be > 0 for Transform::kLog";
       if (!(ps.lower >= 0)) return who + ": lower " + Num(ps.lower) + " must be >= 0 for Transform::kLog";
     }
     if (ps.prior) {

@@ -156,7 +156,8 @@ struct Problem {
   std::vector<int> segment_starts;
 
   // "" when the problem is well-formed, else a message naming the parameter, the field, the
-  // value and the rule, e.g. "parameter 'mu': start 1.5 is outside its bounds [0, 1]".
+  // value and the rule, e.g. "parameter 'mu': start 1.5 is outside its bounds [0, 1]" ("the
+  // given value" instead of "start" for a fixed parameter). Numbers with 6 digits (FormatHuman).
   std::string Validate() const;
 };
 

@@ -201,9 +201,19 @@ void StepBuilder::SetColumns(const std::vector<std::string>& names, const std::v
     c.name = names[i].empty() ? "column" + std::to_string(i + 1) : names[i];  // bad-input #14
     c.unit = i < units.size() ? units[i] : std::string();
     c.field = static_cast<int>(i + 1);
-    for (const auto& cu : ctx_.opt.column_units) {
-      const auto eq = cu.find('=');
-      if (eq != std::string::npos && IEq(cu.substr(0, eq), c.name)) c.unit = cu.substr(eq + 1);
+    const auto& overrides = ctx_.opt.column_units;
+    ctx_.unit_matched.resize(overrides.size());
+    ctx_.unit_replaced_said.resize(overrides.size());
+    for (std::size_t k = 0; k < overrides.size(); ++k) {
+      const auto eq = overrides[k].find('=');
+      if (eq == std::string::npos || !IEq(overrides[k].substr(0, eq), c.name)) continue;
+      ctx_.unit_matched[k] = true;
+      const std::string given = overrides[k].substr(eq + 1);
+      if (!c.unit.empty() && NormalizeUnit(c.unit) != NormalizeUnit(given) && !ctx_.unit_replaced_said[k]) {
+        ctx_.unit_replaced_said[k] = true;
+        ctx_.Warn("--unit " + overrides[k] + ": replaces the file's own unit \"" + c.unit + "\" of column \"" + c.name + "\"");
+      }
+      c.unit = given;
     }
     step_.columns.push_back(std::move(c));
   }

@@ -45,6 +45,9 @@ class ReadContext {
   char delimiter = '\t';
   char decimal = '.';
   std::vector<bool> override_matched = std::vector<bool>(kNumQuantities, false);
+  // Per ReadOptions::column_units entry: it named a column of some step / its replacing the
+  // file's own unit has been reported (once per file).
+  std::vector<bool> unit_matched, unit_replaced_said;
 
   std::string DialectText() const;
   [[noreturn]] void Fail(std::uint64_t line, std::uint64_t col, const std::string& what) const;

@@ -203,10 +203,18 @@ Dataset Read(std::string_view bytes, const std::string& display_path, const Read
                                                  ctx.DialectText());
     }
   }
+  for (std::size_t k = 0; k < options.column_units.size(); ++k) {
+    if (k < ctx.unit_matched.size() && ctx.unit_matched[k]) continue;
+    std::string cols;
+    for (const auto& c : ds.steps.front().columns) cols += (cols.empty() ? "" : ", ") + ("\"" + c.name + "\"");
+    const std::string& u = options.column_units[k];
+    throw InputError({display_path, 0, 0}, "--unit " + u + ": expected a column named \"" + u.substr(0, u.find('=')) +
+                                               "\", found none; step 1 has " + cols + ctx.DialectText());
+  }
   if (!options.step.empty() && !FindStep(ds, options.step)) {
     std::string list;
     for (const auto& s : ds.steps) list += (list.empty() ? "" : ", ") + std::to_string(s.index) + " \"" + s.name + "\"";
-    throw UsageError("--step: expected a step number or name, found \"" + options.step + "\"; steps: " + list);
+    throw UsageError("--step " + options.step + ": " + display_path + " has no such step; its steps: " + list);
   }
   return ds;
 }
