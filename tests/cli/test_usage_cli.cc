@@ -38,15 +38,17 @@ TEST(UsageCli, UnknownCommandSuggestsTheNearestAndListsTheCommands) {
 }
 
 TEST(UsageCli, DocumentedCommandsMissingFromTheBuildSaySo) {
-  // Commands in docs/cli.md whose row is not in the table yet are "not in this build"; a built
-  // one answers --help with exit 0.
-  for (const char* name : {"slip", "batch", "merge", "dem"}) {
-    const auto r = RunTwistfit(std::string(name) + " --help");
-    if (r.exit_code == 0) continue;  // built
-    EXPECT_EQ(r.exit_code, 2) << name;
-    EXPECT_EQ(r.err.substr(0, r.err.find('\n') + 1),
-              std::string("twistfit: error: command '") + name + "' is not in this build of twistfit\n") << r.err;
+  // Names in docs/cli.md: until a command's row is in the table it is "not in this build".
+  int missing = 0;
+  for (const std::string name : {"slip", "batch", "merge", "dem"}) {
+    if (RunTwistfit("help " + name).exit_code == 0) continue;  // built
+    ++missing;
+    const auto r = RunTwistfit(name + " x");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n') + 1), "twistfit: error: command '" + name + "' is not in this build of twistfit\n");
+    ExpectCommandList(r.err);
   }
+  if (missing == 0) GTEST_SKIP() << "every documented command is built";
 }
 
 TEST(UsageCli, NoCommandPrintsTheListAndFails) {
