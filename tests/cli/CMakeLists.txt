@@ -22,3 +22,7 @@ endif()
 # Golden JSON of each command (tests/golden/; scripts/update_goldens.sh regenerates them).
 twistfit_add_test(test_golden SOURCES test_golden.cc LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_golden twistfit)
+if(TARGET twistfit::io)
+  twistfit_add_test(test_inspect_cli SOURCES test_inspect_cli.cc LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(test_inspect_cli twistfit)
+endif()

@@ -220,6 +220,41 @@ void StepBuilder::SetColumns(const std::vector<std::string>& names, const std::v
   SelectColumns(units_line, symbols, skip);
 }
 
+// Torque and angle must be the same kind of quantity: both oscillation amplitudes ("Oscillation
+// torque", "Oscillation displacement") or both plain readings. When one of them exists only as an
+// amplitude (a TRIOS LIMS frequency sweep has "Torque" but only "Oscillation displacement"),
+// the other is taken as an amplitude too, and a warning says which pair was chosen.
+void StepBuilder::PairOscillationKinds(std::vector<std::optional<NameMatch>>& matches) {
+  if (!ctx_.OverrideFor(Quantity::kTorque).empty() || !ctx_.OverrideFor(Quantity::kAngle).empty()) return;
+  auto is_osc = [&](std::size_t i) { return NormalizeName(step_.columns[i].name).rfind("oscillation", 0) == 0; };
+  bool plain[2] = {false, false}, osc[2] = {false, false};  // [torque, angle]
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (!matches[i] || matches[i]->rank >= 10) continue;  // set points never pair
+    const int q = static_cast<int>(matches[i]->quantity);
+    if (q > 1) continue;
+    (is_osc(i) ? osc : plain)[q] = true;
+  }
+  const bool amplitudes = osc[0] && osc[1] && (!plain[0] || !plain[1]);
+  if (!amplitudes) {
+    if ((plain[0] && !osc[0] && osc[1] && !plain[1]) || (plain[1] && !osc[1] && osc[0] && !plain[0]))
+      ctx_.Warn("step " + std::to_string(step_.index) + " (" + step_.name + "): the " +
+                (osc[0] ? "torque" : "angle") + " is an oscillation amplitude but the " + (osc[0] ? "angle" : "torque") +
+                " is not: they are different kinds of quantity; name the pair with --torque-column and --angle-column");
+    return;
+  }
+  std::string names[2];
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (!matches[i] || static_cast<int>(matches[i]->quantity) > 1) continue;
+    if (!is_osc(i)) matches[i]->rank += 100;  // below every amplitude column
+    else if (names[static_cast<int>(matches[i]->quantity)].empty() && matches[i]->rank < 10)
+      names[static_cast<int>(matches[i]->quantity)] = step_.columns[i].name;
+  }
+  ctx_.Warn("step " + std::to_string(step_.index) + " (" + step_.name + "): torque and angle are both oscillation "
+            "amplitudes (" + Quote(names[0]) + ", " + Quote(names[1]) + "), since " +
+            (plain[0] ? "the angle" : "the torque") + " is given only as an amplitude; " +
+            "name others with --torque-column and --angle-column");
+}
+
 void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const std::vector<int>& skip) {
   auto skipped = [&](std::size_t i) {
     return std::find(skip.begin(), skip.end(), static_cast<int>(i)) != skip.end();
@@ -238,6 +273,7 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
       }
     }
   }
+  PairOscillationKinds(matches);
   for (int q = 0; q < kNumQuantities; ++q) {
     const Quantity quantity = static_cast<Quantity>(q);
     const std::string& ov = ctx_.OverrideFor(quantity);
@@ -384,6 +420,11 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     if (std::isnan(values[q])) {
       ++missing_[q];
       if (missing_lines_.size() < 5 && (missing_lines_.empty() || missing_lines_.back() != line)) missing_lines_.push_back(line);
+    }
+    else {
+      ChannelRange& r = step_.range[q];
+      if (!(values[q] >= r.min)) r.min = values[q];
+      if (!(values[q] <= r.max)) r.max = values[q];
     }
     if (channel_[q]) channel_[q]->push_back(values[q]);
   }

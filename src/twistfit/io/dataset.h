@@ -10,7 +10,9 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace twistfit::io {
@@ -27,6 +29,12 @@ struct ColumnInfo {
   int field = 0;        // 1-based field index of the column in the file's rows
 };
 
+// Smallest and largest finite value read in a used channel (SI); NaN when there is none.
+struct ChannelRange {
+  double min = std::numeric_limits<double>::quiet_NaN();
+  double max = std::numeric_limits<double>::quiet_NaN();
+};
+
 struct Step {
   int index = 0;        // 1-based, file order
   std::string name;
@@ -40,6 +48,9 @@ struct Step {
   bool angular_velocity_derived = false;
   std::uint64_t first_line = 0;  // physical line of the step's header (or first row), 1-based
   bool has_data = false;         // channel vectors were kept (ReadOptions::step/metadata_only)
+  // Per Quantity (kTorque .. kTime): the range of the used column, filled also with
+  // metadata_only (a derived angular velocity has none).
+  ChannelRange range[5];
 };
 
 struct Dataset {
@@ -51,6 +62,10 @@ struct Dataset {
   std::vector<Step> steps;
   std::vector<std::string> warnings;
   std::uint64_t preamble_lines = 0;  // plain CSV: lines skipped above the header row
+  // Header facts as the export states them, in file order, under these keys: "instrument",
+  // "geometry", "date", "sample", "operator", "software", "procedure", "project", "test",
+  // "source" (the file name the instrument software recorded). Only what the export has.
+  std::vector<std::pair<std::string, std::string>> metadata;
 };
 
 }  // namespace twistfit::io

@@ -57,6 +57,11 @@ class ReadContext {
   const std::string& OverrideFor(Quantity q) const;
 };
 
+// Header facts (Dataset::metadata): a vendor's `key` ("Instrument name", "rundate", "Project:")
+// is mapped to the standard key and the trimmed value stored, the first of each key only. Keys
+// that are not header facts are ignored.
+void AddMetadata(ReadContext& ctx, std::string_view key, std::string_view value);
+
 // Builds one Step: maps the columns, parses the used cells of each row, derives velocity.
 class StepBuilder {
  public:
@@ -79,6 +84,7 @@ class StepBuilder {
 
  private:
   void SelectColumns(std::uint64_t units_line, bool symbols, const std::vector<int>& skip);
+  void PairOscillationKinds(std::vector<std::optional<NameMatch>>& matches);
   ReadContext& ctx_;
   Step step_;
   bool keep_ = false;

@@ -65,7 +65,9 @@ void ReadRheoCompass(ReadContext& ctx) {
   while (pending) {
     const Key key = Keyword(rows.field(0));
     pending = false;
+    if (key == Key::kProject) AddMetadata(ctx, "project", rows.field(1));
     if (key == Key::kTest) {
+      AddMetadata(ctx, "test", rows.field(1));
       test = std::string(TrimView(rows.field(1)));
       result.clear();
     } else if (key == Key::kResult) {

@@ -31,6 +31,27 @@ bool SegmentOf(std::string_view id, std::string* seg) {
   return bar + 1 < id.size();
 }
 
+// The four lines above the table: the .rwd path, "Company / Operator: ...", "Date / Time /
+// Version: 11.10.2017 / 13:47:12 / HAAKE RheoWin 4.63.0003", "Substance / Sample no: ... / ...".
+void HeaderLine(ReadContext& ctx, std::string_view line, std::uint64_t number) {
+  const std::string_view t = TrimView(line);
+  const std::size_t colon = t.find(": ");
+  if (colon == std::string_view::npos) {
+    if (number == 1 && !t.empty()) AddMetadata(ctx, "filename", t);
+    return;
+  }
+  const std::string_view key = t.substr(0, colon), value = t.substr(colon + 2);
+  if (TrimView(key) == "Date / Time / Version") {
+    const std::size_t a = value.find(" / "), b = a == std::string_view::npos ? a : value.find(" / ", a + 3);
+    if (b != std::string_view::npos) {
+      AddMetadata(ctx, "run date", std::string(value.substr(0, a)) + " " + std::string(value.substr(a + 3, b - a - 3)));
+      ctx.ds.metadata.emplace_back("software", std::string(TrimView(value.substr(b + 3))));
+      return;
+    }
+  }
+  AddMetadata(ctx, key, value);
+}
+
 }  // namespace
 
 void ReadRheoWin(ReadContext& ctx) {
@@ -46,6 +67,7 @@ void ReadRheoWin(ReadContext& ctx) {
       header_line = rows.line_number();
       break;
     }
+    HeaderLine(ctx, rows.line(), rows.line_number());
   }
   if (!header_line) ctx.Fail(rows.line_number(), 0, "expected a RheoWin header row starting with ';', found none");
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -25,6 +25,7 @@ void ReadTriosText(ReadContext& ctx) {
   bool pending = rows.Next();
   while (pending) {
     if (!IsStepMarker(rows.line(), false)) {
+      if (index == 0 && rows.size() >= 2) AddMetadata(ctx, rows.field(0), rows.field(1));
       pending = rows.Next();
       continue;
     }
@@ -105,7 +106,10 @@ void ReadTriosLims(ReadContext& ctx) {
       in_step = false;
       continue;
     }
-    if (!in_step) continue;
+    if (!in_step) {
+      if (index == 0 && rows.size() >= 2) AddMetadata(ctx, key, rows.field(1));
+      continue;
+    }
     if (key == "Step name") {
       name = std::string(TrimView(rows.field(1)));
     } else if (key == "Number of points") {
