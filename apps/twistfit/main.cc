@@ -21,6 +21,11 @@ constexpr Command kCommands[] = {
 #ifdef TWISTFIT_HAVE_ANALYSIS
     {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", twistfit::cli::SetupFit},
 #endif
+#ifdef TWISTFIT_HAVE_BATCH
+    {"batch", "fit many samples (a manifest or a directory) into a results store, with group statistics",
+     twistfit::cli::SetupBatch},
+    {"merge", "combine the shard outputs of one batch (--shard K/N) into one directory", twistfit::cli::SetupMerge},
+#endif
     {"dem", "contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM), with each twisting law's error",
      twistfit::cli::SetupDem},
 };
