@@ -114,7 +114,11 @@ TEST(TriosLims, GramCentimetreTorqueHexCellsAndNoBlankBetweenSteps) {
   EXPECT_DOUBLE_EQ(s.angular_velocity_rad_s[1], 0.25);
   EXPECT_DOUBLE_EQ(s.time_s[2], 3.5);
   EXPECT_EQ(ds.steps[1].rows, 1u);
-  EXPECT_TRUE(ds.warnings.empty()) << ds.warnings[0];
+  // The angle exists only as an oscillation amplitude, the torque only as a plain reading: said.
+  ASSERT_EQ(ds.warnings.size(), 1u);
+  EXPECT_EQ(ds.warnings[0], "step 1 (Frequency sweep (150.0 \xC2\xB0" "C)): the angle is an oscillation amplitude but "
+                            "the torque is not: they are different kinds of quantity; name the pair with --torque-column "
+                            "and --angle-column");
 }
 
 const char kCompact[] =
