@@ -207,6 +207,8 @@ int RunFit(const FitCliOptions& c) {
         throw UsageError("file " + std::to_string(k + 1) + " (" + c.files[k] + ") and file " + std::to_string(i + 1) + " (" +
                          c.files[i] + ") are the same file: a joint fit of a test with itself would double n and narrow the intervals");
     }
+  if (c.a_bounds.empty())
+    CheckBareNumber("--a", c.a.text, Dimension::kLength, analysis::DefaultBounds("a").lower, analysis::DefaultBounds("a").upper);
   const analysis::TorsionFitOptions o = BuildOptions(c);
   io::ReadOptions read = c.read;
   FinishReadOptions(&read, c.delimiter, c.decimal);

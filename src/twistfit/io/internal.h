@@ -45,6 +45,9 @@ class ReadContext {
   char delimiter = '\t';
   char decimal = '.';
   std::vector<bool> override_matched = std::vector<bool>(kNumQuantities, false);
+  // Per ReadOptions::column_units entry: it named a column of some step / its replacing the
+  // file's own unit has been reported (once per file).
+  std::vector<bool> unit_matched, unit_replaced_said;
 
   std::string DialectText() const;
   [[noreturn]] void Fail(std::uint64_t line, std::uint64_t col, const std::string& what) const;
@@ -53,6 +56,11 @@ class ReadContext {
   bool Wanted(int index, std::string_view name) const;
   const std::string& OverrideFor(Quantity q) const;
 };
+
+// Header facts (Dataset::metadata): a vendor's `key` ("Instrument name", "rundate", "Project:")
+// is mapped to the standard key and the trimmed value stored, the first of each key only. Keys
+// that are not header facts are ignored.
+void AddMetadata(ReadContext& ctx, std::string_view key, std::string_view value);
 
 // Builds one Step: maps the columns, parses the used cells of each row, derives velocity.
 class StepBuilder {
@@ -76,6 +84,7 @@ class StepBuilder {
 
  private:
   void SelectColumns(std::uint64_t units_line, bool symbols, const std::vector<int>& skip);
+  void PairOscillationKinds(std::vector<std::optional<NameMatch>>& matches);
   ReadContext& ctx_;
   Step step_;
   bool keep_ = false;
