@@ -71,8 +71,12 @@ inline void CleanCells(std::vector<Cell>* out) {
   add(MakeCell("clean", "ramp", K, BaseRamp));
   add(MakeCell("clean", "quarter oscillation (A 0.3 rad, 1 Hz)", K,
                [](const ts::Scene& s) { return ts::QuarterScene(s, kXmax, 1.0, kPoints); }));
-  add(MakeCell("clean", "unloading branch (x* 3, 1 Hz)", K,
-               [](const ts::Scene& s) { return ts::UnloadingScene(s, 3.0, 1.0, kPoints); }));
+  // An unloading branch alone shows no turning point in the data: the user declares it
+  // (--branch unloading), as the fit now requires instead of inferring Masing from an offset.
+  Cell unloading = MakeCell("clean", "unloading branch (x* 3, 1 Hz)", K,
+                            [](const ts::Scene& s) { return ts::UnloadingScene(s, 3.0, 1.0, kPoints); });
+  unloading.adjust = [](TorsionFitOptions& o) { o.branch = analysis::BranchMode::kUnloading; };
+  add(std::move(unloading));
   add(MakeCell("clean", "AR(1) ramp (rho 0.9)", K, BaseRamp, kNoiseFrac, 0.9));
 }
 
@@ -120,8 +124,10 @@ inline void StartCells(std::vector<Cell>* out) {
 
 inline void BranchCells(std::vector<Cell>* out) {
   const auto T = CellKind::kTruth;
-  out->push_back(MakeCell("branches", "unloading branch x* 0.3", T,
-                          [](const ts::Scene& s) { return ts::UnloadingScene(s, 0.3, 1.0, kPoints); }));
+  Cell unloading = MakeCell("branches", "unloading branch x* 0.3", T,
+                            [](const ts::Scene& s) { return ts::UnloadingScene(s, 0.3, 1.0, kPoints); });
+  unloading.adjust = [](TorsionFitOptions& o) { o.branch = analysis::BranchMode::kUnloading; };  // --branch unloading
+  out->push_back(std::move(unloading));
   out->push_back(MakeCell("branches", "one cycle (600 points)", T,
                           [](const ts::Scene& s) { return ts::CyclesScene(s, 3.0, 1.0, 1, 600); }));
   out->push_back(MakeCell("branches", "three cycles (900 points)", T,
