@@ -64,6 +64,7 @@ SampleResult ParseSummaryText(std::string_view text) {
 std::string CurveBlob(const Curve& c) {
   const std::size_t n = c.beta_rad.size();
   std::string out(3 * n * sizeof(double), '\0');
+  if (n == 0) return out;  // memcpy from an empty vector's data() (null) is undefined (UBSan)
   char* p = out.data();
   for (const auto* v : {&c.beta_rad, &c.torque_Nm, &c.fitted_Nm}) {
     std::memcpy(p, v->data(), n * sizeof(double));
@@ -76,6 +77,7 @@ Curve ParseCurveBlob(std::string_view blob) {
   Curve c;
   if (blob.size() % (3 * sizeof(double)) != 0) throw std::runtime_error("results store: a damaged curve record");
   const std::size_t n = blob.size() / (3 * sizeof(double));
+  if (n == 0) return c;  // a failed sample stores no curve; blob.data() may be null
   const char* p = blob.data();
   for (auto* v : {&c.beta_rad, &c.torque_Nm, &c.fitted_Nm}) {
     v->resize(n);
