@@ -121,4 +121,14 @@ void WriteOutput(const std::string& path, std::string_view content) {
   WriteFileAtomically(path, content);
 }
 
+void WriteTableAndJson(const std::string& table, const std::string& json, const std::string& json_path) {
+  if (json_path == "-") {
+    WriteOutput("-", json);
+    std::fputs(table.c_str(), stderr);
+  } else {
+    std::fputs(table.c_str(), stdout);
+    if (!json_path.empty()) WriteOutput(json_path, json);
+  }
+}
+
 }  // namespace twistfit::cli

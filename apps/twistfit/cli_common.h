@@ -47,4 +47,8 @@ void CheckOutputPaths(std::initializer_list<OutputPath> outputs);
 // Writes `content` to stdout when path is "-" or empty, else atomically to `path`.
 void WriteOutput(const std::string& path, std::string_view content);
 
+// The report of a command with a human table and a JSON: the table on stdout and the JSON to
+// `json_path` (nothing when empty); with json_path "-" the JSON takes stdout and the table stderr.
+void WriteTableAndJson(const std::string& table, const std::string& json, const std::string& json_path);
+
 }  // namespace twistfit::cli

@@ -227,13 +227,7 @@ int RunFit(const FitCliOptions& c) {
   if (r.status == "invalid") throw UsageError(r.core.message);
   const std::string json = analysis::ReportJson(r, c.files, tests, o, TWISTFIT_VERSION).dump(2) + "\n";
   const std::string table = FitReportTable(r, tests, o);
-  if (c.json == "-") {
-    WriteOutput("-", json);
-    std::fputs(table.c_str(), stderr);
-  } else {
-    std::fputs(table.c_str(), stdout);
-    if (!c.json.empty()) WriteOutput(c.json, json);
-  }
+  WriteTableAndJson(table, json, c.json);
   if (!c.plot.empty()) WriteFitPlot(c.plot, r, tests);
   return r.usable() ? 0 : 1;
 }

@@ -200,13 +200,7 @@ int RunSlip(const SlipCliOptions& c) {
   auto j = analysis::ToJson(r, c.files);
   j["twistfit_version"] = TWISTFIT_VERSION;
   const std::string json = j.dump(2) + "\n", table = Table(r);
-  if (c.json == "-") {
-    WriteOutput("-", json);
-    std::fputs(table.c_str(), stderr);
-  } else {
-    std::fputs(table.c_str(), stdout);
-    if (!c.json.empty()) WriteOutput(c.json, json);
-  }
+  WriteTableAndJson(table, json, c.json);
   if (!c.plot.empty()) WritePlot(c.plot, r, tests);
   return r.usable() ? 0 : 1;
 }
