@@ -8,6 +8,13 @@
 
 #include "twistfit/common/units.h"
 
+#ifdef TWISTFIT_HAVE_ANALYSIS
+#include <vector>
+
+#include "twistfit/analysis/test_data.h"
+#include "twistfit/io/reader.h"
+#endif
+
 namespace twistfit::cli {
 
 // A quantity option given as text ("3.42MPa") and parsed to SI when the command runs, so that
@@ -50,5 +57,16 @@ void WriteOutput(const std::string& path, std::string_view content);
 // The report of a command with a human table and a JSON: the table on stdout and the JSON to
 // `json_path` (nothing when empty); with json_path "-" the JSON takes stdout and the table stderr.
 void WriteTableAndJson(const std::string& table, const std::string& json, const std::string& json_path);
+
+#ifdef TWISTFIT_HAVE_ANALYSIS
+// The tests of every file, in file order (each file's steps in its order): the reader options
+// finished with --delimiter/--decimal (FinishReadOptions), each file read with --step, the reader's
+// warnings printed on stderr, and --P (when given: > 0, else UsageError) replacing the normal
+// force. What `fit` and `slip` do with their FILE... arguments. Throws what the reader throws
+// (InputError naming file, line, column: exit 2).
+std::vector<analysis::TorsionTest> ReadTests(const std::vector<std::string>& files, io::ReadOptions read,
+                                             const std::string& delimiter, const std::string& decimal,
+                                             const std::string& step, const QuantityOption& P);
+#endif
 
 }  // namespace twistfit::cli

@@ -53,11 +53,22 @@ std::pair<std::size_t, std::size_t> ParseShard(const std::string& text) {
 }
 
 // Every row's effective options are parsed before any work: a bad cell is the manifest's error.
+// The command-line defaults may be incomplete alone (--a-sd with each row's own a): what must
+// parse is each row's effective set. A row that fails as the defaults alone fail is the flags'
+// error (exit 2 naming the flag, no line); the defaults alone are checked when there is no row.
 void CheckRows(const batch::Manifest& m, const batch::SampleCommand& cmd, const batch::OptionSet& defaults) {
+  std::string defaults_error;
+  try {
+    cmd.Check(defaults);
+  } catch (const UsageError& e) {
+    defaults_error = e.what();
+    if (m.samples.empty()) throw;
+  }
   for (const auto& s : m.samples) {
     try {
       cmd.Check(batch::Override(defaults, s.options));
     } catch (const UsageError& e) {
+      if (e.what() == defaults_error) throw;
       throw InputError({m.source, s.line, 0}, "sample \"" + s.sample + "\": " + e.what());
     }
   }
@@ -87,7 +98,6 @@ int RunBatch(const BatchCliOptions& c) {
   const batch::SampleCommand* cmd = batch::FindCommand(c.command);
   if (!cmd) throw UsageError("--command: expected " + batch::CommandNames() + ", found \"" + c.command + "\"");
   const batch::OptionSet defaults = Defaults(c);
-  cmd->Check(defaults);
   if (c.jobs < 0) throw UsageError("--jobs: must be at least 1 (0 = the number of cores)");
   const auto [k, n] = c.shard.empty() ? std::pair<std::size_t, std::size_t>{1, 1} : ParseShard(c.shard);
   const bool dir = fs::is_directory(c.input);

@@ -13,6 +13,7 @@
 #include "fit_plot.h"
 #include "fit_report.h"
 #include "read_options.h"
+#include "twistfit/analysis/hertz_option.h"
 #include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/analysis/torsion_fit.h"
@@ -59,27 +60,6 @@ std::pair<double, double> ParseRange(const std::string& text, Dimension d, const
   const double hi = ParseQuantity(text.substr(colon + 1), d, option);
   if (!(lo < hi)) throw UsageError("--" + option + ": LO must be below HI, found \"" + text + "\"");
   return {lo, hi};
-}
-
-analysis::HertzTie ParseHertz(const std::string& text) {
-  analysis::HertzTie h;
-  bool haveR = false, haveNu = false;
-  std::size_t start = 0;
-  while (start < text.size()) {
-    const auto comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const auto [k, v] = SplitAssign(item, "hertz");
-    if (k == "R") h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), haveR = true;
-    else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), haveNu = true;
-    else if (k == "Estar") h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), haveNu = true;
-    else throw UsageError("--hertz: expected R=..., nu=... or Estar=..., found \"" + k + "\"");
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (!haveR || !haveNu || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
-    throw UsageError("--hertz: expected R=RADIUS,nu=POISSON or R=RADIUS,Estar=MODULUS with R > 0 and 0 <= nu < 0.5, found \"" +
-                     text + "\"");
-  return h;
 }
 
 // --window LO:HI: a time range (s, min, ...) or a twist range (rad, deg, mrad): the unit says
@@ -145,7 +125,7 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
     const auto [lo, hi] = ParseRange(c.a_bounds, Dimension::kLength, "a-bounds");
     o.a_min = lo, o.a_max = hi;
   }
-  if (!c.hertz.empty()) o.hertz = ParseHertz(c.hertz);
+  if (!c.hertz.empty()) o.hertz = analysis::FitHertzTie(analysis::ParseHertzOption(c.hertz));
   // Contradictory options are not resolved silently (issue 9): each names both.
   if (c.a.given() && !c.a_bounds.empty())
     throw UsageError("--a " + c.a.text + " gives the contact radius, --a-bounds " + c.a_bounds +
@@ -210,18 +190,7 @@ int RunFit(const FitCliOptions& c) {
   if (c.a_bounds.empty())
     CheckBareNumber("--a", c.a.text, Dimension::kLength, analysis::DefaultBounds("a").lower, analysis::DefaultBounds("a").upper);
   const analysis::TorsionFitOptions o = BuildOptions(c);
-  io::ReadOptions read = c.read;
-  FinishReadOptions(&read, c.delimiter, c.decimal);
-  const std::optional<double> P = c.P.si_if_given();
-  if (P && !(*P > 0)) throw UsageError("--P: must be positive");
-  std::vector<analysis::TorsionTest> tests;
-  for (const auto& file : c.files) {
-    io::ReadOptions ro = read;
-    ro.step = c.step;
-    const io::Dataset ds = io::ReadFile(file, ro);
-    PrintWarnings(ds);
-    for (auto& t : analysis::TestsFromDataset(ds, c.step, P)) tests.push_back(std::move(t));
-  }
+  const std::vector<analysis::TorsionTest> tests = ReadTests(c.files, c.read, c.delimiter, c.decimal, c.step, c.P);
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
   const analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);
   if (r.status == "invalid") throw UsageError(r.core.message);
@@ -243,7 +212,7 @@ void SetupFit(CLI::App* sub, int* exit_code) {
   sub->add_option("--a-sd", opt->a_sd.text, "Standard uncertainty of --a (Gaussian prior)");
   sub->add_option("--a-bounds", opt->a_bounds, "Range of a, LO:HI (e.g. 4mm:7mm)");
   sub->add_option("--hertz", opt->hertz,
-                  "Tie a to the load by Hertz: R=RADIUS,Estar=MODULUS (or R=..,nu=.. with E* from G: mu and G then stay confounded)");
+                  "Tie a to the load by Hertz: R=FRUIT_RADIUS,Estar=MODULUS[,plate] (R: each fruit's radius; or nu=.. for E* from G: mu and G then stay confounded)");
   sub->add_option("--fix", opt->fix, "Hold a parameter: NAME=VALUE (repeatable)");
   sub->add_option("--bounds", opt->bounds, "Bounds of a parameter: NAME=LO:HI (repeatable)");
   sub->add_option("--start", opt->start, "Start value: NAME=VALUE (default: from the data)");

@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "gnuplot.h"
 #include "read_options.h"
+#include "twistfit/analysis/hertz_option.h"
 #include "twistfit/analysis/slip.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/common/error.h"
@@ -34,36 +35,12 @@ struct SlipCliOptions {
   std::string delimiter, decimal;
 };
 
-// --hertz R=35mm,Estar=5MPa[,plate][,R_sd=..][,Estar_sd=..]
-analysis::SlipHertz ParseSlipHertz(const std::string& text) {
-  analysis::SlipHertz h;
-  bool haveR = false, haveE = false;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const auto comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const auto eq = item.find('=');
-    const std::string k = item.substr(0, eq), v = eq == std::string::npos ? "" : item.substr(eq + 1);
-    if (item == "plate") h.plate = true;
-    else if (k == "R" && eq != std::string::npos) h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), haveR = true;
-    else if (k == "Estar" && eq != std::string::npos) h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), haveE = true;
-    else if (k == "R_sd" && eq != std::string::npos) h.R_sd = ParseQuantity(v, Dimension::kLength, "hertz R_sd");
-    else if (k == "Estar_sd" && eq != std::string::npos) h.Estar_sd = ParseQuantity(v, Dimension::kPressure, "hertz Estar_sd");
-    else throw UsageError("--hertz: expected R=..., Estar=..., plate, R_sd=... or Estar_sd=..., found \"" + item + "\"");
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (!haveR || !haveE || !(h.R > 0) || !(h.Estar > 0))
-    throw UsageError("--hertz: expected R=FRUIT_RADIUS,Estar=MODULUS[,plate] with R, Estar > 0, found \"" + text + "\"");
-  return h;
-}
-
 analysis::SlipOptions BuildOptions(const SlipCliOptions& c) {
   analysis::SlipOptions o;
   o.a = c.a.si_if_given();
   o.a_sd = c.a_sd.si_if_given();
   if (o.a_sd && !o.a) throw UsageError("--a-sd needs --a (the measured contact radius)");
-  if (!c.hertz.empty()) o.hertz = ParseSlipHertz(c.hertz);
+  if (!c.hertz.empty()) o.hertz = analysis::SlipHertzOf(analysis::ParseHertzOption(c.hertz));
   o.torque_offset = c.offset.si_if_given();
   o.level = c.level;
   o.P_from_option = c.P.given();
@@ -183,18 +160,7 @@ void WritePlot(const std::string& path, const analysis::SlipResult& r, const std
 
 int RunSlip(const SlipCliOptions& c) {
   const analysis::SlipOptions o = BuildOptions(c);
-  io::ReadOptions read = c.read;
-  FinishReadOptions(&read, c.delimiter, c.decimal);
-  const std::optional<double> P = c.P.si_if_given();
-  if (P && !(*P > 0)) throw UsageError("--P: must be positive");
-  std::vector<analysis::TorsionTest> tests;
-  for (const auto& file : c.files) {
-    io::ReadOptions ro = read;
-    ro.step = c.step;
-    const io::Dataset ds = io::ReadFile(file, ro);
-    PrintWarnings(ds);
-    for (auto& t : analysis::TestsFromDataset(ds, c.step, P)) tests.push_back(std::move(t));
-  }
+  const std::vector<analysis::TorsionTest> tests = ReadTests(c.files, c.read, c.delimiter, c.decimal, c.step, c.P);
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit slip: %zu test(s)...\n", tests.size());
   const analysis::SlipResult r = analysis::SlipAnalysis(tests, o);
   auto j = analysis::ToJson(r, c.files);

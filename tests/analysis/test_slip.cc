@@ -187,7 +187,9 @@ TEST(Slip, IntervalsCoverOverSeededReplicates) {
     // 95 % nominal; 3 binomial standard errors (0.015 each) either side.
     EXPECT_GE(covered, 0.905 * reps) << "rho " << rho;
     EXPECT_LE(covered, 0.995 * reps) << "rho " << rho;
-    if (rho == 0) EXPECT_EQ(within1, reps);
+    if (rho == 0) {
+      EXPECT_EQ(within1, reps);
+    }
   }
 }
 
@@ -375,6 +377,72 @@ TEST(Slip, GivenWindow) {
   }
   o.window_lo = 0.005, o.window_hi = 0.02;
   EXPECT_EQ(SlipAnalysis({t}, o).status, "no_full_slip");
+}
+
+// Protects: the plateau correction M_slip = mean(M_i)/mean(f(x_i)/f(inf)) (slip.h, THE WINDOW).
+// A window given over 0.5 .. 0.85 twist scales of a noise-free exact ramp, where the torque is
+// still rising through its last ~1 % (yet full slip by the slope test): the raw window mean is
+// ~0.08 % low, the corrected plateau gives M and mu to 1e-4. Without the correction (or with f
+// taken at the wrong x) this fails by several times the tolerance: the correction itself is
+// checked to exceed 5e-4.
+TEST(Slip, PlateauCorrectionOnTheApproach) {
+  Ramp r;
+  r.sigma = 1e-7 * kPlateau, r.P_sd = 0;  // (nearly) noise-free: the window's statistics stay defined
+  r.n = 2000, r.beta_max = 0.3;
+  SlipOptions o = WithA();
+  o.torque_offset = 0.0;
+  o.window_lo = 0.5 * kTwistScale, o.window_hi = 0.85 * kTwistScale;
+  const SlipResult s = SlipAnalysis({Make(r)}, o);
+  ASSERT_EQ(s.status, "ok") << (s.warnings.empty() ? "" : s.warnings[0]);
+  const SlipRepeat& q = s.repeats[0];
+  ASSERT_TRUE(q.window.has_value());
+  EXPECT_GT(q.window->correction, 5e-4) << "the window must start where the correction matters";
+  EXPECT_NEAR(q.torque_slip.value, kPlateau, 1e-4 * kPlateau);
+  EXPECT_NEAR(q.mu.value, kTruth.mu, 1e-4 * kTruth.mu);
+  EXPECT_TRUE(Covers(q.mu, kTruth.mu));
+}
+
+// Protects: the Hertz P exponent. With a from Hertz, a = (3 P R_rel/(4 E*))^(1/3) (Johnson 1985,
+// Contact Mechanics, Eq. 4.22), mu = 16 M/(3 pi P a) ~ M P^(-4/3): the same torque record read
+// with P twice as large gives mu smaller by 2^(4/3) exactly, and a larger by 2^(1/3) (a wrong
+// exponent in the contact radius, e.g. P^(1/2), fails both).
+TEST(Slip, HertzContactRadiusScalesAsPToTheOneThird) {
+  const double R = 0.035, Estar = 3 * kP * (R / 2) / (4 * std::pow(kTruth.a, 3));
+  Ramp r;
+  r.P_sd = 0;
+  const TorsionTest t1 = Make(r);
+  TorsionTest t2 = t1;
+  for (double& P : t2.P_N) P *= 2;
+  SlipOptions o;
+  o.hertz = SlipHertz{R, Estar, false, 0, 0};
+  o.P_from_option = true;
+  const SlipRepeat q1 = SlipAnalysis({t1}, o).repeats[0], q2 = SlipAnalysis({t2}, o).repeats[0];
+  ASSERT_EQ(q1.status, "ok");
+  ASSERT_EQ(q2.status, "ok");
+  EXPECT_NEAR(q1.a.value, kTruth.a, 1e-12 * kTruth.a);
+  EXPECT_NEAR(q2.a.value / q1.a.value, std::cbrt(2.0), 1e-13);
+  EXPECT_NEAR(q1.mu.value / q2.mu.value, std::pow(2.0, 4.0 / 3.0), 1e-12);
+}
+
+// Protects: P's weight in mu's uncertainty under Hertz. First-order propagation (GUM) of
+// mu ~ M P^(-4/3): u(mu)/mu = sqrt((u(M)/M)^2 + (4/3 u(P)/P)^2) with a's own parts zero (no R_sd,
+// Estar_sd). A noisy normal force (10 % per point) makes P's share dominate, so a weight of 1
+// instead of 4/3 (mu ~ M/P, the --a case) changes u(mu) by a quarter and fails.
+TEST(Slip, HertzPropagatesPWithFourThirds) {
+  const double R = 0.035, Estar = 3 * kP * (R / 2) / (4 * std::pow(kTruth.a, 3));
+  Ramp r;
+  r.P_sd = 0.1 * kP;
+  SlipOptions o;
+  o.hertz = SlipHertz{R, Estar, false, 0, 0};
+  o.torque_offset = 0.0;
+  const SlipRepeat q = SlipAnalysis({Make(r)}, o).repeats[0];
+  ASSERT_EQ(q.status, "ok");
+  const double uM = q.torque_slip.sd / q.torque_slip.value, uP = q.P.sd / q.P.value;
+  ASSERT_GT(uP, 0);
+  EXPECT_NEAR(q.mu.sd / q.mu.value, std::hypot(uM, 4.0 / 3.0 * uP), 1e-9 * uP);
+  EXPECT_GT(q.budget.P, 0.9);
+  EXPECT_EQ(q.budget.dominant, "P");
+  EXPECT_NEAR(q.mu.value, kTruth.mu, 0.01 * kTruth.mu);
 }
 
 // Protects: repeats give one mu each and their mean with the t interval over repeats

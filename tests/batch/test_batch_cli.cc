@@ -9,7 +9,10 @@
 // - determinism across --jobs (byte-identical files, plots included) and reuse of the store;
 // - resumption after SIGKILL at two moments of a run: byte-identical to an uninterrupted run;
 // - --shard K/N + merge equal to the unsharded run, and merge's refusals;
-// - directory input with the group rules.
+// - directory input with the group rules;
+// - `--command slip`: mu per sample from the full-slip torque, the same number `twistfit slip`
+//   gives for that file, near the truth; a ramp that stops short of slip is a failed row
+//   (no_full_slip) and the batch goes on; the group mean of mu from the ok rows.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -383,6 +386,58 @@ TEST_F(Batch, DirectoryInputWithGroupRules) {
   EXPECT_EQ(flat[0].at("sample"), "fuji_2");
   EXPECT_EQ(flat[0].at("group"), "fuji");
   EXPECT_EQ(flat[1].at("group"), "gala");
+}
+
+// `--command slip` on the same exports (ramps to 0.3 rad: 4.8 twist scales, deep into slip).
+TEST_F(Batch, SlipCommandGivesMuPerSampleAndPerGroup) {
+  WriteTrios(dir / "data/broken/short.txt", Ramp(kTruth, 0.05, 0.02, 100, 2e-5, 9));  // 0.3 twist scales
+  std::string manifest = "sample,file,group,a\n";
+  for (const char* g : {"gala", "fuji"})
+    for (int i = 0; i < kPerGroup; ++i)
+      manifest += std::string(g) + "_" + std::to_string(i) + ",data/" + g + "/s" + std::to_string(i) + ".txt," + g + ",5mm\n";
+  manifest += "bad_short,data/broken/short.txt,broken,5mm\nbad_notorque,data/broken/notorque.txt,broken,5mm\n";
+  std::ofstream(dir / "slip.csv") << manifest;
+  const fs::path out = dir / "o_slip";
+  const RunResult r = RunTwistfit("batch '" + (dir / "slip.csv").string() + "' --command slip --a-sd 0.05mm --jobs 2 --out '" +
+                                  out.string() + "'");
+  ASSERT_EQ(r.exit_code, 1) << r.err;
+  const auto rows = Rows(out / "summary.csv");
+  ASSERT_EQ(rows.size(), 2u * kPerGroup + 2);
+  std::map<std::string, std::vector<double>> mu;
+  for (int g = 0; g < 2; ++g)
+    for (int i = 0; i < kPerGroup; ++i) {
+      const auto& row = rows[std::size_t(g * kPerGroup + i)];
+      ASSERT_EQ(row.at("status"), "ok") << row.at("sample") << ": " << row.at("message");
+      const double m = std::stod(row.at("mu"));
+      EXPECT_NEAR(m, TrueMu(g, i), 0.01 * TrueMu(g, i)) << row.at("sample");
+      EXPECT_LT(std::stod(row.at("mu_lo")), TrueMu(g, i));
+      EXPECT_GT(std::stod(row.at("mu_hi")), TrueMu(g, i));
+      EXPECT_EQ(row.at("a"), "0.005");
+      EXPECT_EQ(row.at("model"), "slip");
+      EXPECT_TRUE(row.at("G").empty()) << "slip determines no G";
+      mu[row.at("group")].push_back(m);
+    }
+  // The batch runs what `twistfit slip` runs: the same mu for the same file and options.
+  const RunResult one = RunTwistfit("slip '" + (dir / "data/fuji/s2.txt").string() + "' --a 5mm --a-sd 0.05mm --json -");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(nlohmann::json::parse(one.out)["mu"]["value"].get<double>(), std::stod(rows[kPerGroup + 2].at("mu")));
+  EXPECT_EQ(rows[2 * kPerGroup].at("status"), "no_full_slip");
+  EXPECT_NE(rows[2 * kPerGroup].at("message").find("no full slip"), std::string::npos);
+  EXPECT_TRUE(rows[2 * kPerGroup].at("mu").empty());
+  EXPECT_EQ(rows[2 * kPerGroup + 1].at("status"), "invalid_input");
+  for (const auto& row : Rows(out / "groups.csv")) {
+    if (row.at("quantity") != "mu" || row.at("group") == "broken") continue;
+    const auto& v = mu.at(row.at("group"));
+    double mean = 0;
+    for (double m : v) mean += m / double(v.size());
+    EXPECT_EQ(row.at("n"), std::to_string(kPerGroup));
+    EXPECT_NEAR(std::stod(row.at("mean")), mean, 1e-15);
+  }
+  EXPECT_TRUE(fs::exists(out / "plots/gala.svg"));
+  const RunResult bad = RunTwistfit("batch '" + (dir / "slip.csv").string() + "' --command slip --out '" +
+                                    (dir / "o_slip_bad").string() + "' --model elastic");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--model (model) is not an option of `batch --command slip`"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -152,5 +152,33 @@ TEST(SlipCli, RheoCompassTwoStepsAreTwoRepeats) {
   EXPECT_NEAR(one["mu"]["value"].get<double>(), 0.28, 0.01 * 0.28);
 }
 
+// Protects: one meaning of --hertz R= in fit and slip: each fruit's radius (two fruits: Hertz's
+// relative radius R/2; `plate`: R). E* is chosen so that a = (3 P (R/2)/(4 E*))^(1/3) = 5 mm at
+// P = 20.05 N (Johnson 1985, Eq. 4.22), the example's true radius: both commands then find
+// a = 5 mm and mu = 0.27 (the truth of data/examples), and agree with each other. Had either read
+// R as the relative radius, a would be 2^(1/3) = 1.26 times too large and mu off by 10-20 %. With
+// `plate` and R/2 the same contact follows.
+TEST(SlipCli, HertzRadiusMeansTheSameInFitAndSlip) {
+  const double Estar = 3 * 20.05 * 0.0175 / (4 * 5e-3 * 5e-3 * 5e-3);
+  const std::string hertz = " --hertz R=35mm,Estar=" + std::to_string(Estar) + "Pa";
+  const auto slip = SlipJson("'" + kSlow + "'" + hertz);
+  EXPECT_NEAR(slip["a_m"]["value"].get<double>(), 5e-3, 2e-3 * 5e-3);
+  EXPECT_NEAR(slip["mu"]["value"].get<double>(), kMu, 0.01 * kMu);
+  const auto r = RunTwistfit("fit '" + kSlow + "'" + hertz + " --json -");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto fit = nlohmann::json::parse(r.out);
+  const double mu_fit = fit["parameters"]["mu"]["value"].get<double>();
+  EXPECT_NEAR(mu_fit, kMu, 0.01 * kMu);
+  EXPECT_NEAR(mu_fit, slip["mu"]["value"].get<double>(), 2e-3 * kMu) << "fit and slip agree";
+  const auto plate = SlipJson("'" + kSlow + "' --hertz R=17.5mm,Estar=" + std::to_string(Estar) + "Pa,plate");
+  EXPECT_NEAR(plate["a_m"]["value"].get<double>(), slip["a_m"]["value"].get<double>(), 1e-12);
+  const auto fit_plate = RunTwistfit("fit '" + kSlow + "' --hertz R=17.5mm,Estar=" + std::to_string(Estar) + "Pa,plate --json -");
+  ASSERT_EQ(fit_plate.exit_code, 0) << fit_plate.err;
+  EXPECT_NEAR(nlohmann::json::parse(fit_plate.out)["parameters"]["mu"]["value"].get<double>(), mu_fit, 1e-6 * kMu);
+  const auto nu = RunTwistfit("slip '" + kSlow + "' --hertz R=35mm,nu=0.3");
+  EXPECT_EQ(nu.exit_code, 2);
+  EXPECT_NE(nu.err.find("slip needs Estar="), std::string::npos) << nu.err;
+}
+
 }  // namespace
 }  // namespace twistfit

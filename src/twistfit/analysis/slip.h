@@ -60,7 +60,7 @@
 //           radius R): R_rel = R/2 for two fruits, R_rel = R for a fruit on a flat plate (plate);
 //   E*      the pair's effective modulus [Pa], 1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2
 //           (a rigid plate: 1/E* = (1 - nu^2)/E of the fruit), from a compression test.
-//   NOTE: this R is the fruit's radius, not fit's relative radius (--hertz of fit).
+//   The same meaning of R in `fit --hertz` and a batch's hertz column (hertz_option.h).
 //
 // REPEATS: every test (several files, or several steps of one file) is one repeat with its own
 //   window and mu. With two or more, `mean` is the mean of the ok repeats' mu with the interval

@@ -4,7 +4,7 @@
 
 namespace twistfit::batch {
 const std::vector<const SampleCommand*>& AllCommands() {
-  static const std::vector<const SampleCommand*> commands = {&FitCommand()};
+  static const std::vector<const SampleCommand*> commands = {&FitCommand(), &SlipCommand()};
   return commands;
 }
 

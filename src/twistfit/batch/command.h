@@ -8,8 +8,8 @@
 // throws UsageError naming the option: the batch calls it for every row before any work, so a
 // bad value is a manifest error with its line (exit 2), never a failed sample.
 //
-// Registry: "fit" (analysis::FitTorsion, fit_command.cc). Adding a command ("slip") is one
-// entry in AllCommands() (command.cc).
+// Registry: "fit" (analysis::FitTorsion, fit_command.cc) and "slip" (analysis::SlipAnalysis,
+// slip_command.cc). Adding a command is one entry in AllCommands() (command.cc).
 #pragma once
 
 #include <string>
@@ -54,5 +54,6 @@ std::string CommandNames();  // "fit" or "fit, slip" (for help and errors)
 
 // The registry's entries (defined next to each command).
 const SampleCommand& FitCommand();
+const SampleCommand& SlipCommand();
 
 }  // namespace twistfit::batch

@@ -11,19 +11,25 @@
 
 #include <nlohmann/json.hpp>
 
+#include "twistfit/analysis/hertz_option.h"
 #include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/test_data.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/batch/command.h"
+#include "twistfit/batch/command_util.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/units.h"
-#include "twistfit/io/reader.h"
 
 namespace twistfit::batch {
 namespace {
 
 using Json = nlohmann::ordered_json;
-using Clock = std::chrono::steady_clock;
+using detail::Clock;
+using detail::EstimateOf;
+using detail::Number;
+using detail::Positive;
+using detail::Range;
+using detail::Seconds;
 
 struct FitJob {
   std::string step;
@@ -53,38 +59,6 @@ std::pair<std::string, std::string> KeyValue(const std::string& item, const std:
   return {item.substr(0, eq), item.substr(eq + 1)};
 }
 
-std::pair<double, double> Range(const std::string& text, Dimension d, const std::string& option) {
-  const auto colon = text.find(':');
-  if (colon == std::string::npos) throw UsageError("--" + option + ": expected LO:HI, found \"" + text + "\"");
-  const double lo = ParseQuantity(text.substr(0, colon), d, option);
-  const double hi = ParseQuantity(text.substr(colon + 1), d, option);
-  if (!(lo < hi)) throw UsageError("--" + option + ": LO must be below HI, found \"" + text + "\"");
-  return {lo, hi};
-}
-
-analysis::HertzTie Hertz(const std::string& text) {
-  analysis::HertzTie h;
-  bool have_R = false, have_E = false;
-  for (std::size_t start = 0; start < text.size();) {
-    const auto comma = text.find(',', start);
-    const auto [k, v] = KeyValue(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), "hertz");
-    if (k == "R") h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), have_R = true;
-    else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), have_E = true;
-    else if (k == "Estar") h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), have_E = true;
-    else throw UsageError("--hertz: expected R=..., nu=... or Estar=..., found \"" + k + "\"");
-    start = comma == std::string::npos ? text.size() : comma + 1;
-  }
-  if (!have_R || !have_E || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
-    throw UsageError("--hertz: expected R=RADIUS,nu=POISSON or R=RADIUS,Estar=MODULUS, found \"" + text + "\"");
-  return h;
-}
-
-double Positive(const std::string& text, Dimension d, const std::string& option) {
-  const double v = ParseQuantity(text, d, option);
-  if (!(v > 0)) throw UsageError("--" + option + ": must be positive, found \"" + text + "\"");
-  return v;
-}
-
 void ApplyParameterItems(analysis::TorsionFitOptions& o, const std::string& option, const std::string& text) {
   for (const auto& item : Items(text)) {
     const auto [k, v] = KeyValue(item, option);
@@ -102,7 +76,7 @@ void ApplyOne(FitJob& j, const std::string& k, const std::string& v) {
   else if (k == "a") o.a.fixed = Positive(v, Dimension::kLength, "a");
   else if (k == "a_sd") o.a_prior_sd = Positive(v, Dimension::kLength, "a-sd");
   else if (k == "a_bounds") std::tie(o.a_min, o.a_max) = Range(v, Dimension::kLength, "a-bounds");
-  else if (k == "hertz") o.hertz = Hertz(v);
+  else if (k == "hertz") o.hertz = analysis::FitHertzTie(analysis::ParseHertzOption(v));
   else if (k == "model") {
     const auto m = analysis::ModelChoiceFromString(v);
     if (!m) throw UsageError("--model: expected auto, elastic or viscoelastic, found \"" + v + "\"");
@@ -112,9 +86,7 @@ void ApplyOne(FitJob& j, const std::string& k, const std::string& v) {
     if (!m) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + v + "\"");
     o.engine.interval_method = *m;
   } else if (k == "level") {
-    const double l = ParseQuantity(v, Dimension::kDimensionless, "level");
-    if (!(l > 0 && l < 1)) throw UsageError("--level: must be in (0, 1), found \"" + v + "\"");
-    o.engine.confidence_level = l;
+    o.engine.confidence_level = detail::Level(v);
   } else if (k == "evaluator") {
     const auto ev = model::EvaluatorFromName(v);
     if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + v + "\"");
@@ -129,7 +101,7 @@ void ApplyOne(FitJob& j, const std::string& k, const std::string& v) {
   } else if (k == "fix" || k == "start" || k == "bounds") {
     ApplyParameterItems(o, k, v);
   } else {
-    throw UsageError("unknown option \"" + k + "\"");
+    detail::NotAnOption(FitCommand(), k);
   }
 }
 
@@ -145,41 +117,19 @@ FitJob Parse(const OptionSet& options) {
   return j;
 }
 
-std::optional<double> Number(const Json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? std::optional<double>(it->get<double>()) : std::nullopt;
-}
-
-// value / stderr / the interval (its key names the level: ci95, ci90, ...) of one report entry.
-Estimate EstimateOf(const Json& q) {
-  Estimate e{Number(q, "value"), std::nullopt, std::nullopt, Number(q, "stderr")};
-  for (const auto& [key, v] : q.items())
-    if (key.size() > 2 && key.compare(0, 2, "ci") == 0 && std::isdigit(static_cast<unsigned char>(key[2])) &&
-        v.is_array() && v.size() == 2 && v[0].is_number() && v[1].is_number()) {
-      e.lo = v[0].get<double>();
-      e.hi = v[1].get<double>();
-    }
-  return e;
-}
-
 void SummaryFromReport(const Json& report, SampleResult& r) {
   const Json& params = report.contains("parameters") ? report["parameters"] : Json::object();
   const Json& derived = report.contains("derived") ? report["derived"] : Json::object();
   for (std::size_t k = 0; k < kQuantities.size(); ++k) {
     const char* name = kQuantities[k];
-    if (params.contains(name)) r.estimates[k] = EstimateOf(params[name]);
-    else if (derived.contains(name)) r.estimates[k] = EstimateOf(derived[name]);
+    if (params.contains(name)) r.estimates[k] = EstimateOf(params[name], "stderr");
+    else if (derived.contains(name)) r.estimates[k] = EstimateOf(derived[name], "stderr");
   }
   r.sse = Number(report, "sse");
   if (report.contains("n") && report["n"].is_number_integer()) r.n = report["n"].get<std::int64_t>();
   if (report.contains("model") && report["model"].contains("name")) r.model = report["model"]["name"].get<std::string>();
-  std::string msg;
-  if (report.contains("warnings"))
-    for (const auto& w : report["warnings"]) msg += (msg.empty() ? "" : "; ") + w.get<std::string>();
-  r.message = msg;
+  r.message = detail::JoinedWarnings(report);
 }
-
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 class Fit final : public SampleCommand {
  public:
@@ -210,25 +160,11 @@ class Fit final : public SampleCommand {
 SampleResult Fit::Run(std::string_view bytes, const std::string& path, const OptionSet& options) const {
   SampleResult r;
   const FitJob job = Parse(options);
-  const auto t0 = Clock::now();
-  std::vector<analysis::TorsionTest> tests;
-  try {
-    io::ReadOptions ro;
-    ro.step = job.step;
-    const io::Dataset ds = io::ReadBuffer(bytes, path, ro);
-    try {
-      tests = analysis::TestsFromDataset(ds, job.step, job.P);
-    } catch (const std::exception& e) {
-      r.status = "invalid_input", r.message = e.what();
-    }
-  } catch (const std::exception& e) {
-    r.status = "unreadable", r.message = e.what();
-  }
+  const auto tests = detail::ReadSampleTests(bytes, path, job.step, job.P, r);
+  if (!tests) return r;
   const auto t1 = Clock::now();
-  r.read_s = Seconds(t0, t1);
-  if (!r.message.empty()) return r;
   try {
-    const analysis::TorsionFitResult fit = analysis::FitTorsion(tests, job.fit);
+    const analysis::TorsionFitResult fit = analysis::FitTorsion(*tests, job.fit);
     if (fit.status == "invalid") {  // what `fit` reports as bad usage (exit 2)
       r.status = "invalid_input", r.message = fit.core.message;
       r.work_s = Seconds(t1, Clock::now());
