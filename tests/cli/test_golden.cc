@@ -6,7 +6,6 @@
 // diff shows what changed. GoldenCompare.* checks that the comparison itself catches changes.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -52,21 +51,9 @@ std::string Quote(const std::string& s) {
 }
 
 RunResult RunInSource(const json& args) {
-  const std::string err_path = ::testing::TempDir() + "twistfit_golden_" + std::to_string(::getpid());
-  std::string cmd = "cd " + Quote(kSource) + " && " + Quote(TWISTFIT_BINARY);
-  for (const auto& a : args) cmd += " " + Quote(Substitute(a.get<std::string>()));
-  cmd += " 2>" + Quote(err_path);
-  RunResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[65536];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = ReadFile(err_path);
-  std::remove(err_path.c_str());
-  return r;
+  std::string words;
+  for (const auto& a : args) words += " " + Quote(Substitute(a.get<std::string>()));
+  return RunTwistfit(words, Quote(kSource));
 }
 
 class Golden : public ::testing::TestWithParam<std::string> {};

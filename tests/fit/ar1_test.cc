@@ -15,6 +15,7 @@
 #include <cmath>
 #include <vector>
 
+#include "line_problem.h"
 #include "twistfit/fit/least_squares.h"
 
 namespace twistfit::fit {
@@ -39,29 +40,7 @@ LineData Autocorrelated() {
   return d;
 }
 
-Problem Line(const LineData& d) {
-  Problem pb;
-  pb.model.num_params = 2;
-  pb.model.num_residuals = static_cast<int>(d.x.size());
-  pb.model.eval = [d](const double* t, double* r, double* J) {
-    const std::size_t n = d.x.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      r[i] = d.y[i] - t[0] - t[1] * d.x[i];
-      if (J) {
-        J[i] = -1;
-        J[n + i] = -d.x[i];
-      }
-    }
-    return true;
-  };
-  pb.parameters.resize(2);
-  pb.parameters[0].name = "a";
-  pb.parameters[0].start = 0.5;
-  pb.parameters[1].name = "b";
-  pb.parameters[1].start = 0.5;
-  pb.observations = d.y;
-  return pb;
-}
+Problem Line(const LineData& d) { return test_problems::Line(d.x, d.y); }
 
 struct ClosedForm {
   double b, se_b, rho;

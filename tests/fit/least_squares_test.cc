@@ -10,10 +10,13 @@
 #include <vector>
 
 #include "twistfit/fit/fit_json.h"
+#include "line_problem.h"
 #include "twistfit/fit/least_squares.h"
 
 namespace twistfit::fit {
 namespace {
+
+using test_problems::Line;
 
 // Named tolerances.
 constexpr double kClosedForm = 1e-9;    // relative: fit vs closed form of a linear problem
@@ -29,30 +32,6 @@ std::vector<ParameterSpec> Specs(const std::vector<std::pair<std::string, double
     out.push_back(ps);
   }
   return out;
-}
-
-// y = a + b x, residual y - a - b x.
-Problem Line(const std::vector<double>& x, const std::vector<double>& y) {
-  Problem pb;
-  pb.model.num_params = 2;
-  pb.model.num_residuals = static_cast<int>(x.size());
-  pb.model.eval = [x, y](const double* t, double* r, double* J) {
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      r[i] = y[i] - t[0] - t[1] * x[i];
-      if (J) {
-        J[i] = -1;
-        J[x.size() + i] = -x[i];
-      }
-    }
-    return true;
-  };
-  pb.parameters.resize(2);
-  pb.parameters[0].name = "a";
-  pb.parameters[0].start = 0.5;
-  pb.parameters[1].name = "b";
-  pb.parameters[1].start = 0.5;
-  pb.observations = y;
-  return pb;
 }
 
 // y = A exp(-k x) + c, residual y - f.
