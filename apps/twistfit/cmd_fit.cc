@@ -14,7 +14,7 @@
 #include "fit_report.h"
 #include "read_options.h"
 #include "twistfit/analysis/parameters.h"
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/analysis/torsion_report.h"
 #include "twistfit/common/error.h"

@@ -13,7 +13,7 @@
 #include "gnuplot.h"
 #include "read_options.h"
 #include "twistfit/analysis/slip.h"
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
 #include "twistfit/io/reader.h"

@@ -1,4 +1,4 @@
-// The batch's `fit` command: read the export, build the tests (analysis/test_data.h), fit
+// The batch's `fit` command: read the export, build the tests (analysis/from_dataset.h), fit
 // (analysis::FitTorsion) and keep the JSON report (analysis::ToJson) with the summary fields
 // taken from it, so that the summary follows the report's contract (docs/cli.md, fit) and
 // whatever statuses the fit gives.
@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twistfit/analysis/parameters.h"
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/batch/command.h"
 #include "twistfit/common/error.h"

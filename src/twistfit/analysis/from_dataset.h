@@ -1,4 +1,4 @@
-// twistfit/analysis/test_data.h — from what a reader returns (io::Dataset) to fit input.
+// twistfit/analysis/from_dataset.h — from what a reader returns (io::Dataset) to fit input.
 //
 // Contract: a test needs twist angle and torque; the normal force comes from the file's
 // normal-force channel point by point, or from `P_override` (--P), which wins when given; the

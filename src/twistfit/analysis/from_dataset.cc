@@ -1,4 +1,4 @@
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 
 #include <cmath>
 
