@@ -24,7 +24,7 @@ if(TARGET twistfit::analysis)
   add_dependencies(test_fit_plot_cli twistfit)
 endif()
 # Golden JSON of each command (tests/golden/; scripts/update_goldens.sh regenerates them).
-twistfit_add_test(test_golden SOURCES test_golden.cc LIBS nlohmann_json::nlohmann_json)
+twistfit_add_test(test_golden SOURCES test_golden.cc LIBS nlohmann_json::nlohmann_json twistfit::common)
 add_dependencies(test_golden twistfit)
 if(TARGET twistfit::io)
   twistfit_add_test(test_inspect_cli SOURCES test_inspect_cli.cc LIBS nlohmann_json::nlohmann_json)
