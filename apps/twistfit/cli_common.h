@@ -11,7 +11,7 @@
 #ifdef TWISTFIT_HAVE_ANALYSIS
 #include <vector>
 
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/io/reader.h"
 #endif
 

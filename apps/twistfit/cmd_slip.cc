@@ -14,7 +14,7 @@
 #include "read_options.h"
 #include "twistfit/analysis/hertz_option.h"
 #include "twistfit/analysis/slip.h"
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
 #include "twistfit/io/reader.h"

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/batch/command.h"
 #include "twistfit/common/units.h"
 

@@ -1,4 +1,4 @@
-// The batch's `slip` command: read the export, build the tests (analysis/test_data.h), find the
+// The batch's `slip` command: read the export, build the tests (analysis/from_dataset.h), find the
 // full-slip window and mu (analysis::SlipAnalysis) and keep its JSON report (analysis::ToJson,
 // "twistfit.slip/1"), with the summary fields taken from it:
 //   mu            <- "mu" (one test: its mu; several tests or steps: the mean of the repeats),
