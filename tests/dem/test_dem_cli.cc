@@ -103,7 +103,9 @@ TEST(DemCli, ReadsWhatBatchWrites) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["source"]["samples"], 2);
-  EXPECT_GT(j["material_uncertainty"]["G_Pa"]["sd"].get<double>(), 0);
+  EXPECT_TRUE(j["material_uncertainty"]["G_Pa"].contains("sd"));
+  EXPECT_EQ(j["material_uncertainty"]["G_Pa"]["sd_kind"].get<std::string>().rfind("tau:", 0), 0u)
+      << "batch writes tau: the between-fruit spread";
   EXPECT_NEAR(j["material"]["G_Pa"].get<double>() / 6.8e6, 1, 0.05);  // 2 x the pair's ~3.4 MPa
 }
 
@@ -178,6 +180,38 @@ TEST(DemCli, BatchGroupCarriesMeanIntervalAndSpread) {
   const auto unknown = RunTwistfit("dem '" + dir + "' --group braeburn --code lammps --nu 0.3" + kScene);
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("groups there: gala, fuji, late"), std::string::npos) << unknown.err;
+}
+
+// Protects: the spread a DEM user samples per particle is the group's between-fruit sd, tau
+// (DerSimonian-Laird, groups.csv column `tau`), not the samples' sd, which adds each fit's
+// measurement error (sd^2 ~ tau^2 + s^2). Here sd and tau differ (G: sd 2e5 Pa, tau 1.2e5 Pa; mu:
+// sd 0.012, tau 0.01), so taking sd fails: the material G's spread is 2 tau_G (--pair identical,
+// G_material = 2 G), mu's is tau_mu. Without a tau column (the minimal layout of docs/cli.md)
+// the sd is used and labelled so.
+TEST(DemCli, BatchGroupSpreadIsTauNotSd) {
+  const std::string dir = TempPath("tau_batch");
+  std::filesystem::create_directories(dir);
+  const std::string src = std::string(TWISTFIT_SOURCE_DIR) + "/tests/dem/data/batch/";
+  std::filesystem::copy_file(src + "summary.csv", dir + "/summary.csv", std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir + "/groups.csv")
+      << "group,quantity,n,mean,sd,ci95_lo,ci95_hi,n_failed,n_se,re_mean,re_ci95_lo,re_ci95_hi,tau,I2,pi95_lo,pi95_hi\n"
+         "gala,mu,3,0.27,0.012,0.24,0.30,0,3,0.27,0.25,0.29,0.01,0.7,0.2,0.34\n"
+         "gala,G,3,3.4e6,2.0e5,2.9e6,3.9e6,0,3,3.4e6,3.0e6,3.8e6,1.2e5,0.36,2.8e6,4.0e6\n"
+         "gala,eta,3,6600,800,4600,8600,0,3,6600,5000,8200,,,,\n";
+  const auto r = RunTwistfit("dem '" + dir + "' --group gala --code lammps --nu 0.3 --tolerance 0.5 --json -" + kScene);
+  ASSERT_NE(r.exit_code, 2) << r.err;
+  const auto u = nlohmann::json::parse(r.out)["material_uncertainty"];
+  EXPECT_DOUBLE_EQ(u["G_Pa"]["sd"].get<double>(), 2 * 1.2e5);
+  EXPECT_DOUBLE_EQ(u["mu"]["sd"].get<double>(), 0.01);
+  EXPECT_EQ(u["G_Pa"]["sd_kind"].get<std::string>().rfind("tau:", 0), 0u) << u["G_Pa"]["sd_kind"];
+  // eta has no tau (empty cell): its sd, labelled as the samples' sd
+  EXPECT_DOUBLE_EQ(u["eta_Pa_s"]["sd"].get<double>(), 2 * 800.0);
+  EXPECT_EQ(u["eta_Pa_s"]["sd_kind"].get<std::string>().rfind("sd:", 0), 0u) << u["eta_Pa_s"]["sd_kind"];
+  const auto minimal = RunTwistfit("dem '" + src + "' --group gala --code lammps --nu 0.3 --tolerance 0.5 --json -" + kScene);
+  const auto m = nlohmann::json::parse(minimal.out)["material_uncertainty"];
+  EXPECT_DOUBLE_EQ(m["G_Pa"]["sd"].get<double>(), 4.0e5);
+  EXPECT_EQ(m["G_Pa"]["sd_kind"].get<std::string>().rfind("sd:", 0), 0u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

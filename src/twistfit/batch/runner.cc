@@ -140,6 +140,9 @@ RunStats RunSamples(const std::vector<SampleSpec>& samples, const SampleCommand&
     });
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  const auto flush = Clock::now();
+  store.Flush();  // the last group of results (store.h, Group commit)
+  sh.stats.store_s += Since(flush);
   sh.stats.total = samples.size();
   sh.stats.jobs = jobs;
   sh.stats.wall_s = Since(sh.start);

@@ -134,8 +134,57 @@ Store::Store(const std::string& path) : path_(path) {
 }
 
 Store::~Store() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+    try {
+      CommitLocked();
+    } catch (const StoreError&) {  // a full disk at the very end: the rows are recomputed by a rerun
+    }
+  }
+  wake_.notify_all();
+  if (flusher_.joinable()) flusher_.join();
   st_.reset();  // statements first: sqlite3_close refuses a connection with live statements
   sqlite3_close(db_);
+}
+
+void Store::CommitLocked() {
+  if (!deferred_error_.empty()) throw StoreError(deferred_error_);
+  if (!in_txn_) return;
+  in_txn_ = false;
+  st_->commit.Reset();
+  st_->commit.Step();
+}
+
+void Store::BeginLocked() {
+  if (!deferred_error_.empty()) throw StoreError(deferred_error_);
+  if (!flusher_.joinable()) flusher_ = std::thread([this] { Flusher(); });
+  if (in_txn_) return;
+  st_->begin.Reset();
+  st_->begin.Step();
+  in_txn_ = true;
+  txn_start_ = std::chrono::steady_clock::now();
+}
+
+void Store::Flush() {
+  std::lock_guard<std::mutex> lock(mu_);
+  CommitLocked();
+}
+
+// Commits a transaction that has been open for kCommitInterval when no Put() came to do it.
+void Store::Flusher() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stop_) {
+    if (in_txn_ && std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) {
+      try {
+        CommitLocked();
+      } catch (const StoreError& e) {  // the next Put or Flush reports it
+        deferred_error_ = e.what();
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      }
+    }
+    wake_.wait_for(lock, in_txn_ ? kCommitInterval - (std::chrono::steady_clock::now() - txn_start_) : kCommitInterval);
+  }
 }
 
 void Store::Exec(const char* sql) {
@@ -149,6 +198,7 @@ void Store::Exec(const char* sql) {
 
 void Store::BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples) {
   std::lock_guard<std::mutex> lock(mu_);
+  CommitLocked();
   Exec("BEGIN IMMEDIATE");
   try {
     Exec("DELETE FROM samples");
@@ -187,6 +237,7 @@ std::optional<std::string> Store::AttachIfStored(std::size_t idx, const std::str
   if (!q.Step()) return std::nullopt;
   const std::string status = q.Text(0);
   q.Reset();
+  BeginLocked();  // grouped with the other writes (a rerun reusing every result: one commit per 50 ms)
   Stmt& a = st_->attach;
   a.Reset();
   a.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
@@ -198,8 +249,7 @@ void Store::Put(std::size_t idx, const std::string& key, const std::string& cont
   const std::string summary = SummaryText(r), curve = CurveBlob(r.curve);
   std::lock_guard<std::mutex> lock(mu_);
   Statements& st = *st_;
-  st.begin.Reset();
-  st.begin.Step();
+  BeginLocked();
   try {
     Stmt& ins = st.insert;
     ins.Reset();
@@ -207,16 +257,17 @@ void Store::Put(std::size_t idx, const std::string& key, const std::string& cont
     ins.Bind(7, r.message).Bind(8, summary).Bind(9, r.report).BindBlob(10, curve).Step();
     st.attach.Reset();
     st.attach.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
-    st.commit.Reset();
-    st.commit.Step();
+    if (std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) CommitLocked();
   } catch (...) {
-    Exec("ROLLBACK");
+    in_txn_ = false;
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);  // the whole open group: its rows are recomputed
     throw;
   }
 }
 
 void Store::ForEachSample(const std::function<void(const SampleRow&)>& f) {
   std::lock_guard<std::mutex> lock(mu_);
+  CommitLocked();
   Stmt s(db_, "SELECT s.idx, s.sample, s.grp, s.file, r.key, r.summary, r.report FROM samples s "
               "LEFT JOIN results r ON r.key = s.result_key ORDER BY s.idx");
   SampleRow row;
@@ -232,6 +283,7 @@ void Store::ForEachSample(const std::function<void(const SampleRow&)>& f) {
 void Store::ForEachCurve(const std::string& group,
                          const std::function<void(const std::string& sample, const Curve&)>& f) {
   std::lock_guard<std::mutex> lock(mu_);
+  CommitLocked();
   Stmt s(db_, "SELECT s.sample, r.curve FROM samples s JOIN results r ON r.key = s.result_key "
               "WHERE s.grp = ?1 AND r.status = 'ok' ORDER BY s.idx");
   s.Bind(1, group);
@@ -240,6 +292,7 @@ void Store::ForEachCurve(const std::string& group,
 
 void Store::MergeFrom(const RunInfo& merged, const std::vector<std::string>& shard_stores) {
   std::lock_guard<std::mutex> lock(mu_);
+  CommitLocked();
   Exec("DELETE FROM samples");
   for (const std::string& other : shard_stores) {
     Stmt(db_, "ATTACH DATABASE ?1 AS shard").Bind(1, other).Step();

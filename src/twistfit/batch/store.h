@@ -10,18 +10,27 @@
 //           shard's), in manifest order; result_key is set when the sample's result is known.
 //   meta(name PRIMARY KEY, value) — schema, command, manifest id, shard "K/N", total samples.
 // Durability: journal_mode=WAL, synchronous=NORMAL: a committed row survives the process being
-// killed at any moment (SIGKILL); only a power loss may drop the last commits. One Store object
-// is shared by the runner's threads (a mutex serialises the calls); two processes writing one
-// store at once are not supported (SQLite would serialise them, the samples table would not).
+// killed at any moment (SIGKILL); only a power loss may drop the last commits.
+// Group commit: Put() adds its row to an open transaction, committed at most kCommitInterval
+// after its first row (by the next Put, or by a background thread when no Put comes), at Flush()
+// and on destruction. So a finished sample is on disk within about 50 ms; a SIGKILL loses at
+// most the rows of the last 50 ms, which a rerun computes again (results are pure functions of
+// the key, so the outputs stay byte-identical). One commit per sample cost ~0.5 ms under load,
+// as much as a fit; one per 50 ms is noise. One Store object is shared by the runner's threads (a
+// mutex serialises the calls); two processes writing one store at once are not supported (SQLite
+// would serialise them, the samples table would not).
 // Errors: StoreError (an unusable DIR: not SQLite, another schema, a full disk) -> exit 2.
 #pragma once
 
+#include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "twistfit/batch/manifest.h"
@@ -65,9 +74,13 @@ class Store {
   // Marks sample idx as having the stored result `key` and returns its status; nullopt (and no
   // change) when there is no such result.
   std::optional<std::string> AttachIfStored(std::size_t idx, const std::string& key);
-  // Stores a result and attaches it to sample idx, in one committed transaction.
+  // Stores a result and attaches it to sample idx (one transaction with its neighbours in time,
+  // committed within kCommitInterval: see Group commit above).
   void Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
            const std::string& command, const std::string& options, const SampleResult& r);
+  // Commits what Put() left open (RunSamples calls it at the end; every reader calls it first).
+  void Flush();
+  static constexpr std::chrono::milliseconds kCommitInterval{50};
 
   // Every sample in manifest order, with its result's text.
   void ForEachSample(const std::function<void(const SampleRow&)>& f);
@@ -80,11 +93,19 @@ class Store {
 
  private:
   void Exec(const char* sql);
+  void BeginLocked();   // opens the group's transaction unless open (mu_ held); starts the flusher
+  void CommitLocked();  // commits the open transaction, if any (mu_ held)
+  void Flusher();       // the background thread's loop
   struct Statements;
   sqlite3* db_ = nullptr;
   std::unique_ptr<Statements> st_;
   std::string path_;
   std::mutex mu_;
+  bool in_txn_ = false, stop_ = false;
+  std::string deferred_error_;  // a commit of the flusher that failed: thrown by the next call
+  std::chrono::steady_clock::time_point txn_start_;
+  std::condition_variable wake_;
+  std::thread flusher_;  // started by the first Put
 };
 
 // The key of a result (see the table above).

@@ -35,7 +35,11 @@ json LawParameters(const Export& e, const Candidate& k) {
 json Interval(const Estimate& v) {
   json j = json::object();
   if (v.lo && v.hi) j["lo"] = *v.lo, j["hi"] = *v.hi;
-  if (v.sd) j["sd"] = *v.sd;
+  if (v.sd) {
+    j["sd"] = *v.sd;
+    j["sd_kind"] = v.sd_kind == "tau" ? "tau: between-fruit sd, DerSimonian-Laird (each fit's measurement error removed)"
+                                      : "sd: the samples' sd (includes each fit's measurement error; no tau in groups.csv)";
+  }
   return j;
 }
 

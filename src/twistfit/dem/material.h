@@ -20,6 +20,7 @@ struct Estimate {
   double value = 0;
   std::optional<double> lo, hi;  // confidence interval at `level`
   std::optional<double> sd;      // between-fruit spread (a batch group), same units
+  std::string sd_kind;           // where sd came from: "tau" or "sd" (source.h, ReadBatchGroup)
   Estimate Scaled(double factor) const;  // every part times factor (> 0)
 };
 

@@ -84,9 +84,14 @@ struct CsvTable {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::uint64_t> lines;
   int Column(const std::string& name, const std::string& path) const {
+    const int i = ColumnIf(name);
+    if (i < 0) throw InputError({path, 1, 0}, "expected a column \"" + name + "\" in the header");
+    return i;
+  }
+  int ColumnIf(const std::string& name) const {  // -1 when absent
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == name) return static_cast<int>(i);
-    throw InputError({path, 1, 0}, "expected a column \"" + name + "\" in the header");
+    return -1;
   }
 };
 
@@ -167,7 +172,7 @@ PairFit ReadBatchGroup(const std::string& dir, const std::string& group) {
   const CsvTable g = ReadCsv(gpath);
   const int cg = g.Column("group", gpath), cq = g.Column("quantity", gpath), cn = g.Column("n", gpath);
   const int cm = g.Column("mean", gpath), cs = g.Column("sd", gpath);
-  const int clo = g.Column("ci95_lo", gpath), chi = g.Column("ci95_hi", gpath);
+  const int clo = g.Column("ci95_lo", gpath), chi = g.Column("ci95_hi", gpath), ctau = g.ColumnIf("tau");
   std::map<std::string, Estimate> q;
   std::map<std::string, int> counts;
   std::vector<std::string> groups;
@@ -179,8 +184,14 @@ PairFit ReadBatchGroup(const std::string& dir, const std::string& group) {
     bool present = false;
     Estimate e;
     e.value = CsvNumber(row[cm], gpath, line, cm, false, &present);
+    // The spread: tau (between fruit) when the batch could estimate it, else the samples' sd.
     const double sd = CsvNumber(row[cs], gpath, line, cs, true, &present);
-    if (present) e.sd = sd;
+    if (present) e.sd = sd, e.sd_kind = "sd";
+    const double tau = ctau < 0 ? 0 : CsvNumber(row[ctau], gpath, line, ctau, true, &present);
+    if (ctau >= 0 && present) {
+      if (tau < 0) throw InputError({gpath, line, static_cast<std::uint64_t>(ctau + 1)}, "expected tau >= 0");
+      e.sd = tau, e.sd_kind = "tau";
+    }
     const double lo = CsvNumber(row[clo], gpath, line, clo, true, &present);
     bool present_hi = false;
     const double hi = CsvNumber(row[chi], gpath, line, chi, true, &present_hi);

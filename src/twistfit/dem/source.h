@@ -5,8 +5,16 @@
 //     key), status, warnings (the reason when the status is not ok). eta counts only when the
 //     model is not "elastic" and eta is positive.
 //   ReadBatchGroup(dir, group): a `twistfit batch` output directory (docs/cli.md "batch"):
-//     DIR/groups.csv rows `group,quantity,n,mean,sd,ci95_lo,ci95_hi` for mu, G, eta give the
-//     group's mean, the interval of the mean and the between-fruit sd; DIR/summary.csv
+//     DIR/groups.csv rows `group,quantity,n,mean,sd,ci95_lo,ci95_hi[,...,tau,...]` for mu, G, eta
+//     give the group's mean, the interval of the mean and the between-fruit spread. The spread
+//     (Estimate::sd, sd_kind) is `tau` when the column is there and filled: the DerSimonian-Laird
+//     between-fruit standard deviation (batch/group_stats.h), the spread of the fruit population
+//     with each fit's measurement error taken out, which is what a DEM assigns per particle.
+//     The plain `sd` of the samples adds each fit's measurement error to it (sd^2 ~ tau^2 +
+//     mean s_i^2), so particles drawn with it would scatter more than the fruit do; it is used
+//     (sd_kind "sd") only when tau is absent (fewer than two samples with a standard error, or
+//     a groups.csv of the minimal layout). tau = 0: the fruit do not differ beyond what the fits
+//     resolve (identical particles). DIR/summary.csv
 //     (`sample,group,file,status,message,...`) says how many of the group's samples are not ok
 //     (then the status is "samples_not_ok" with their names and messages).
 // Throws InputError (file, line, column, what was expected) for unreadable or malformed input

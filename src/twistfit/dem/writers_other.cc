@@ -19,7 +19,9 @@ std::string Describe(const Estimate& v, const char* unit, double level) {
     s += v.sd ? "" : ")";
   }
   if (v.sd) {
-    std::snprintf(buf, sizeof buf, "%sbetween-fruit sd %.4g)", v.lo && v.hi ? ", " : " (", *v.sd);
+    std::snprintf(buf, sizeof buf, "%s%s %.4g)", v.lo && v.hi ? ", " : " (",
+                  v.sd_kind == "tau" ? "between-fruit sd (DerSimonian-Laird tau)" : "sd of the samples, measurement error included",
+                  *v.sd);
     s += buf;
   }
   return s;
