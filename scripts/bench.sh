@@ -3,8 +3,10 @@
 # median CPU time of REPS repetitions per case, as a table on stdout, and the full JSON of each
 # program under out/bench/ (name.json). Benchmarks are not tests: nothing here passes or fails.
 # Usage: scripts/bench.sh [FILTER_REGEX]      (REPS=9 by default; e.g. REPS=15 scripts/bench.sh fit)
+#        scripts/bench.sh goals              the goal table of issue 14 (scripts/bench_goals.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = goals ]; then exec scripts/bench_goals.sh; fi
 REPS=${REPS:-9}
 FILTER=${1:-.}
 scripts/setup.sh build-bench -DTWISTFIT_BENCH=ON -DCMAKE_BUILD_TYPE=Release >&2

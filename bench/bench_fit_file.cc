@@ -1,0 +1,67 @@
+// bench_fit_file — the in-process side of the goal "100k-point fit, fresh process vs in-process"
+// (issue 14; scripts/bench.sh goals compares it with `twistfit fit FILE` run as its own process).
+// The file is TWISTFIT_BENCH_FIT_FILE (scripts/bench.sh goals writes a 100k-point TRIOS text
+// export of the seed's Fig. 3 parameters); without it every case is skipped.
+//
+//   fit_file/read      io::ReadFile of the file (what a process pays before the fit)
+//   fit_file/read_fit  ReadFile + TestsFromDataset + FitTorsion (viscoelastic, Wald, --a 5mm),
+//                      warm: the process's heap policy (common/heap.h), tables already built
+// In-process cost of the fit beyond reading = read_fit - read. Both use twistfit's heap policy.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/common/heap.h"
+#include "twistfit/io/reader.h"
+
+namespace {
+
+namespace analysis = twistfit::analysis;
+
+const char* File() { return std::getenv("TWISTFIT_BENCH_FIT_FILE"); }
+
+// The options `twistfit fit FILE --a 5mm --model viscoelastic` builds (cmd_fit.cc).
+analysis::TorsionFitOptions Options() {
+  analysis::TorsionFitOptions o;
+  o.a.fixed = 5e-3;
+  o.model = analysis::ModelChoice::kViscoelastic;
+  return o;
+}
+
+void BM_Read(benchmark::State& state) {
+  if (!File()) return state.SkipWithError("TWISTFIT_BENCH_FIT_FILE is not set");
+  for (auto _ : state) {
+    const auto ds = twistfit::io::ReadFile(File());
+    benchmark::DoNotOptimize(ds.steps.data());
+  }
+}
+
+void BM_ReadFit(benchmark::State& state) {
+  if (!File()) return state.SkipWithError("TWISTFIT_BENCH_FIT_FILE is not set");
+  const analysis::TorsionFitOptions o = Options();
+  std::string status;
+  for (auto _ : state) {
+    const auto ds = twistfit::io::ReadFile(File());
+    const auto tests = analysis::TestsFromDataset(ds, "", std::nullopt);
+    const auto r = analysis::FitTorsion(tests, o);
+    status = r.status;
+    benchmark::DoNotOptimize(r.core.parameters.data());
+  }
+  if (status != "ok") state.SkipWithError(("fit status " + status).c_str());
+}
+
+}  // namespace
+
+BENCHMARK(BM_Read)->Name("fit_file/read")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadFit)->Name("fit_file/read_fit")->Unit(benchmark::kMillisecond);
+
+int main(int argc, char** argv) {
+  twistfit::KeepFreedMemory();  // as twistfit's main
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
