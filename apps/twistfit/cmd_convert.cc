@@ -9,6 +9,7 @@
 #include "read_options.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
+#include "twistfit/common/format_writer.h"
 #include "twistfit/io/reader.h"
 
 namespace twistfit::cli {
@@ -22,9 +23,9 @@ struct ConvertOptions {
   std::string delimiter, decimal;
 };
 
-void Cell(std::string& out, const std::vector<double>& v, std::size_t i) {
-  out += ',';
-  if (i < v.size() && !std::isnan(v[i])) out += FormatDouble(v[i]);
+void Cell(BlockWriter& out, const std::vector<double>& v, std::size_t i) {
+  out.Put(',');
+  if (i < v.size() && !std::isnan(v[i])) out.PutDouble(v[i]);
 }
 
 bool HasTorque(const io::Step& s) {
@@ -54,30 +55,31 @@ int RunConvert(ConvertOptions& o) {
     for (const auto& s : ds.steps)
       if (s.has_data && !HasTorque(s)) NoTorque(ds, s);
   PrintWarnings(ds);
-  std::string csv = "step,time_s,angle_rad,angular_velocity_rad_s,torque_Nm,normal_force_N\n";
   std::size_t written = 0;
+  for (const auto& s : ds.steps) written += s.has_data && HasTorque(s);
+  if (!written)
+    throw InputError({ds.path, 0, 0}, "expected at least one step with a torque column, found none (" +
+                                          std::to_string(ds.steps.size()) +
+                                          " step(s); see `twistfit inspect`, or name the torque column with --torque-column)");
+  BlockWriter csv(o.out);  // rows go out in blocks (format_writer.h), the file atomically
+  csv.Put("step,time_s,angle_rad,angular_velocity_rad_s,torque_Nm,normal_force_N\n");
   for (const auto& s : ds.steps) {
     if (!s.has_data) continue;
     if (!HasTorque(s)) continue;
     const std::string idx = std::to_string(s.index);
     for (std::size_t i = 0; i < s.rows; ++i) {
-      csv += idx;
+      csv.Put(idx);
       Cell(csv, s.time_s, i);
       Cell(csv, s.angle_rad, i);
       Cell(csv, s.angular_velocity_rad_s, i);
       Cell(csv, s.torque_Nm, i);
       Cell(csv, s.normal_force_N, i);
-      csv += '\n';
+      csv.Put('\n');
     }
     std::fprintf(stderr, "%s: step %d \"%s\": %zu rows%s\n", ds.path.c_str(), s.index, s.name.c_str(), s.rows,
                  s.angular_velocity_derived ? " (angular velocity derived from angle and time)" : "");
-    ++written;
   }
-  if (!written)
-    throw InputError({ds.path, 0, 0}, "expected at least one step with a torque column, found none (" +
-                                          std::to_string(ds.steps.size()) +
-                                          " step(s); see `twistfit inspect`, or name the torque column with --torque-column)");
-  WriteOutput(o.out, csv);
+  csv.Commit();
   return 0;
 }
 

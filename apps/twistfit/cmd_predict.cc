@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
+#include "twistfit/common/format_writer.h"
 #include "twistfit/common/names.h"
 #include "twistfit/model/torsion.h"
 
@@ -29,31 +30,42 @@ struct PredictOptions {
   std::string output;
 };
 
+// The twist grid: --beta LO:HI:N, computed point by point (a 1e8-point grid costs no memory),
+// or the --beta-list values.
+struct BetaGrid {
+  double lo = 0, hi = 0;
+  std::size_t n = 0;
+  std::vector<double> list;  // --beta-list (then n = list.size())
+  // lo + (hi - lo) i/(N-1), with both ends exact.
+  double at(std::size_t i) const {
+    if (!list.empty()) return list[i];
+    return n == 1 ? lo : (i == n - 1 ? hi : lo + (hi - lo) * (static_cast<double>(i) / static_cast<double>(n - 1)));
+  }
+};
+
 // "LO:HI:N" (N points, inclusive; each bound may carry an angle unit) -> the grid.
-std::vector<double> ParseBetaRange(const std::string& text) {
+BetaGrid ParseBetaRange(const std::string& text) {
   const auto c1 = text.find(':');
   const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
   if (c2 == std::string::npos)
     throw UsageError("--beta: expected LO:HI:N (for example 0:0.2:101), found \"" + text + "\"");
-  const double lo = ParseQuantity(text.substr(0, c1), Dimension::kAngle, "beta");
-  const double hi = ParseQuantity(text.substr(c1 + 1, c2 - c1 - 1), Dimension::kAngle, "beta");
+  BetaGrid g;
+  g.lo = ParseQuantity(text.substr(0, c1), Dimension::kAngle, "beta");
+  g.hi = ParseQuantity(text.substr(c1 + 1, c2 - c1 - 1), Dimension::kAngle, "beta");
   const std::string ns = text.substr(c2 + 1);
   long long n = 0;
   const auto res = std::from_chars(ns.data(), ns.data() + ns.size(), n);
   if (res.ec != std::errc() || res.ptr != ns.data() + ns.size() || n < 1 || n > 100000000)
     throw UsageError("--beta: N must be a whole number from 1 to 100000000, found \"" + ns + "\"");
-  std::vector<double> beta(static_cast<std::size_t>(n));
-  for (long long i = 0; i < n; ++i) {
-    // lo + (hi - lo) i/(N-1), with both ends exact.
-    beta[i] = n == 1 ? lo : (i == n - 1 ? hi : lo + (hi - lo) * (static_cast<double>(i) / static_cast<double>(n - 1)));
-  }
-  return beta;
+  g.n = static_cast<std::size_t>(n);
+  return g;
 }
 
-std::vector<double> ParseBetaList(const std::string& text) {
-  std::vector<double> beta;
-  for (std::string_view item : SplitList(text)) beta.push_back(ParseQuantity(item, Dimension::kAngle, "beta-list"));
-  return beta;
+BetaGrid ParseBetaList(const std::string& text) {
+  BetaGrid g;
+  for (std::string_view item : SplitList(text)) g.list.push_back(ParseQuantity(item, Dimension::kAngle, "beta-list"));
+  g.n = g.list.size();
+  return g;
 }
 
 void RequirePositive(double v, const char* name) {
@@ -82,31 +94,37 @@ int RunPredict(const PredictOptions& o) {
                      ", found \"" + o.evaluator + "\"");
   if (o.beta_range.empty() == o.beta_list.empty())
     throw UsageError("give exactly one of --beta LO:HI:N and --beta-list v1,v2,...");
-  const std::vector<double> beta = o.beta_range.empty() ? ParseBetaList(o.beta_list) : ParseBetaRange(o.beta_range);
+  const BetaGrid beta = o.beta_range.empty() ? ParseBetaList(o.beta_list) : ParseBetaRange(o.beta_range);
 
-  std::string out = "beta_rad,omega_rad_s,torque_Nm,torque_elastic_Nm,torque_viscous_Nm,stiffness_Nm_per_rad,stick_ratio\n";
-  out.reserve(out.size() + beta.size() * 120);
+  // Rows stream out in blocks (format_writer.h): memory does not grow with the grid.
+  BlockWriter out(o.output);
+  out.Put("beta_rad,omega_rad_s,torque_Nm,torque_elastic_Nm,torque_viscous_Nm,stiffness_Nm_per_rad,stick_ratio\n");
+  char omega_text[kFormatDoubleChars + 1];  // the same in every row: formatted once
+  const std::string_view omega_cell(omega_text, static_cast<std::size_t>(FormatDoubleTo(omega_text, omega) - omega_text));
   std::size_t invalid = 0;
   double first_invalid = NAN;
-  for (const double b : beta) {
+  for (std::size_t i = 0; i < beta.n; ++i) {
+    const double b = beta.at(i);
     const model::Moment m = model::TwistMoment(p, P, b, omega, *ev);
     if (!m.valid && invalid++ == 0) first_invalid = b;
-    for (const double v : {b, omega, m.total, m.elastic, m.viscous, m.stiffness}) {
-      out += FormatDouble(v);
-      out += ',';
+    out.PutDouble(b);
+    out.Put(',');
+    out.Put(omega_cell);
+    for (const double v : {m.total, m.elastic, m.viscous, m.stiffness, m.stick_ratio}) {
+      out.Put(',');
+      out.PutDouble(v);
     }
-    out += FormatDouble(m.stick_ratio);
-    out += '\n';
+    out.Put('\n');
   }
+  out.Commit();
   if (invalid > 0) {
     std::fprintf(stderr,
                  "twistfit predict: warning: %zu of %zu points are outside the validity of the '%s' "
                  "evaluator (first at beta = %s rad)%s\n",
-                 invalid, beta.size(), o.evaluator.c_str(), FormatDouble(first_invalid).c_str(),
+                 invalid, beta.n, o.evaluator.c_str(), FormatDouble(first_invalid).c_str(),
                  *ev == model::Evaluator::kSeries ? ": the two-term series has no stick radius beyond x = 33/128"
                                                   : ": the seed's route does not converge there");
   }
-  WriteOutput(o.output, out);
   return 0;
 }
 

@@ -6,9 +6,14 @@
 //   rename). The old file must be untouched, no temporary file left, and the call must throw.
 // - ConcurrentReaderSeesOnlyWholeFiles: a child rewrites the file 150 times, alternating two
 //   contents of equal size, while this process reads it: every read is one of the two, whole.
+// - AFifoStaysAFifo: a path that is not a regular file (a FIFO here; /dev/null in real use) is
+//   written directly. Renaming a temporary file over it replaces the device with a regular
+//   file: as root, `twistfit predict -o /dev/null` did that to the machine's /dev/null.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -109,6 +114,25 @@ TEST(AtomicFile, ConcurrentReaderSeesOnlyWholeFiles) {
   }
   EXPECT_EQ(torn, 0) << torn << " of " << reads << " reads saw a partial file (first: " << example
                      << ")";
+  fs::remove_all(dir);
+}
+
+TEST(AtomicFile, AFifoStaysAFifo) {
+  const std::string dir = FreshDir("fifo");
+  const std::string path = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  // A reader first (non-blocking), so that opening the FIFO for writing does not wait.
+  const int rfd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(rfd, 0);
+  WriteFileAtomically(path, "through the pipe\n");
+  char buf[64] = {};
+  const ssize_t n = ::read(rfd, buf, sizeof buf);
+  ::close(rfd);
+  EXPECT_EQ(std::string(buf, n > 0 ? static_cast<std::size_t>(n) : 0), "through the pipe\n");
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode)) << "the FIFO was replaced by a regular file";
+  EXPECT_EQ(Entries(dir), 1) << "a temporary file was left next to the FIFO";
   fs::remove_all(dir);
 }
 

@@ -4,6 +4,9 @@
 // flushes, then renames over `path`, so a reader never sees a half-written file and a failed
 // run leaves no output behind. Throws std::runtime_error naming the path on any failure
 // (and removes the temporary file).
+// A path that exists and is not a regular file (/dev/null, /dev/stdout, a FIFO) is written
+// directly: renaming a temporary file over it would replace the device with a regular file
+// (as root, `-o /dev/null` did exactly that to the machine's /dev/null).
 //
 // AtomicFile is the streaming form, for outputs too large to hold in memory (a batch's
 // summaries): Write() appends to the temporary file, Commit() flushes and renames; destroyed
@@ -30,6 +33,7 @@ class AtomicFile {
  private:
   std::string path_, tmp_;
   std::FILE* f_ = nullptr;
+  bool direct_ = false;  // path_ is a device or FIFO: no temporary file, no rename
 };
 
 }  // namespace twistfit

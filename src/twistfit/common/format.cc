@@ -1,17 +1,22 @@
 #include "twistfit/common/format.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 namespace twistfit {
 
+char* FormatDoubleTo(char* out, double v) {
+  if (std::isfinite(v)) return std::to_chars(out, out + kFormatDoubleChars, v).ptr;
+  const std::string_view name = std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf";
+  return std::copy(name.begin(), name.end(), out);
+}
+
 std::string FormatDouble(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  char buf[kFormatDoubleChars];
+  return std::string(buf, FormatDoubleTo(buf, v));
 }
 
 std::string FormatHuman(double v) {

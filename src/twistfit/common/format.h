@@ -2,16 +2,24 @@
 //
 // Contract: FormatDouble(v) is the shortest decimal string that std::from_chars parses back to
 // exactly v (std::to_chars, shortest round-trip): for CSV, JSON and anything parsed again.
+// FormatDoubleTo(out, v) writes the same characters at `out` (kFormatDoubleChars bytes must be
+// free; no terminator) and returns the end: for output written in bulk (format_writer.h), with
+// no std::string per number.
 // FormatHuman(v) rounds to 6 significant digits (printf "%.6g") and writes the exponent without
 // '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
 // 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
-// and tables a person reads. Non-finite values print as "nan", "inf", "-inf" in both.
+// and tables a person reads. Non-finite values print as "nan", "inf", "-inf" in all three.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace twistfit {
 
+// The longest shortest-round-trip double is 24 characters ("-2.2250738585072014e-308").
+inline constexpr std::size_t kFormatDoubleChars = 32;
+
+char* FormatDoubleTo(char* out, double v);
 std::string FormatDouble(double v);
 std::string FormatHuman(double v);
 

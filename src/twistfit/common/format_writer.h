@@ -1,0 +1,53 @@
+// twistfit/common/format_writer.h — large text outputs (CSV) written in blocks.
+//
+// Contract: BlockWriter(path) collects text in one reused buffer of kBlockBytes and writes it
+// out whenever the buffer is full, so memory stays flat however long the output, and numbers
+// are formatted in place (FormatDoubleTo: shortest round-trip, no std::string per number).
+// path "" or "-" is stdout: blocks go out as they fill (a consumer downstream of a pipe starts
+// early; an error after the first block leaves the rows before it on stdout, as a stream
+// does). Any other path is an AtomicFile: Commit() renames the finished file into place, and a
+// writer destroyed without Commit() (an exception) leaves no output file behind.
+// Throws std::runtime_error naming the path on a write error (stdout: none, as before).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "twistfit/common/atomic_file.h"
+#include "twistfit/common/format.h"
+
+namespace twistfit {
+
+class BlockWriter {
+ public:
+  static constexpr std::size_t kBlockBytes = std::size_t{1} << 16;
+
+  explicit BlockWriter(const std::string& path);
+  BlockWriter(const BlockWriter&) = delete;
+  BlockWriter& operator=(const BlockWriter&) = delete;
+
+  void Put(char c) {
+    Reserve(1);
+    *end_++ = c;
+  }
+  void Put(std::string_view s);
+  void PutDouble(double v) {  // FormatDouble(v)
+    Reserve(kFormatDoubleChars);
+    end_ = FormatDoubleTo(end_, v);
+  }
+  void Commit();  // writes what is left; a file output is renamed into place
+
+ private:
+  void Reserve(std::size_t n) {
+    if (static_cast<std::size_t>(limit_ - end_) < n) Flush();
+  }
+  void Flush();
+  std::unique_ptr<char[]> buf_;
+  char* end_;
+  char* limit_;
+  std::optional<AtomicFile> file_;  // empty: stdout
+};
+
+}  // namespace twistfit
