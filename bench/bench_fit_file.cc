@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "twistfit/analysis/test_data.h"
+#include "twistfit/analysis/from_dataset.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/common/heap.h"
 #include "twistfit/io/reader.h"
