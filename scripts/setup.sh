@@ -8,12 +8,14 @@ shift || true
 
 PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
           nlohmann-json3-dev libsqlite3-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath
+          python3-scipy python3-lmfit python3-matplotlib  # the Python route of scripts/python_route.py (issue 13)
           lammps)  # lammps: the real client of `twistfit dem` (tests/dem/test_dem_lammps.cc)
 have_mpmath=0
-python3 -c 'import mpmath' 2>/dev/null && have_mpmath=1
+python3 -c 'import mpmath, scipy, lmfit, matplotlib' 2>/dev/null && have_mpmath=1
 missing=()
 for p in "${PACKAGES[@]}"; do
-  # python3 with mpmath may come from elsewhere (pyenv): then the Debian ones are not needed.
+  # python3 with mpmath, scipy, lmfit and matplotlib may come from elsewhere (pyenv): then the
+  # Debian ones are not needed.
   if ((have_mpmath)) && [[ $p == python3* ]]; then continue; fi
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done

@@ -26,3 +26,12 @@ foreach(d common model io fit analysis batch cli dem)
     add_subdirectory(${d})
   endif()
 endforeach()
+
+# The Python route's failures (scripts/python_route.py, issue 13), pinned: the literal route's
+# limit x = 3.86 with a clear error, the naive table's K = inf below kp = 1e-154 refused, and both
+# routes against the 25-digit table where they work. Needs python3 with scipy and lmfit (setup.sh).
+find_program(TWISTFIT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(TWISTFIT_PYTHON3 NAMES python3)
+add_test(NAME python_route_self_test COMMAND ${TWISTFIT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/python_route.py self-test)
+set_tests_properties(python_route_self_test PROPERTIES TIMEOUT 120
+                     ENVIRONMENT "TWISTFIT_SHARED_DIR=${TWISTFIT_SHARED_DIR}")

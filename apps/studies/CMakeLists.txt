@@ -11,3 +11,10 @@ if(TARGET twistfit::analysis)
   target_link_libraries(twistfit_stability_map PRIVATE twistfit::analysis twistfit::model Threads::Threads
                         twistfit_warnings)
 endif()
+if(TARGET twistfit::analysis)
+  # Speed against accuracy of whole fits per solver setting (issue 13); the scenes of synthetic.h.
+  add_executable(twistfit_fit_methods fit_methods.cc)
+  target_include_directories(twistfit_fit_methods PRIVATE ${PROJECT_SOURCE_DIR}/tests/analysis)
+  target_link_libraries(twistfit_fit_methods PRIVATE twistfit::analysis twistfit::model Threads::Threads
+                        twistfit_warnings)
+endif()

@@ -84,6 +84,8 @@ struct SolveOutcome {
   int residual_evaluations = 0;
   int jacobian_evaluations = 0;
   int householder_evaluations = 0;
+  std::string trust_region, linear_solver;  // Ceres's summary: what it ran
+  int ceres_residuals = 0;
   bool ok = false;  // the solver produced a usable point (CONVERGENCE or NO_CONVERGENCE)
   bool have_final = false;  // r and J below are at theta
   std::vector<double> r;

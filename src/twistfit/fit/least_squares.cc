@@ -271,6 +271,9 @@ void ReportSolver(const Core& core, const MultiStartOutcome& ms, FitResult& res)
   res.solver.residual_evaluations = best.residual_evaluations;
   res.solver.jacobian_evaluations = best.jacobian_evaluations;
   res.solver.householder_evaluations = best.householder_evaluations;
+  res.solver.trust_region = best.trust_region;
+  res.solver.linear_solver = best.linear_solver;
+  res.solver.ceres_residuals = best.ceres_residuals;
   res.solver.initial_objective = best.initial_objective;
 }
 
@@ -397,9 +400,57 @@ void SetStatus(const SolveOutcome& best, const std::string& asymptote, FitResult
                            " leaves no degrees of freedom: no intervals");
 }
 
+// FitOptions::jacobian = kNumeric: Model::eval with its Jacobian replaced by central
+// differences of its residuals (least_squares.h gives the step). Fixed parameters get no column.
+Model NumericJacobianModel(const Problem& pb) {
+  Model m = pb.model;
+  std::vector<double> step_scale(pb.parameters.size(), 1.0);
+  std::vector<bool> fixed(pb.parameters.size(), false);
+  for (std::size_t j = 0; j < pb.parameters.size(); ++j) {
+    const ParameterSpec& ps = pb.parameters[j];
+    fixed[j] = ps.fixed;
+    // The solver's own scale: relative steps for kLog (theta > 0), else scale or |start|.
+    if (ps.transform == Transform::kLog) step_scale[j] = 0;
+    else if (ps.scale > 0) step_scale[j] = ps.scale;
+    else if (ps.start != 0) step_scale[j] = std::abs(ps.start);
+  }
+  m.eval = [inner = pb.model.eval, step_scale, fixed, p = pb.model.num_params,
+            n = pb.model.num_residuals](const double* params, double* r, double* jac) {
+    if (!inner(params, r, nullptr)) return false;
+    if (jac == nullptr) return true;
+    const double rel = std::cbrt(std::numeric_limits<double>::epsilon());
+    std::vector<double> th(params, params + p), rp(static_cast<std::size_t>(n)),
+        rm(static_cast<std::size_t>(n));
+    for (int j = 0; j < p; ++j) {
+      if (fixed[j]) continue;
+      const double h = rel * std::max(std::abs(params[j]), step_scale[j]);
+      th[j] = params[j] + h;
+      const double up = th[j];
+      if (!inner(th.data(), rp.data(), nullptr)) return false;
+      th[j] = params[j] - h;
+      const double down = th[j];
+      if (!inner(th.data(), rm.data(), nullptr)) return false;
+      th[j] = params[j];
+      const double inv = 1 / (up - down);  // the steps as represented, not as intended
+      for (int i = 0; i < n; ++i) jac[static_cast<std::size_t>(j) * n + i] = (rp[i] - rm[i]) * inv;
+    }
+    return true;
+  };
+  return m;
+}
+
 }  // namespace
 
 FitResult Fit(const Problem& pb, const FitOptions& opt) {
+  if (opt.jacobian == JacobianMethod::kNumeric) {
+    Problem numeric = pb;
+    numeric.model = NumericJacobianModel(pb);
+    FitOptions analytic = opt;
+    analytic.jacobian = JacobianMethod::kAnalytic;
+    FitResult res = Fit(numeric, analytic);
+    res.solver.jacobian = "numeric";
+    return res;
+  }
   FitResult res;
   res.confidence_level = opt.confidence_level;
   for (const std::string& e : {opt.Validate(), pb.Validate()}) {

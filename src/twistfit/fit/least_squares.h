@@ -180,8 +180,37 @@ enum class AutocorrelationCorrection {
   kAlways,  // whenever rho > 0
 };
 
+// Solver settings (FitOptions). The defaults (LM, DENSE_QR, compressed residuals, analytic
+// Jacobian) are what the method study (apps/studies/fit_methods.cc, README "Speed against
+// accuracy of whole fits") measured as fastest at equal accuracy; the others are offered for
+// comparison and for models whose Jacobian is not available.
+enum class TrustRegion {
+  kLevenbergMarquardt,  // Ceres LEVENBERG_MARQUARDT
+  kDogleg,              // Ceres DOGLEG (traditional Powell dogleg)
+};
+enum class LinearSolver {
+  kDenseQr,              // Ceres DENSE_QR
+  kDenseNormalCholesky,  // Ceres DENSE_NORMAL_CHOLESKY (J^T J: squares the condition number)
+};
+enum class JacobianMethod {
+  kAnalytic,  // Model::eval's own Jacobian
+  // Central differences of Model::eval's residuals, 2 evaluations per estimated parameter per
+  // Jacobian, step h_j = cbrt(eps) max(|theta_j|, s_j) with s_j = 0 for kLog (a relative
+  // step), else scale_j, or |start_j| when automatic (1 when start is 0): truncation + rounding
+  // error ~ eps^(2/3) ~ 4e-11 of the column's size. Used for everything the
+  // engine does with the Jacobian (solve, polish, covariance, identifiability).
+  kNumeric,
+};
+
 struct FitOptions {
   // Solver (Ceres Levenberg-Marquardt, DENSE_QR, on one cost function holding all residuals).
+  TrustRegion trust_region = TrustRegion::kLevenbergMarquardt;
+  LinearSolver linear_solver = LinearSolver::kDenseQr;
+  // true: Ceres sees the m + 1 compressed residuals (THE SOLVER above); false: all n data rows
+  // (+ priors) with their Jacobian, as a plain Ceres set-up would, for comparison. The iterates
+  // are the same in exact arithmetic; only Ceres's per-iteration cost differs.
+  bool compress_residuals = true;
+  JacobianMethod jacobian = JacobianMethod::kAnalytic;
   int max_iterations = 1000;
   double function_tolerance = 1e-16;   // Ceres: |d cost| / cost
   double gradient_tolerance = 0;       // Ceres: max-norm of the projected gradient (absolute)
@@ -280,6 +309,11 @@ struct SolverReport {
   // Evaluations of the winning solve whose Jacobian was too ill-conditioned for the Cholesky
   // compression and took the Householder QR instead (see THE SOLVER; solve.cc).
   int householder_evaluations = 0;
+  // What Ceres reports it ran (its own spellings), so a FitOptions setting is seen to reach it:
+  // "LEVENBERG_MARQUARDT" | "DOGLEG", "DENSE_QR" | "DENSE_NORMAL_CHOLESKY", the rows it was given
+  // (m + 1 compressed, else n + priors), and the Jacobian method ("analytic" | "numeric").
+  std::string trust_region, linear_solver, jacobian = "analytic";
+  int ceres_residuals = 0;
   double initial_objective = 0;  // data SSE + prior terms at the winning start
   double gradient_max_norm = 0;  // |J_u^T r|_inf at the solution, solver units
 };

@@ -55,6 +55,7 @@ class AllResiduals final : public ceres::CostFunction {
         offsets_(offsets),
         prior_weight_(prior_weight),
         inv_scale_(1 / core.residual_scale),
+        compress_(core.opt.compress_residuals),
         m_(static_cast<int>(active.size())),
         rows_(core.n + static_cast<int>(core.priors.size())),
         raw_(static_cast<std::size_t>(core.n), 0.0),
@@ -65,7 +66,7 @@ class AllResiduals final : public ceres::CostFunction {
         s_(rows_),
         R_(MatrixXd::Zero(m_, m_)),
         z_(m_ + 1) {
-    set_num_residuals(m_ + 1);
+    set_num_residuals(compress_ ? m_ + 1 : rows_);
     mutable_parameter_block_sizes()->push_back(m_);
   }
 
@@ -85,6 +86,7 @@ class AllResiduals final : public ceres::CostFunction {
       acc_valid_ = true;
       accepted_here_ = true;
     }
+    if (!compress_) return Uncompressed(residuals, want_jac ? jacobians[0] : nullptr);
     for (int i = 0; i <= m_; ++i) residuals[i] = z_[i];
     if (!want_jac) return true;
     double* J = jacobians[0];  // (m + 1) x m, row-major
@@ -114,6 +116,21 @@ class AllResiduals final : public ceres::CostFunction {
   int householder_evaluations() const { return householder_; }
 
  private:
+  // FitOptions::compress_residuals = false: the rows s and A = ds/du themselves (rows x m,
+  // row-major), as a plain Ceres cost function would give them.
+  bool Uncompressed(double* residuals, double* J) const {
+    for (int i = 0; i < rows_; ++i) residuals[i] = s_[i];
+    if (J == nullptr) return true;
+    const MatrixXd& jd = accepted_here_ ? acc_jac_ : jac_;  // the model Jacobian at cache_u_
+    for (int k = 0; k < m_; ++k) {
+      const double* col = jd.col(active_[k]).data();
+      for (int i = 0; i < core_.n; ++i) J[i * m_ + k] = col[i] * slope_[k];
+      for (std::size_t q = 0; q < core_.priors.size(); ++q)
+        J[(core_.n + static_cast<int>(q)) * m_ + k] = PriorEntry(q, k);
+    }
+    return true;
+  }
+
   // The model at u, the rows s, R and z; false if not evaluable.
   bool Compute(const double* u) const {
     const int n = core_.n;
@@ -135,8 +152,14 @@ class AllResiduals final : public ceres::CostFunction {
       const GaussianPrior& pr = *core_.pb.parameters[j].prior;
       s_[n + static_cast<Eigen::Index>(q)] = inv_scale_ * prior_weight_ * (theta_[j] - pr.mean) / pr.sd;
     }
-    if (!(CholeskyCompress() || HouseholderCompress())) return false;
-    if (!z_.allFinite() || !R_.allFinite()) return false;
+    if (compress_) {
+      if (!(CholeskyCompress() || HouseholderCompress())) return false;
+      if (!z_.allFinite() || !R_.allFinite()) return false;
+    } else {
+      if (!s_.allFinite()) return false;
+      for (int k = 0; k < m_; ++k)
+        if (!DataColumn(k).allFinite()) return false;
+    }
     cache_u_.assign(u, u + m_);
     valid_ = true;
     accepted_here_ = false;
@@ -218,6 +241,7 @@ class AllResiduals final : public ceres::CostFunction {
   const std::vector<double>* offsets_;
   double prior_weight_;
   double inv_scale_;
+  bool compress_;                                // FitOptions::compress_residuals
   int m_, rows_;
   mutable std::vector<double> raw_, acc_r_;      // data residuals: latest, last accepted
   mutable MatrixXd jac_, acc_jac_;               // model Jacobians, n x p
@@ -275,8 +299,12 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
   }
   ceres::Solver::Options so;
   so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
+  so.trust_region_strategy_type = core.opt.trust_region == TrustRegion::kDogleg
+                                      ? ceres::DOGLEG
+                                      : ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = core.opt.linear_solver == LinearSolver::kDenseNormalCholesky
+                              ? ceres::DENSE_NORMAL_CHOLESKY
+                              : ceres::DENSE_QR;
   so.max_num_iterations = core.opt.max_iterations;
   so.function_tolerance = core.opt.function_tolerance;
   so.gradient_tolerance = core.opt.gradient_tolerance;
@@ -303,6 +331,9 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
            summary.termination_type == ceres::NO_CONVERGENCE;
   for (int k = 0; k < m; ++k) out.theta[active[k]] = core.map.FromU(active[k], u[k]);
   out.householder_evaluations = cost.householder_evaluations();
+  out.trust_region = ceres::TrustRegionStrategyTypeToString(summary.trust_region_strategy_type);
+  out.linear_solver = ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
+  out.ceres_residuals = summary.num_residuals;
   if (kind == SolveKind::kMain) out.have_final = cost.TakeLast(out.theta, &out.r, &out.J);
   return out;
 }
