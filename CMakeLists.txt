@@ -6,6 +6,7 @@ option(TWISTFIT_NATIVE "Compile for the build machine's instruction set (-march=
 option(TWISTFIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(TWISTFIT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(TWISTFIT_BENCH "Build the Google Benchmark targets" ON)
+option(TWISTFIT_STUDIES "Build the study programs of apps/studies (stability map, coverage, ...)" ON)
 include(CTest)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -44,6 +45,10 @@ endif()
 if(TWISTFIT_SANITIZE)
   target_compile_options(twistfit_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(twistfit_flags INTERFACE -fsanitize=address,undefined)
+  # -O1 -g1 (after the build type's flags, so they win): the level ASan recommends, line tables
+  # for its reports. -O2 -g doubled the sanitizer build's compile time (fit/solve.cc: 173 s
+  # against 81 s of CPU), which is most of what CI spends.
+  target_compile_options(twistfit_flags INTERFACE -O1 -g1)
 endif()
 
 add_subdirectory(src)

@@ -1,2 +1,4 @@
 add_subdirectory(twistfit)
-add_subdirectory(studies)
+if(TWISTFIT_STUDIES)
+  add_subdirectory(studies)
+endif()

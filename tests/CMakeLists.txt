@@ -10,6 +10,10 @@ function(twistfit_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # Test code itself is compiled at -O1 (after the build type's -O3, so it wins): gtest's macro
+  # expansions are where the build spends its time, not where the tests do (the libraries under
+  # test keep the build's flags). Measured: test_slip_cli.cc 8.6 s -> 6.7 s of CPU.
+  target_compile_options(${name} PRIVATE -O1)
   target_compile_definitions(${name} PRIVATE
     TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
     TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
