@@ -107,9 +107,19 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   } dq[] = {{"torque_max (3pi mu P a/16)", &r.torque_max, "N.m"},
             {"stiffness0 (16 G a^3/3)", &r.stiffness0, "N.m/rad"},
             {"time_constant (eta/G)", &r.time_constant, "s"}};
-  for (const auto& d : dq) {
-    const std::string interval = d.q->ci ? "[" + Num(d.q->ci->lower) + ", " + Num(d.q->ci->upper) + "]" : "-";
-    Row(out, d.name, Num(d.q->value), interval, RelativeSe(d.q->standard_error, d.q->value), d.unit, d.q->note);
+  auto row = [&](const std::string& name, const analysis::DerivedQuantity& q, const char* unit, const std::string& note) {
+    const std::string interval = q.ci ? "[" + Num(q.ci->lower) + ", " + Num(q.ci->upper) + "]" : "-";
+    Row(out, name, Num(q.value), interval, RelativeSe(q.standard_error, q.value), unit, note);
+  };
+  if (r.derived_per_test.empty()) {
+    for (const auto& d : dq) row(d.name, *d.q, d.unit, d.q->note);
+  } else {  // a joint fit with per-test parameters: each test's own quantities
+    for (const auto& t : r.derived_per_test) {
+      const std::string k = ", test " + std::to_string(t.test + 1);
+      row("torque_max" + k, t.torque_max, "N.m", t.torque_max.note);
+      row("stiffness0" + k, t.stiffness0, "N.m/rad", t.stiffness0.note);
+      row("time_constant" + k, t.time_constant, "s", t.time_constant.note);
+    }
   }
   out += CorrelationTable(c);
   out += "\n  SSE " + Num(c.sse) + "   sigma " + Num(c.sigma) + " N.m";

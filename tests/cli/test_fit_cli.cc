@@ -161,5 +161,37 @@ TEST(FitCli, MissingFileIsAnInputError) {
   EXPECT_NE(r.err.find("/nonexistent/test.txt"), std::string::npos) << r.err;
 }
 
+// Issue 9, item 8: a joint fit with a per-test parameter (here eta, --shared mu,G,a) reports each
+// test's own derived quantities (derived.per_test), computed from that test's parameters: tau_k
+// = eta_k / G exactly, not one unlabelled eta_1/G.
+TEST(FitCli, JointFitWithPerTestEtaHasEachTestsDerivedQuantities) {
+  const auto j = FitJson("'" + kSlow + "' '" + kFast + "' --a 5mm --shared mu,G,a");
+  ASSERT_TRUE(j["derived"].contains("per_test")) << j["derived"].dump();
+  const auto& per = j["derived"]["per_test"];
+  ASSERT_EQ(per.size(), 2u);
+  const double G = j["parameters"]["G"]["value"];
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(per[k]["test"], k + 1);
+    const double eta = j["parameters"]["eta_" + std::to_string(k + 1)]["value"];
+    EXPECT_NEAR(per[k]["time_constant_s"]["value"].get<double>() / (eta / G), 1, 1e-12);
+    EXPECT_TRUE(per[k]["time_constant_s"].contains("ci95"));
+  }
+  EXPECT_NE(per[0]["time_constant_s"]["value"], per[1]["time_constant_s"]["value"]);
+  // One set of shared parameters: no per_test block.
+  const auto shared = FitJson("'" + kSlow + "' '" + kFast + "' --a 5mm");
+  EXPECT_FALSE(shared["derived"].contains("per_test"));
+}
+
+// Issue 9 (note of the first trial): `--fix G=1e12`, outside G's physical range [1e2, 1e11] Pa,
+// was taken silently. It is allowed (a rigid plate) but said, with the range.
+TEST(FitCli, AHeldValueOutsideThePhysicalRangeIsSaid) {
+  const auto r = RunTwistfit("fit '" + kSlow + "' --a 5mm --fix G=1e12 --json -");
+  const auto j = nlohmann::json::parse(r.out);
+  bool said = false;
+  for (const auto& w : j["warnings"])
+    said = said || w.get<std::string>().find("G is held at 1e12 Pa, outside its physical range [100, 1e11] Pa") != std::string::npos;
+  EXPECT_TRUE(said) << j["warnings"].dump();
+}
+
 }  // namespace
 }  // namespace twistfit

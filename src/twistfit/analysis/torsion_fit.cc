@@ -8,6 +8,7 @@
 
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
+#include "twistfit/analysis/derived.h"
 #include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/error.h"
@@ -251,6 +252,22 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     }
   }
 
+  // A held value outside the physical default range may be meant (a rigid plate: G = 1e12 Pa),
+  // but it is said: everything else is fitted given it.
+  std::vector<std::string> held_notes;
+  {
+    const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
+    const char* unit[4] = {"", " Pa", " Pa.s", " m"};
+    for (int k = 0; k < 4; ++k) {
+      if (!given[k]->fixed) continue;
+      const Bounds d = DefaultBounds(kBase[k]);
+      if (*given[k]->fixed < d.lower || *given[k]->fixed > d.upper)
+        held_notes.push_back(std::string(kBase[k]) + " is held at " + FormatHuman(*given[k]->fixed) + unit[k] +
+                             ", outside its physical range [" + FormatHuman(d.lower) + ", " + FormatHuman(d.upper) + "]" +
+                             unit[k] + ": the other parameters are fitted given that value");
+    }
+  }
+
   const ParameterSetting* set[4] = {&o.mu, &o.G, &o.eta, &o.a};
   const bool a_identifiable = a_given || o.hertz.has_value() || o.a.fixed;
   const double a_ref = o.a_prior_mean ? *o.a_prior_mean
@@ -264,6 +281,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   const bool static_ramp = max_omega == 0;
 
   TorsionFitResult out;
+  out.warnings = held_notes;
   for (std::size_t t = 0; t < branches.size(); ++t) {
     for (auto br : branches[t].branches) {
       br.test = static_cast<int>(t);
@@ -545,94 +563,27 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       }
   }
 
-  // Derived quantities by the delta method (central differences of closed forms).
-  double Pm = 0;
+  // Derived quantities (derived.h): at the mean normal force of the points used, and per test
+  // (at that test's mean force) when a parameter is estimated per test.
+  const bool elastic = out.model_name == "elastic";
+  std::vector<double> P_test(branches.size(), 0.0);
+  double P_sum = 0;
   std::size_t np_total = 0;
-  for (const auto& b : branches)
-    for (const double P : b.P) Pm += P, ++np_total;
-  Pm /= static_cast<double>(np_total);
-  const int npar = static_cast<int>(out.core.parameters.size());
-  std::vector<double> theta(npar);
-  for (int j = 0; j < npar; ++j) theta[j] = out.core.parameters[j].value;
-  auto a_of = [&](const std::vector<double>& th) {
-    const int ia = chosen.layout.index[3][0], iG = chosen.layout.index[1][0];
-    return o.hertz ? HertzRadius(*o.hertz, Pm, th[iG]) : th[ia];
-  };
-  auto derived = [&](int which, const std::vector<double>& th) {
-    const double mu = th[chosen.layout.index[0][0]], G = th[chosen.layout.index[1][0]];
-    const double eta = th[chosen.layout.index[2][0]], a = a_of(th);
-    switch (which) {
-      case 0: return model::FullSlipTorque(mu, Pm, a);
-      case 1: return model::InitialStiffness(G, a);
-      default: return eta / G;
+  for (std::size_t t = 0; t < branches.size(); ++t) {
+    for (const double P : branches[t].P) P_test[t] += P;
+    P_sum += P_test[t];
+    np_total += branches[t].P.size();
+    P_test[t] /= static_cast<double>(std::max<std::size_t>(1, branches[t].P.size()));
+  }
+  const DerivedSet all = DeriveQuantities(out.core, chosen.layout, 0, P_sum / static_cast<double>(np_total), o.hertz, elastic);
+  out.torque_max = all.torque_max, out.stiffness0 = all.stiffness0, out.time_constant = all.time_constant;
+  if (branches.size() > 1 && HasPerTestParameters(chosen.layout)) {
+    for (std::size_t t = 0; t < branches.size(); ++t) {
+      const DerivedSet d = DeriveQuantities(out.core, chosen.layout, static_cast<int>(t), P_test[t], o.hertz, elastic);
+      out.derived_per_test.push_back({static_cast<int>(t), d.torque_max, d.stiffness0, d.time_constant});
     }
-  };
-  const bool have_cov = static_cast<int>(out.core.covariance.size()) == npar * npar;
-  // The degrees of freedom the parameters' Wald intervals use: under the AR(1) correction they
-  // are floor(n_eff) - p (least_squares.h), else n - p.
-  int dof = out.core.dof;
-  if (out.core.residual_diagnostics.correction == "effective_sample_size")
-    dof = static_cast<int>(std::floor(out.core.residual_diagnostics.effective_n)) - out.core.p;
-  const double tq = fit::StudentTQuantile(0.5 + out.core.confidence_level / 2, std::max(1, dof));
-  DerivedQuantity* dq[3] = {&out.torque_max, &out.stiffness0, &out.time_constant};
-  for (int w = 0; w < 3; ++w) {
-    DerivedQuantity& q = *dq[w];
-    q.value = derived(w, theta);
-    if (w == 2 && out.model_name == "elastic") {
-      q.note = "elastic model: eta = 0";
-      continue;
-    }
-    if (!have_cov || (!out.core.usable() && out.core.status != fit::FitStatus::kNotIdentifiable)) {
-      q.note = "no covariance: " + out.core.message;
-      continue;
-    }
-    std::vector<double> grad(npar, 0.0);
-    std::string at_bound;
-    for (int j = 0; j < npar; ++j) {
-      if (out.core.parameters[j].status == fit::ParameterStatus::kFixed) continue;
-      auto hi = theta, lo = theta;
-      const double h = 1e-6 * std::fabs(theta[j]);
-      hi[j] += h, lo[j] -= h;
-      grad[j] = (derived(w, hi) - derived(w, lo)) / (2 * h);
-      if (grad[j] != 0 && out.core.parameters[j].status == fit::ParameterStatus::kAtBound)
-        at_bound = out.core.parameters[j].name;
-    }
-    if (!at_bound.empty()) {
-      // Its covariance row is zero, so a delta-method interval would ignore the uncertainty that
-      // matters most. Map that parameter's own (one-sided) interval through the quantity instead,
-      // the other parameters at their estimates.
-      int jb = -1;
-      for (int j = 0; j < npar; ++j)
-        if (out.core.parameters[j].name == at_bound) jb = j;
-      const auto& pb = out.core.parameters[jb];
-      if (pb.ci) {
-        auto lo = theta, hi = theta;
-        lo[jb] = pb.ci->lower, hi[jb] = pb.ci->upper;
-        const double a = derived(w, lo), b = derived(w, hi);
-        q.ci = fit::Interval{std::min(a, b), std::max(a, b), true};
-        q.note = at_bound + " is at its bound: interval mapped from its one-sided interval, the other parameters at their estimates";
-      } else {
-        q.note = "depends on " + at_bound + ", which is at its bound and has no interval";
-      }
-      continue;
-    }
-    double var = 0;
-    for (int i = 0; i < npar; ++i)
-      for (int j = 0; j < npar; ++j) var += grad[i] * out.core.covariance[i * npar + j] * grad[j];
-    if (var > 0 && std::isfinite(var)) {
-      // Delta method, symmetric: eta enters the model linearly, so tau = eta/G is close to
-      // normal even when poorly determined (a log-scale interval under-covered there: coverage
-      // study). The quantities are positive: a lower end below 0 is cut at 0 and flagged.
-      q.standard_error = std::sqrt(var);
-      q.ci = fit::Interval{q.value - tq * *q.standard_error, q.value + tq * *q.standard_error, false};
-      if (q.ci->lower < 0) {
-        q.ci->lower = 0;
-        q.ci->one_sided = true;
-        q.note = "lower end cut at 0 (the quantity is positive)";
-      }
-    } else {
-      q.note = "not determined by the data (zero variance direction)";
-    }
+    for (DerivedQuantity* q : {&out.torque_max, &out.stiffness0, &out.time_constant})
+      q->note = (q->note.empty() ? "" : q->note + "; ") + "test 1's parameters at the mean P of all tests: each test's own in derived.per_test";
   }
 
   JudgeFit(branches, out);
@@ -659,8 +610,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         "made at a = " + FormatDouble(a_ref) + " m.");
     if (o.a_min && o.a_max) {
       const double lo = *o.a_min, hi = *o.a_max;
-      const double mu = theta[chosen.layout.index[0][0]], G = theta[chosen.layout.index[1][0]];
-      const double eta = theta[chosen.layout.index[2][0]];
+      const auto value = [&](int k) { return out.core.parameters[chosen.layout.index[k][0]].value; };
+      const double mu = value(0), G = value(1), eta = value(2);
       auto cube = [](double v) { return v * v * v; };
       out.ranges.push_back({"mu", mu * a_ref / hi, mu * a_ref / lo});
       out.ranges.push_back({"G", G * cube(a_ref / hi), G * cube(a_ref / lo)});

@@ -162,6 +162,12 @@ struct TorsionFitResult {
   std::vector<Range> ranges;
   std::optional<double> a_reference;  // the a the fit was made at when a is not identifiable
   DerivedQuantity torque_max, stiffness0, time_constant;
+  // A joint fit with per-test parameters: each test's own quantities (its parameters, its mean P).
+  struct TestDerived {
+    int test = 0;  // 0-based
+    DerivedQuantity torque_max, stiffness0, time_constant;
+  };
+  std::vector<TestDerived> derived_per_test;  // empty unless a parameter is per test
   struct Branch {
     std::string kind;  // "virgin" | "masing"
     std::size_t first = 0, last = 0;  // indices in the test's arrays (inclusive)

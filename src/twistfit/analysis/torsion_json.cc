@@ -82,6 +82,15 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   j["derived"] = {{"torque_max_Nm", Derived(r.torque_max, method, key)},
                   {"stiffness0_Nm_per_rad", Derived(r.stiffness0, method, key)},
                   {"time_constant_s", Derived(r.time_constant, method, key)}};
+  if (!r.derived_per_test.empty()) {  // a joint fit with per-test parameters: each test's own
+    Json per = Json::array();
+    for (const auto& d : r.derived_per_test)
+      per.push_back({{"test", d.test + 1},
+                     {"torque_max_Nm", Derived(d.torque_max, method, key)},
+                     {"stiffness0_Nm_per_rad", Derived(d.stiffness0, method, key)},
+                     {"time_constant_s", Derived(d.time_constant, method, key)}});
+    j["derived"]["per_test"] = per;
+  }
   j["sse"] = c.sse;
   j["sigma"] = c.sigma;
   if (c.r2) j["r2"] = *c.r2;
