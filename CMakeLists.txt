@@ -26,6 +26,7 @@ find_package(Threads REQUIRED)
 option(TWISTFIT_WITH_BATCH "Build the batch layer (batch, merge; needs SQLite)" ON)
 if(TWISTFIT_WITH_BATCH)
   find_package(SQLite3 REQUIRED)
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of the content key (Debian libssl-dev)
 endif()
 
 # One interface target carries the warning flags and build-wide options.

@@ -4,4 +4,4 @@ add_library(twistfit_batch sha256.cc result.cc command.cc command_util.cc fit_co
   group_stats.cc summary.cc)
 add_library(twistfit::batch ALIAS twistfit_batch)
 target_link_libraries(twistfit_batch PUBLIC twistfit::analysis nlohmann_json::nlohmann_json
-  PRIVATE SQLite::SQLite3 Threads::Threads twistfit_warnings)
+  PRIVATE SQLite::SQLite3 OpenSSL::Crypto Threads::Threads twistfit_warnings)

@@ -14,6 +14,7 @@
 
 #include "twistfit/analysis/from_dataset.h"
 #include "twistfit/batch/command.h"
+#include "twistfit/common/error.h"
 #include "twistfit/common/units.h"
 
 namespace twistfit::batch::detail {
@@ -37,6 +38,24 @@ double Level(const std::string& text);
 std::optional<std::vector<analysis::TorsionTest>> ReadSampleTests(std::string_view bytes, const std::string& path,
                                                                   const std::string& step, std::optional<double> P,
                                                                   SampleResult& r);
+
+// Runs a command's work on the tests read (work(r) fills r), so that no exception leaves a
+// sample: a UsageError (options that contradict the data) or an InputError (data the analysis
+// cannot use) is status "invalid_input", any other exception "error", with its message. Sets
+// r.work_s to the seconds since t1.
+template <class Work>
+void Guarded(SampleResult& r, Clock::time_point t1, Work&& work) {
+  try {
+    work(r);
+  } catch (const UsageError& e) {
+    r.status = "invalid_input", r.message = e.what();
+  } catch (const InputError& e) {
+    r.status = "invalid_input", r.message = e.what();
+  } catch (const std::exception& e) {
+    r.status = "error", r.message = e.what();
+  }
+  r.work_s = Seconds(t1, Clock::now());
+}
 
 // A report's number at `key`, if it is one.
 std::optional<double> Number(const nlohmann::ordered_json& j, const char* key);

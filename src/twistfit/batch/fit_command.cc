@@ -29,7 +29,6 @@ using detail::EstimateOf;
 using detail::Number;
 using detail::Positive;
 using detail::Range;
-using detail::Seconds;
 
 struct FitJob {
   std::string step;
@@ -162,25 +161,18 @@ SampleResult Fit::Run(std::string_view bytes, const std::string& path, const Opt
   const FitJob job = Parse(options);
   const auto tests = detail::ReadSampleTests(bytes, path, job.step, job.P, r);
   if (!tests) return r;
-  const auto t1 = Clock::now();
-  try {
+  detail::Guarded(r, Clock::now(), [&](SampleResult& out) {
     const analysis::TorsionFitResult fit = analysis::FitTorsion(*tests, job.fit);
     if (fit.status == "invalid") {  // what `fit` reports as bad usage (exit 2)
-      r.status = "invalid_input", r.message = fit.core.message;
-      r.work_s = Seconds(t1, Clock::now());
-      return r;
+      out.status = "invalid_input", out.message = fit.core.message;
+      return;
     }
     const Json report = analysis::ToJson(fit, {path});
-    r.status = fit.status;
-    SummaryFromReport(report, r);
-    r.report = report.dump();
-    r.curve = Decimate(fit.fitted_beta, fit.fitted_torque, fit.fitted);
-  } catch (const UsageError& e) {  // the data contradict the options, too few points
-    r.status = "invalid_input", r.message = e.what();
-  } catch (const std::exception& e) {
-    r.status = "error", r.message = e.what();
-  }
-  r.work_s = Seconds(t1, Clock::now());
+    out.status = fit.status;
+    SummaryFromReport(report, out);
+    out.report = report.dump();
+    out.curve = Decimate(fit.fitted_beta, fit.fitted_torque, fit.fitted);
+  });
   return r;
 }
 

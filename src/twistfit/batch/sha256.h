@@ -4,27 +4,29 @@
 // hex digits. Incremental use: Sha256 h; h.Update(a); h.Update(b); h.HexDigest() equals
 // Sha256Hex(a + b). Test vectors: FIPS 180-2 appendix B ("abc", the 448-bit message, a
 // million 'a'), tests/batch/test_batch_lib.cc. Pure, no global state.
+// Implementation: OpenSSL's libcrypto (EVP, the Debian libssl-dev), which uses the CPU's SHA
+// instructions where there are some: ~10 us for a 13 kB export against ~100-300 us (0.8 M
+// instructions, a sixth of a whole sample's work) for the portable one it replaced.
 #pragma once
 
-#include <array>
-#include <cstdint>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st;  // OpenSSL's EVP_MD_CTX
 
 namespace twistfit::batch {
 
 class Sha256 {
  public:
-  Sha256();
+  Sha256();  // throws std::runtime_error when libcrypto cannot provide SHA-256
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
   void Update(std::string_view bytes);
   std::string HexDigest();  // finishes the hash; the object is spent afterwards
 
  private:
-  void Block(const unsigned char* p);
-  std::array<std::uint32_t, 8> h_;
-  std::array<unsigned char, 64> buf_{};
-  std::size_t buffered_ = 0;
-  std::uint64_t length_ = 0;  // bytes
+  evp_md_ctx_st* ctx_ = nullptr;
 };
 
 std::string Sha256Hex(std::string_view bytes);

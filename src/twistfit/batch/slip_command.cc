@@ -31,7 +31,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 using detail::Clock;
-using detail::Seconds;
 
 struct SlipJob {
   std::string step;
@@ -119,22 +118,14 @@ SampleResult Slip::Run(std::string_view bytes, const std::string& path, const Op
   const SlipJob job = Parse(options);
   const auto tests = detail::ReadSampleTests(bytes, path, job.step, job.P, r);
   if (!tests) return r;
-  const auto t1 = Clock::now();
-  try {
+  detail::Guarded(r, Clock::now(), [&](SampleResult& out) {  // bad input (no torque, ...) is invalid_input
     const analysis::SlipResult s = analysis::SlipAnalysis(*tests, job.slip);
     const Json report = analysis::ToJson(s, {path});
-    r.status = s.status;
-    SummaryFromReport(report, r);
-    r.report = report.dump();
-    r.curve = SlipCurve(s, *tests);
-  } catch (const UsageError& e) {  // options that contradict the data
-    r.status = "invalid_input", r.message = e.what();
-  } catch (const InputError& e) {  // no torque, no normal force, a window with < 5 points
-    r.status = "invalid_input", r.message = e.what();
-  } catch (const std::exception& e) {
-    r.status = "error", r.message = e.what();
-  }
-  r.work_s = Seconds(t1, Clock::now());
+    out.status = s.status;
+    SummaryFromReport(report, out);
+    out.report = report.dump();
+    out.curve = SlipCurve(s, *tests);
+  });
   return r;
 }
 
