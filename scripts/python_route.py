@@ -28,12 +28,16 @@ Subcommands (all SI):
   fit FILE [--route R] [--a A]        one fit, JSON on stdout (for whole-process timing)
   loop DIR [--route R]                every .csv below DIR in one process; JSON summary
   compare OUTDIR TWISTFIT             part 2 of issue 13: every route on the comparison files
+  many OUTDIR TWISTFIT                part 3: `twistfit batch` against one Python loop (200, 1000 files)
+Times are CPU times (user + sys; of the child process for whole processes): the machine these
+numbers come from is shared, and wall time there measures the other jobs as much as this one.
   self-test                           the regression checks (tests/scripts: a few seconds)
 """
 import json
 import math
 import os
 import random
+import resource
 import statistics
 import subprocess
 import sys
@@ -167,9 +171,9 @@ def fit_file(path, route, a=5e-3, table=None):
     params.add("mu", value=mu0, min=1e-3, max=5)
     params.add("G", value=G0, min=1e2, max=1e11)
     params.add("eta", value=eta0, min=0, max=1e9)
-    t0 = time.perf_counter()
+    t0 = time.process_time()  # CPU time: the machine is shared, wall time is not this process's
     res = lmfit.minimize(lambda p: model(p) - d["M"], params, method="leastsq")
-    elapsed = time.perf_counter() - t0
+    elapsed = time.process_time() - t0
     out = dict(file=os.path.basename(path), route=route, seconds=elapsed, nfev=res.nfev, success=bool(res.success),
                n=int(d["M"].size), message=str(res.message))
     tq = stats.t.ppf(0.975, res.nfree) if res.nfree > 0 else float("nan")
@@ -235,10 +239,10 @@ def write_file(path, t, beta, omega, Me, Se, noise_frac, seed):
 
 def make_files(outdir, twistfit):
     os.makedirs(os.path.join(outdir, "compare"), exist_ok=True)
-    for name, (kind, n, amp, rate) in SCENES.items():
+    for seed, (name, (kind, n, amp, rate)) in enumerate(SCENES.items()):
         t, beta, omega = history(kind, n, amp, rate)
         Me, Se = predict(twistfit, beta)
-        write_file(os.path.join(outdir, "compare", name + ".csv"), t, beta, omega, Me, Se, 0.02, hash(name) % 1000)
+        write_file(os.path.join(outdir, "compare", name + ".csv"), t, beta, omega, Me, Se, 0.02, 1 + seed)
     t, beta, omega = history("ramp", 1000, 0.3, 0.05)
     Me, Se = predict(twistfit, beta)
     for count in (200, 1000):
@@ -249,24 +253,31 @@ def make_files(outdir, twistfit):
 
 
 # ---- compare ----------------------------------------------------------------------------------
+def child_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run_timed(cmd, repeats):
-    walls = []
+    """Median CPU time (user + sys) of the child process, and its wall time, over `repeats` runs."""
+    cpus, walls = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        c0, t0 = child_cpu(), time.perf_counter()
         p = subprocess.run(cmd, capture_output=True, text=True)
         walls.append(time.perf_counter() - t0)
-    return statistics.median(walls), p
+        cpus.append(child_cpu() - c0)
+    return statistics.median(cpus), statistics.median(walls), p
 
 
 def twistfit_fit(twistfit, path, repeats=5):
-    wall, p = run_timed([twistfit, "fit", path, "--a", "5mm", "--model", "viscoelastic", "--json", "-"], repeats)
+    cpu, wall, p = run_timed([twistfit, "fit", path, "--a", "5mm", "--model", "viscoelastic", "--json", "-"], repeats)
     j = json.loads(p.stdout)
-    out = dict(file=os.path.basename(path), route="twistfit", status=j["status"], process_s=wall)
-    for q in j["parameters"]:
-        if q["name"] in ("mu", "G", "eta"):
-            out[q["name"]] = q["value"]
-            ci = q.get("ci95") or [None, None]
-            out[q["name"] + "_lo"], out[q["name"] + "_hi"] = ci[0], ci[1]
+    out = dict(file=os.path.basename(path), route="twistfit", status=j["status"], process_s=cpu, process_wall_s=wall)
+    for name in ("mu", "G", "eta"):
+        q = j["parameters"][name]
+        out[name] = q["value"]
+        ci = q.get("ci95") or [None, None]
+        out[name + "_lo"], out[name + "_hi"] = ci[0], ci[1]
     return out
 
 
@@ -278,11 +289,13 @@ def twistfit_in_process(twistfit, path, copies=40):
         os.makedirs(src)
         for i in range(copies):
             os.symlink(os.path.abspath(path), os.path.join(src, "c%03d.csv" % i))
-        one, _ = run_timed([twistfit, "batch", os.path.join(src, "c000.csv"), "--out", os.path.join(d, "o1"),
-                            "--a", "5mm", "--jobs", "1", "--no-plots"], 1)
-        wall, p = run_timed([twistfit, "batch", src, "--out", os.path.join(d, "o"), "--a", "5mm", "--jobs", "1",
-                             "--no-plots"], 1)
-    return wall / copies
+        one = os.path.join(d, "one")
+        os.makedirs(one)
+        os.symlink(os.path.abspath(path), os.path.join(one, "c000.csv"))
+        args = ["--a", "5mm", "--model", "viscoelastic", "--jobs", "1", "--no-plots"]
+        c1, _, _ = run_timed([twistfit, "batch", one, "--out", os.path.join(d, "o1")] + args, 1)
+        cn, _, _ = run_timed([twistfit, "batch", src, "--out", os.path.join(d, "o")] + args, 1)
+    return (cn - c1) / (copies - 1)  # the start-up (one batch of one file) taken out
 
 
 def compare(outdir, twistfit):
@@ -299,8 +312,8 @@ def compare(outdir, twistfit):
             if route == "tabulated" and "error" not in r:  # the in-process median of 3
                 r["seconds"] = statistics.median([r["seconds"]] + [fit_file(path, route, table=table)["seconds"]
                                                                    for _ in range(2)])
-            wall, p = run_timed([sys.executable, os.path.abspath(__file__), "fit", path, "--route", route], 1)
-            r["process_s"] = wall
+            cpu, wall, p = run_timed([sys.executable, os.path.abspath(__file__), "fit", path, "--route", route], 1)
+            r["process_s"], r["process_wall_s"] = cpu, wall
             rows.append(r)
         print("python_route: %s done" % os.path.basename(path), file=sys.stderr)
     in_proc = twistfit_in_process(twistfit, files[1])
@@ -310,14 +323,35 @@ def compare(outdir, twistfit):
 
 def loop(directory, route):
     table = Table() if route == "tabulated" else None
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     n = ok = 0
     for name in sorted(os.listdir(directory)):
         if name.endswith(".csv"):
             r = safe_fit(os.path.join(directory, name), route, table)
             n += 1
             ok += "error" not in r and r["success"]
-    return dict(files=n, succeeded=ok, seconds=time.perf_counter() - t0)
+    return dict(files=n, succeeded=ok, seconds=time.process_time() - t0)
+
+
+def many(outdir, twistfit):
+    """Part 3: `twistfit batch` (1 and 2 jobs) against one Python process looping over the same files."""
+    out = []
+    for count in (200, 1000):
+        d = os.path.join(outdir, "batch%d" % count)
+        row = dict(files=count)
+        for jobs in (1, 2):
+            cpu, wall, p = run_timed([twistfit, "batch", d, "--out", os.path.join(outdir, "out%d_%d" % (count, jobs)),
+                                      "--a", "5mm", "--jobs", str(jobs), "--no-plots"], 1)
+            row["twistfit_jobs%d_cpu_s" % jobs], row["twistfit_jobs%d_wall_s" % jobs] = cpu, wall
+            if p.returncode not in (0, 1):  # 1: some sample not ok (counted below); 2: the batch did not run
+                raise RuntimeError("twistfit batch %s failed (exit %d): %s" % (d, p.returncode, p.stderr.strip()[-500:]))
+            row["twistfit_jobs%d_exit" % jobs] = p.returncode
+        cpu, wall, p = run_timed([sys.executable, os.path.abspath(__file__), "loop", d, "--route", "tabulated"], 1)
+        row["python_cpu_s"], row["python_wall_s"] = cpu, wall
+        row["python"] = json.loads(p.stdout)
+        out.append(row)
+        print("python_route: %d files done" % count, file=sys.stderr)
+    return out
 
 
 # ---- self-test: the failures of this route, pinned (tests/scripts/CMakeLists.txt) ----------------
@@ -391,6 +425,9 @@ def main(argv):
         return 0 if "error" not in r else 1
     if cmd == "loop":
         print(json.dumps(loop(rest[0], route)))
+        return 0
+    if cmd == "many":
+        print(json.dumps(many(rest[0], rest[1]), indent=1))
         return 0
     if cmd == "compare":
         print(json.dumps(compare(rest[0], rest[1]), indent=1))

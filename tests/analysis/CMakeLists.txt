@@ -4,3 +4,4 @@ twistfit_add_test(test_synthetic SOURCES test_synthetic.cc LIBS twistfit::analys
 twistfit_add_test(test_slip SOURCES test_slip.cc LIBS twistfit::analysis)
 twistfit_add_test(test_stability_regressions SOURCES test_stability_regressions.cc LIBS twistfit::analysis)
 twistfit_add_test(test_derived_width_and_choice SOURCES test_derived_width_and_choice.cc LIBS twistfit::analysis)
+twistfit_add_test(test_fit_methods_regressions SOURCES test_fit_methods_regressions.cc LIBS twistfit::analysis)

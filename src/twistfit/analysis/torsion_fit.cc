@@ -646,6 +646,35 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       if (out.status == "ok") out.status = "outside_validity";
     }
   }
+  // The seed's route forced (--evaluator lubkin) is judged against the exact curve: at the
+  // solution, by the sigma/10 rule of the series choice above, and by the exact curve's own fit,
+  // whose SSE must not be lower by more than the 95 % profile threshold t^2 s^2 (lubkin's Newton
+  // fails beyond x ~ 1.2, so its solver can end at the edge of that domain, not at a minimum).
+  // Found by the fit-method study (issue 13; tests/analysis/test_fit_methods_regressions.cc): a
+  // lubkin fit came out `ok` with G 95 % low, where lubkin agrees with the exact curve.
+  if (o.evaluator == model::Evaluator::kLubkin) {
+    const auto rl = predictions(chosen, model::Evaluator::kLubkin);
+    const auto rf = predictions(chosen, model::Evaluator::kFast);
+    std::size_t off = 0;
+    double dev = 0;
+    for (std::size_t i = 0; i < rl.size(); ++i) {
+      const double d = std::fabs(rl[i] - rf[i]);
+      off += !(d < 0.1 * out.core.sigma);
+      dev = std::isfinite(d) ? std::max(dev, d) : INFINITY;
+    }
+    const Attempt exact = run(out.model_name == "viscoelastic", model::Evaluator::kFast);
+    const double gain = exact.res.usable() ? out.core.sse - exact.res.sse : 0;
+    const double threshold = out.core.t_quantile * out.core.t_quantile * out.core.s2;
+    if (off > 0)
+      out.warnings.push_back("the lubkin evaluator (the seed's Eqs. 10 + 12) deviates from the exact curve by up to " +
+                             FormatDouble(dev) + " N.m (>= sigma/10) at " + std::to_string(off) + " of " +
+                             std::to_string(rl.size()) + " points at the fitted parameters: use --evaluator fast");
+    if (gain > threshold)
+      out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
+                             "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
+                             FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
+    if ((off > 0 || gain > threshold) && out.status == "ok") out.status = "outside_validity";
+  }
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
   if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&
