@@ -40,24 +40,7 @@ echo "== 2/3 the Python route on the same files" >&2
 "$py" "$root/scripts/python_route.py" compare "$run" "$tw" > "$run/python_route.json"
 
 echo "== 3/3 many files: twistfit batch against one Python loop" >&2
-now() { date +%s.%N; }
-sub() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a - b }'; }
-{
-  echo "["
-  sep=""
-  for count in 200 1000; do
-    dir="$run/batch$count"
-    t0=$(now); "$tw" batch "$dir" --out "$run/out${count}_1" --a 5mm --jobs 1 --no-plots > /dev/null 2>&1 || true; t1=$(now)
-    "$tw" batch "$dir" --out "$run/out${count}_2" --a 5mm --jobs 2 --no-plots > /dev/null 2>&1 || true; t2=$(now)
-    pyjson="$("$py" "$root/scripts/python_route.py" loop "$dir" --route tabulated)"
-    t3=$(now)
-    printf '%s{"files": %d, "twistfit_jobs1_s": %s, "twistfit_jobs2_s": %s, "python_s": %s, "python": %s}\n' \
-      "$sep" "$count" "$(sub "$t1" "$t0")" "$(sub "$t2" "$t1")" "$(sub "$t3" "$t2")" "$pyjson"
-    sep=","
-    echo "   $count files done" >&2
-  done
-  echo "]"
-} > "$run/batch.json"
+"$py" "$root/scripts/python_route.py" many "$run" "$tw" > "$run/batch.json"
 
 load1="$(cut -d' ' -f1-3 /proc/loadavg)"
 echo "$machine, load average $load0 at the start and $load1 at the end (shared with other jobs), library commit $rev, $(date -u +%Y-%m-%dT%H:%MZ)" > "$run/machine.txt"

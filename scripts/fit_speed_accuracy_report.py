@@ -40,8 +40,9 @@ def method_chart(figdir):
             ms = sorted(float(r["cpu_ms_median"]) for r in sel)[len(sel) // 2]
             ok = sum(int(r["fits"]) * float(r["ok_frac"]) for r in sel) / fits
             marker = "o" if ok > 0.9 else "x"
-            ax.scatter(ms, 100 * err, s=70, color=cmap(k % 20), marker=marker,
-                       label=SHORT.get(m, m) + ("" if ok > 0.9 else " (ok %.0f %%)" % (100 * ok)))
+            ax.scatter(ms, 100 * err, s=70, color=cmap(k % 20), marker=marker, label=SHORT.get(m, m))
+            if ok <= 0.9:
+                ax.annotate("ok %.0f %%" % (100 * ok), (ms, 100 * err), textcoords="offset points", xytext=(6, -3), fontsize=7)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_title("%s points" % format(n, ","))
@@ -71,15 +72,15 @@ def route_tables(figdir, rundir):
     machine = open(os.path.join(rundir, "machine.txt")).read().strip()
     out = ["## twistfit and the Python route (SciPy + lmfit) on the same files", "",
            "Measured by `scripts/fit_speed_accuracy.sh` on " + machine + ".", "",
-           "Files: synthetic loading curves with 2 % noise, truth from `twistfit predict --evaluator exact` "
+           "Files: synthetic loading curves with 2 %% noise, truth from `twistfit predict --evaluator exact` "
            "(seed Fig. 3, a = 5 mm given). twistfit: `twistfit fit FILE --a 5mm --model viscoelastic`. "
            "Python: lmfit `leastsq` (MINPACK LM, numeric Jacobian) on the same model, literal "
            "(brentq + quad per point) or tabulated (a cubic spline of the master curve, built in %.2f s at "
-           "start-up). Times: whole process (median of 5 for twistfit, 1 for Python) and in-process per fit "
-           "(after start-up: Python median of 3 `minimize` calls; twistfit per file of a 40-file `batch --jobs 1` "
-           "of %s, reading included). Intervals: 95 %%, Wald (Python: lmfit stderr x t)." %
-           (pr["table_build_s"], pr["twistfit_in_process_file"]), "",
-           "| file | route | result | whole process [s] | in-process [ms] | mu [95 %] | G [MPa, 95 %] | eta [Pa.s, 95 %] |",
+           "start-up). Times are CPU times (user + sys): whole process (median of 5 for twistfit, 1 for Python; "
+           "wall time in the JSON) and in-process per fit after start-up (Python: median of 3 `minimize` calls; "
+           "twistfit: a 40-file `batch --jobs 1` of copies of the file minus a 1-file one, per file, reading and the "
+           "results store included). Intervals: 95 %%, Wald (Python: lmfit stderr x t)." % pr["table_build_s"], "",
+           "| file | route | result | whole process, CPU [s] | in-process, CPU [ms] | mu [95 %] | G [MPa, 95 %] | eta [Pa.s, 95 %] |",
            "| --- | --- | --- | ---: | ---: | --- | --- | --- |"]
     for r in pr["rows"]:
         if "error" in r:
@@ -88,12 +89,13 @@ def route_tables(figdir, rundir):
             continue
         res = r.get("status") or ("converged" if r.get("success") else "**not converged**: " + r.get("message", ""))
         inproc = r.get("seconds")
-        if r["route"] == "twistfit" and r["file"] == pr["twistfit_in_process_file"]:
-            inproc = pr["twistfit_in_process_s"]
         cells = []
         for name, scale in (("mu", 1), ("G", 1e-6), ("eta", 1)):
             v, lo, hi = r.get(name), r.get(name + "_lo"), r.get(name + "_hi")
-            cells.append("%s [%s, %s]" % (fmt(v * scale if v is not None else None), fmt(lo * scale if lo is not None else None),
+            low = fmt(lo * scale if lo is not None else None)
+            if lo is not None and lo < 0:
+                low = "**%s**" % low  # a positive quantity: Wald's symmetric interval crosses 0
+            cells.append("%s [%s, %s]" % (fmt(v * scale if v is not None else None), low,
                                           fmt(hi * scale if hi is not None else None)))
         out.append("| %s | %s | %s | %s | %s | %s |" % (r["file"], r["route"], res, fmt(r.get("process_s"), "%.2f"),
                                                         fmt(1e3 * inproc if inproc else None, "%.3g"), " | ".join(cells)))
@@ -102,14 +104,22 @@ def route_tables(figdir, rundir):
             "holds x <= %.4f only, so brentq stops (no sign change) on any file that reaches further into slip; "
             "a naive table taken down to kp = 1e-300 has %d of %d nodes with x = inf (K = ellipkm1(kp^2) = inf "
             "where kp^2 underflows: largest such kp %.3g). Both are pinned by `python_route.py self-test` "
-            "(ctest `python_route_self_test`)." % (pr["x_max_literal"], nt["infinite_x"], nt["nodes"],
+            "(ctest `python_route_self_test`). A lower interval end in bold is below 0 for a positive "
+            "quantity: lmfit's symmetric Wald interval of a barely determined eta crosses 0, where twistfit cuts it "
+            "at 0 (or reports eta at its bound with a one-sided interval)." % (pr["x_max_literal"], nt["infinite_x"], nt["nodes"],
                                                    nt["largest_kp_with_inf"] or float("nan")), "",
             "### Many files: one `twistfit batch` against one Python process looping over the same files", "",
-            "| files | twistfit batch --jobs 1 [s] | --jobs 2 [s] | Python loop, tabulated [s] | ratio (Python / twistfit, 1 job) |",
-            "| ---: | ---: | ---: | ---: | ---: |"]
+            "CPU time of the whole process (user + sys), wall time in brackets (the machine is shared: wall time "
+            "includes waiting for other jobs). twistfit: `twistfit batch DIR --a 5mm --jobs J --no-plots` (model "
+            "auto, reading and the results store included); Python: `python_route.py loop DIR` (tabulated route, "
+            "table built once per process).", "",
+            "| files | twistfit batch, 1 job: CPU [s] (wall) | 2 jobs: CPU (wall) | Python loop: CPU [s] (wall) | ratio Python / twistfit, CPU | Python fits converged |",
+            "| ---: | ---: | ---: | ---: | ---: | ---: |"]
     for b in batch:
-        out.append("| %d | %.2f | %.2f | %.1f | %.0f |" % (b["files"], b["twistfit_jobs1_s"], b["twistfit_jobs2_s"],
-                                                         b["python_s"], b["python_s"] / b["twistfit_jobs1_s"]))
+        out.append("| %d | %.2f (%.2f) | %.2f (%.2f) | %.1f (%.1f) | %.0f | %d of %d |" % (
+            b["files"], b["twistfit_jobs1_cpu_s"], b["twistfit_jobs1_wall_s"], b["twistfit_jobs2_cpu_s"],
+            b["twistfit_jobs2_wall_s"], b["python_cpu_s"], b["python_wall_s"], b["python_cpu_s"] / b["twistfit_jobs1_cpu_s"],
+            b["python"]["succeeded"], b["python"]["files"]))
     open(os.path.join(figdir, "python_route.md"), "w").write("\n".join(out) + "\n")
 
     # Chart: time per fit, per file and route (log scale), whole process and in-process.
@@ -125,21 +135,20 @@ def route_tables(figdir, rundir):
                 continue
             x0 = i + (j - 1) * 2.2 * width
             inproc = r.get("seconds")
-            if route == "twistfit" and f == pr["twistfit_in_process_file"]:
-                inproc = pr["twistfit_in_process_s"]
             if "error" in r:
                 ax.text(x0 + width / 2, 2e-4, "fails", rotation=90, ha="center", va="bottom", fontsize=8, color=colors[route])
             else:
-                ax.bar(x0, r["process_s"], width, color=colors[route], label=route + ", whole process" if i == 0 else None)
+                ax.bar(x0, r["process_s"], width, color=colors[route], label=route + ", whole process")
                 if inproc:
                     ax.bar(x0 + width, inproc, width, color=colors[route], alpha=0.45, hatch="//",
-                           label=route + ", in-process" if i == 0 or route == "twistfit" and f == pr["twistfit_in_process_file"] else None)
+                           label=route + ", in-process")
     ax.set_yscale("log")
-    ax.set_ylim(1e-4, None)
+    ax.set_ylim(1e-4, 300)  # room for the legend above the bars
     ax.set_xticks(range(len(files)))
     ax.set_xticklabels(files)
-    ax.set_ylabel("time per fit [s]")
-    ax.set_title("Time per fit: twistfit and the Python route (SciPy + lmfit) on the same files")
+    ax.set_ylabel("CPU time per fit [s]")
+    ax.set_title("CPU time per fit: twistfit and the Python route (SciPy + lmfit) on the same files\n"
+                 "(\"fails\": the literal route's brentq finds no root beyond x = 3.86)", fontsize=10)
     h, lab = ax.get_legend_handles_labels()
     uniq = dict(zip(lab, h))
     ax.legend(uniq.values(), uniq.keys(), fontsize=8, ncol=2)

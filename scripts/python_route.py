@@ -38,6 +38,7 @@ import math
 import os
 import random
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -288,13 +289,16 @@ def twistfit_in_process(twistfit, path, copies=40):
         src = os.path.join(d, "in")
         os.makedirs(src)
         for i in range(copies):
-            os.symlink(os.path.abspath(path), os.path.join(src, "c%03d.csv" % i))
+            shutil.copyfile(path, os.path.join(src, "c%03d.csv" % i))  # batch skips symlinks
         one = os.path.join(d, "one")
         os.makedirs(one)
-        os.symlink(os.path.abspath(path), os.path.join(one, "c000.csv"))
+        shutil.copyfile(path, os.path.join(one, "c000.csv"))
         args = ["--a", "5mm", "--model", "viscoelastic", "--jobs", "1", "--no-plots"]
-        c1, _, _ = run_timed([twistfit, "batch", one, "--out", os.path.join(d, "o1")] + args, 1)
-        cn, _, _ = run_timed([twistfit, "batch", src, "--out", os.path.join(d, "o")] + args, 1)
+        c1, _, p1 = run_timed([twistfit, "batch", one, "--out", os.path.join(d, "o1")] + args, 1)
+        cn, _, pn = run_timed([twistfit, "batch", src, "--out", os.path.join(d, "o")] + args, 1)
+        for p in (p1, pn):
+            if p.returncode != 0:
+                raise RuntimeError("twistfit batch failed (exit %d): %s" % (p.returncode, p.stderr.strip()[-500:]))
     return (cn - c1) / (copies - 1)  # the start-up (one batch of one file) taken out
 
 
@@ -306,6 +310,7 @@ def compare(outdir, twistfit):
     rows = []
     for path in files:
         tw = twistfit_fit(twistfit, path)
+        tw["seconds"] = twistfit_in_process(twistfit, path)
         rows.append(tw)
         for route in ("tabulated", "literal"):
             r = safe_fit(path, route, table)
@@ -316,9 +321,7 @@ def compare(outdir, twistfit):
             r["process_s"], r["process_wall_s"] = cpu, wall
             rows.append(r)
         print("python_route: %s done" % os.path.basename(path), file=sys.stderr)
-    in_proc = twistfit_in_process(twistfit, files[1])
-    return dict(rows=rows, table_build_s=table_s, naive_table=naive_table_report(), x_max_literal=X_MAX_LITERAL,
-                twistfit_in_process_s=in_proc, twistfit_in_process_file=os.path.basename(files[1]))
+    return dict(rows=rows, table_build_s=table_s, naive_table=naive_table_report(), x_max_literal=X_MAX_LITERAL)
 
 
 def loop(directory, route):

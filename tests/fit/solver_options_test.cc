@@ -9,6 +9,7 @@
 //    errors agree with the certified ones (central differences: ~1e-10 relative).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,26 @@ TEST_F(SolverOptions, EverySettingGetsCertifiedValues) {
               << name << " start " << start << ", " << s.name << ", sd b" << j + 1;
         }
       }
+  }
+}
+
+// Why the default trust region stays Levenberg-Marquardt (README "Speed against accuracy of
+// whole fits"): with dogleg, NIST MGH09, MGH10 and MGH17 from start 1 do not reach the certified
+// values (measured: iteration limit, a null direction, an asymptote), while LM (nist_test.cc)
+// does. Protects that such a failure is reported (a status other than ok), never a quiet answer.
+TEST_F(SolverOptions, DoglegFailsHonestlyOnHardNistProblems) {
+  for (const char* name : {"MGH09", "MGH10", "MGH17"}) {
+    const nist::NistProblem np = Read(name);
+    ASSERT_GT(np.n, 0);
+    FitOptions o = Options(kSettings[0]);
+    const FitResult lm = Fit(nist::MakeProblem(np, 1), o);
+    o.trust_region = TrustRegion::kDogleg;
+    const FitResult dl = Fit(nist::MakeProblem(np, 1), o);
+    EXPECT_EQ(lm.status, FitStatus::kOk) << name << ": " << lm.message;
+    double worst = 11;
+    for (int j = 0; j < np.p; ++j) worst = std::min(worst, Lre(dl.parameters[j].value, np.certified[j]));
+    if (dl.status == FitStatus::kOk) EXPECT_GE(worst, kMinParamLre) << name << ": dogleg ok but wrong";
+    EXPECT_NE(dl.status, FitStatus::kOk) << name << " (if dogleg now solves it, revisit the default)";
   }
 }
 
