@@ -28,6 +28,9 @@ if(TWISTFIT_WITH_BATCH)
   find_package(SQLite3 REQUIRED)
 endif()
 
+# Static archives of the dependencies where Debian ships them (start-up time; issue 14).
+include(cmake/StaticDeps.cmake)
+
 # One interface target carries the warning flags and build-wide options.
 add_library(twistfit_warnings INTERFACE)
 target_compile_options(twistfit_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

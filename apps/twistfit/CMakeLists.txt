@@ -29,3 +29,8 @@ if(TARGET twistfit::batch)
   target_sources(twistfit PRIVATE batch_report.cc batch_plot.cc)
 endif()
 target_compile_definitions(twistfit PRIVATE TWISTFIT_VERSION="${PROJECT_VERSION}")
+# Start-up (issue 14, cmake/StaticDeps.cmake): with the dependencies' static archives, the C++
+# runtime is linked in too, leaving the dynamic loader a handful of C libraries to map.
+if(TWISTFIT_STATIC_DEPS_ACTIVE)
+  target_link_options(twistfit PRIVATE -static-libstdc++ -static-libgcc)
+endif()

@@ -1,0 +1,86 @@
+# Start-up time (issue 14): link the static archives Debian ships for the dependencies instead
+# of their shared libraries. `twistfit --version` spent most of its 11-18 ms in the kernel and
+# the dynamic loader (28 shared libraries, 3061 relocations, 368 page faults); with the archives
+# it loads 6 (libc, libm, ld.so, libmetis, libunwind, liblzma: Debian ships no libmetis.a, and
+# its libunwind.a is not position-independent) and takes about 0.4x the CPU time.
+#
+# Included from the top-level CMakeLists.txt after find_package. It rewrites the imported
+# targets' locations (GSL, glog, gflags, SuiteSparse, CXSparse, SQLite) and Ceres's link
+# interface (LAPACK/BLAS from ATLAS), so every executable of the build (the tool, its tests and
+# benchmarks) links the same way; libstdc++ and libgcc are linked statically into the tool only
+# (apps/twistfit/CMakeLists.txt). Off under TWISTFIT_SANITIZE (ASan wants the shared runtime
+# libraries) and when any archive is missing: then nothing changes and a message says why.
+option(TWISTFIT_STATIC_DEPS "Link static archives of the dependencies where they exist (start-up time)" ON)
+set(TWISTFIT_STATIC_DEPS_ACTIVE OFF)
+if(NOT TWISTFIT_STATIC_DEPS OR TWISTFIT_SANITIZE)
+  return()
+endif()
+
+# name -> TWISTFIT_A_<name>: the archive's path, or NOTFOUND.
+set(_twistfit_archives gsl gslcblas glog gflags cholmod spqr amd camd ccolamd colamd suitesparseconfig cxsparse
+    lapack f77blas cblas atlas sqlite3)
+set(_missing "")
+foreach(name ${_twistfit_archives})
+  find_library(TWISTFIT_A_${name} NAMES lib${name}.a)
+  if(NOT TWISTFIT_A_${name})
+    list(APPEND _missing lib${name}.a)
+  endif()
+endforeach()
+# The Fortran runtime and OpenMP of the ATLAS archives come with the compiler.
+foreach(name gfortran quadmath gomp)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${name}.a OUTPUT_VARIABLE TWISTFIT_A_${name}
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT IS_ABSOLUTE "${TWISTFIT_A_${name}}")
+    list(APPEND _missing lib${name}.a)
+  endif()
+endforeach()
+find_library(TWISTFIT_SO_metis NAMES metis libmetis.so.5)  # Debian: no libmetis.so symlink without libmetis-dev
+find_library(TWISTFIT_SO_unwind NAMES unwind)
+foreach(t GSL::gsl GSL::gslcblas glog::glog gflags SuiteSparse::CHOLMOD SuiteSparse::SPQR CXSparse::CXSparse)
+  if(NOT TARGET ${t})
+    list(APPEND _missing "target ${t}")
+  endif()
+endforeach()
+if(NOT TWISTFIT_SO_metis OR NOT TWISTFIT_SO_unwind)
+  list(APPEND _missing "libmetis/libunwind")
+endif()
+if(_missing)
+  message(STATUS "twistfit: linking shared libraries (TWISTFIT_STATIC_DEPS: missing ${_missing})")
+  return()
+endif()
+
+# An imported target now names the archive, for every configuration.
+function(_twistfit_use_archive target archive)
+  set_property(TARGET ${target} PROPERTY IMPORTED_LOCATION ${archive})
+  foreach(cfg RELEASE DEBUG RELWITHDEBINFO MINSIZEREL NOCONFIG)
+    set_property(TARGET ${target} PROPERTY IMPORTED_LOCATION_${cfg} ${archive})
+  endforeach()
+  set_property(TARGET ${target} PROPERTY IMPORTED_NO_SONAME TRUE)
+endfunction()
+
+set(_blas ${TWISTFIT_A_lapack} ${TWISTFIT_A_f77blas} ${TWISTFIT_A_cblas} ${TWISTFIT_A_atlas} ${TWISTFIT_A_gfortran}
+    ${TWISTFIT_A_quadmath} ${TWISTFIT_A_gomp} Threads::Threads m)
+_twistfit_use_archive(GSL::gsl ${TWISTFIT_A_gsl})
+_twistfit_use_archive(GSL::gslcblas ${TWISTFIT_A_gslcblas})
+if(TARGET SQLite::SQLite3)  # the batch layer (TWISTFIT_WITH_BATCH)
+  _twistfit_use_archive(SQLite::SQLite3 ${TWISTFIT_A_sqlite3})
+  set_property(TARGET SQLite::SQLite3 APPEND PROPERTY INTERFACE_LINK_LIBRARIES Threads::Threads ${CMAKE_DL_LIBS} m)
+endif()
+_twistfit_use_archive(gflags ${TWISTFIT_A_gflags})
+set_property(TARGET gflags PROPERTY INTERFACE_LINK_LIBRARIES Threads::Threads)
+_twistfit_use_archive(glog::glog ${TWISTFIT_A_glog})
+set_property(TARGET glog::glog PROPERTY INTERFACE_LINK_LIBRARIES gflags ${TWISTFIT_SO_unwind})
+_twistfit_use_archive(SuiteSparse::CHOLMOD ${TWISTFIT_A_cholmod})
+set_property(TARGET SuiteSparse::CHOLMOD PROPERTY INTERFACE_LINK_LIBRARIES
+             ${TWISTFIT_A_amd} ${TWISTFIT_A_camd} ${TWISTFIT_A_ccolamd} ${TWISTFIT_A_colamd}
+             ${TWISTFIT_A_suitesparseconfig} ${TWISTFIT_SO_metis} ${_blas})
+_twistfit_use_archive(SuiteSparse::SPQR ${TWISTFIT_A_spqr})
+set_property(TARGET SuiteSparse::SPQR PROPERTY INTERFACE_LINK_LIBRARIES SuiteSparse::CHOLMOD ${_blas})
+_twistfit_use_archive(CXSparse::CXSparse ${TWISTFIT_A_cxsparse})
+# Ceres's own interface names the shared LAPACK/BLAS files: the ATLAS archives instead.
+get_target_property(_ceres_libs Ceres::ceres INTERFACE_LINK_LIBRARIES)
+list(FILTER _ceres_libs EXCLUDE REGEX "/lib(lapack|blas|f77blas|atlas)\\.so$")
+list(APPEND _ceres_libs ${_blas})
+set_property(TARGET Ceres::ceres PROPERTY INTERFACE_LINK_LIBRARIES "${_ceres_libs}")
+set(TWISTFIT_STATIC_DEPS_ACTIVE ON)
+message(STATUS "twistfit: linking the static archives of GSL, glog, gflags, SuiteSparse, ATLAS, SQLite")
