@@ -2,7 +2,7 @@
 // torque curve with 4 parameters: M(beta, omega) = m g(k beta / m) + c omega + d, i.e. an
 // elastic part saturating at the slip torque m with initial stiffness k, a viscous part c omega
 // and an offset d; g(z) = z / sqrt(1 + z^2) (~2 ns/point, close to the vectorised master curve
-// of docs/performance.md) or tanh (~14 ns/point, libm; the scalar end). Analytic Jacobian, one
+// of ../shared/docs/performance.md) or tanh (~14 ns/point, libm; the scalar end). Analytic Jacobian, one
 // cost function for all residuals (the fit layer's contract). Budgets (issue 4, portable
 // build): Wald <= 300 us median, profile <= 5 ms. BM_ModelEval gives the model's own cost per
 // evaluation; a fit makes ~8 of them (the start, SolverReport::residual_evaluations, the polish).

@@ -1,4 +1,4 @@
-// Reading speed of a large TRIOS text export (docs/performance.md "Reading exports"; the issue's
+// Reading speed of a large TRIOS text export (../shared/docs/performance.md "Reading exports"; the issue's
 // target is >= 200 MB/s). The benchmark writes its own synthetic file to /tmp once: raw-waveform
 // style stress-relaxation steps with the AR-G2 column set (Torque uN.m, Displacement rad,
 // Step time s, Temperature with the 32768 sentinel, Axial force N, Gap mm).

@@ -2,7 +2,7 @@
 """Generate the high-precision reference table of the torsion master curve.
 
     x(kp)  = 3/(4 pi) (K(m) - E(m)),              m = k^2 = 1 - kp^2   (seed Eq. 10)
-    f(kp)  = (4/pi) int_kp^1 t^2 E(1 - t^2) dt                          (docs/model.md)
+    f(kp)  = (4/pi) int_kp^1 t^2 E(1 - t^2) dt                          (../shared/docs/model.md)
     f'(x)  = (16/3) kp^3
     f''(x) = -(64 pi/3) kp^3 / E(m)
     cond   = 4 pi x / E(m)      condition number of the stiffness f'(x) with respect to x

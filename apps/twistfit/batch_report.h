@@ -11,7 +11,7 @@
 namespace twistfit::cli {
 
 // Writes DIR/summary.csv, summary.jsonl, groups.csv (batch/summary.h) and, with `plots`,
-// DIR/plots/GROUP.svg; prints the group table on stdout. Returns the exit code (docs/cli.md):
+// DIR/plots/GROUP.svg; prints the group table on stdout. Returns the exit code (../shared/docs/cli.md):
 // 0 when every sample is ok, 1 otherwise. *output_s (when given): seconds spent on the output.
 int FinishBatch(batch::Store& store, const std::string& out_dir, bool plots, double* output_s);
 

@@ -1,4 +1,4 @@
-// twistfit batch — many samples in one process, into a results store (docs/cli.md, "batch").
+// twistfit batch — many samples in one process, into a results store (../shared/docs/cli.md, "batch").
 #include <cstdio>
 #include <filesystem>
 #include <map>

@@ -1,4 +1,4 @@
-// twistfit convert FILE [--step N|NAME] [-o OUT.csv]: a tidy SI table (docs/cli.md "convert").
+// twistfit convert FILE [--step N|NAME] [-o OUT.csv]: a tidy SI table (../shared/docs/cli.md "convert").
 #include <cmath>
 #include <cstdio>
 #include <memory>

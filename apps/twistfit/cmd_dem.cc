@@ -1,4 +1,4 @@
-// twistfit dem — contact parameters for a DEM code from a fit (docs/cli.md, "dem").
+// twistfit dem — contact parameters for a DEM code from a fit (../shared/docs/cli.md, "dem").
 // Exit codes: 0 a law within the tolerance was exported; 1 the job ran but failed: the input's
 // status is not ok (nothing written, unless --force), or no law of the code is within the
 // tolerance (everything written, marked so); 2 bad usage or unreadable input.
@@ -10,6 +10,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "twistfit/common/error.h"
+#include "twistfit/common/names.h"
 #include "twistfit/dem/export.h"
 #include "twistfit/dem/source.h"
 
@@ -33,8 +34,9 @@ void CheckGiven(const DemOptions& o) {
     throw UsageError("--nu: Poisson's ratio is required: the fit gives the shear modulus G, a DEM code wants "
                      "Young's modulus E = 2 G (1 + nu) and the Hertz stiffness E/(1 - nu^2), and the torsion test "
                      "cannot tell nu (fruit flesh: 0.2-0.49); there is no safe default");
-  if (o.pair.empty() || !dem::PairKindFromName(o.pair))
-    throw UsageError("--pair identical|plate is required: the fit's G and eta are the pair's (1/G = 1/G1 + 1/G2), "
+  if (o.pair.empty() || !ValueOf<dem::PairKind>(dem::kPairKinds, o.pair))
+    throw UsageError("--pair " + JoinNames<dem::PairKind>(dem::kPairKinds, "|") +
+                     " is required: the fit's G and eta are the pair's (1/G = 1/G1 + 1/G2), "
                      "so the material's are 2 G for two identical fruits and G for a fruit on a rigid plate");
   if (!o.R.given()) throw UsageError("--R: the fruit's radius is required: the contact radius a grows with the normal force by Hertz, a = (3 P (R/2)/(4 E*))^(1/3)");
   if (o.P_range.empty()) throw UsageError("--P-range LO:HI is required: the scene's normal forces decide which twisting law is good enough");
@@ -65,7 +67,7 @@ int RunDem(const DemOptions& o) {
                  fit.source.c_str(), fit.status.c_str(), fit.reason.c_str());
     return 1;
   }
-  const dem::Export e = dem::MakeExport(fit, *dem::PairKindFromName(o.pair), nu, scene, o.code, TWISTFIT_VERSION);
+  const dem::Export e = dem::MakeExport(fit, *ValueOf<dem::PairKind>(dem::kPairKinds, o.pair), nu, scene, o.code, TWISTFIT_VERSION);
   const std::string text = dem::FindCode(o.code)->write(e);
   if (!o.json.empty()) WriteOutput(o.json, dem::ToJson(e));
   if (o.json == "-" && (o.output.empty() || o.output == "-")) std::fputs(text.c_str(), stderr);

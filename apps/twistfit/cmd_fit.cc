@@ -1,4 +1,4 @@
-// twistfit fit — contact parameters of one test (or several, jointly) (docs/cli.md, "fit").
+// twistfit fit — contact parameters of one test (or several, jointly) (../shared/docs/cli.md, "fit").
 #include <unistd.h>
 
 #include <cmath>
@@ -18,6 +18,7 @@
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/analysis/torsion_report.h"
 #include "twistfit/common/error.h"
+#include "twistfit/common/names.h"
 #include "twistfit/common/format.h"
 #include "twistfit/io/reader.h"
 
@@ -43,7 +44,7 @@ struct FitCliOptions {
   std::string delimiter, decimal;
 };
 
-// "NAME=VALUE" -> (name, SI value)
+// "NAME=VALUE" -> (NAME, VALUE), both as text (the caller parses VALUE with its unit)
 std::pair<std::string, std::string> SplitAssign(const std::string& text, const char* option) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -63,20 +64,20 @@ std::pair<double, double> ParseRange(const std::string& text, Dimension d, const
 
 analysis::HertzTie ParseHertz(const std::string& text) {
   analysis::HertzTie h;
-  bool haveR = false, haveNu = false;
+  bool haveR = false, haveModulus = false;  // the modulus: nu (E* from the fitted G) or Estar itself
   std::size_t start = 0;
   while (start < text.size()) {
     const auto comma = text.find(',', start);
     const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto [k, v] = SplitAssign(item, "hertz");
     if (k == "R") h.R = ParseQuantity(v, Dimension::kLength, "hertz R"), haveR = true;
-    else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), haveNu = true;
-    else if (k == "Estar") h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), haveNu = true;
+    else if (k == "nu") h.nu = ParseQuantity(v, Dimension::kDimensionless, "hertz nu"), haveModulus = true;
+    else if (k == "Estar") h.Estar = ParseQuantity(v, Dimension::kPressure, "hertz Estar"), haveModulus = true;
     else throw UsageError("--hertz: expected R=..., nu=... or Estar=..., found \"" + k + "\"");
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (!haveR || !haveNu || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
+  if (!haveR || !haveModulus || !(h.R > 0) || !(h.nu >= 0 && h.nu < 0.5))
     throw UsageError("--hertz: expected R=RADIUS,nu=POISSON or R=RADIUS,Estar=MODULUS with R > 0 and 0 <= nu < 0.5, found \"" +
                      text + "\"");
   return h;
@@ -105,24 +106,19 @@ analysis::Window ParseWindow(const std::string& text) {
 
 analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   analysis::TorsionFitOptions o;
-  const auto model = analysis::ModelChoiceFromString(c.model);
-  if (!model) throw UsageError("--model: expected auto, elastic or viscoelastic, found \"" + c.model + "\"");
-  o.model = *model;
-  const auto ci = fit::StringToIntervalMethod(c.ci);
-  if (!ci) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + c.ci + "\"");
-  o.engine.interval_method = *ci;
+  o.model = ParseName<analysis::ModelChoice>(analysis::kModelChoices, c.model, "model");
+  const auto ci = ParseName<fit::IntervalMethod>(fit::kIntervalMethods, c.ci, "ci");
+  o.engine.interval_method = ci;
   if (c.bootstrap != 0) {  // --bootstrap N: the replicate count, and bootstrap intervals
     if (c.bootstrap < 20) throw UsageError("--bootstrap: expected at least 20 replicates, found " + std::to_string(c.bootstrap));
-    if (c.ci_given && *ci != fit::IntervalMethod::kBootstrap)
+    if (c.ci_given && ci != fit::IntervalMethod::kBootstrap)
       throw UsageError("--bootstrap " + std::to_string(c.bootstrap) + " asks for bootstrap intervals, but --ci " + c.ci +
                        " for " + c.ci + " intervals: give one of the two (or --ci bootstrap)");
     o.engine.interval_method = fit::IntervalMethod::kBootstrap;
     o.engine.bootstrap_samples = c.bootstrap;
   }
   if (!c.evaluator.empty()) {
-    const auto ev = model::EvaluatorFromName(c.evaluator);
-    if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + c.evaluator + "\"");
-    o.evaluator = *ev;
+    o.evaluator = ParseName<model::Evaluator>(model::kEvaluators, c.evaluator, "evaluator");
   }
   if (c.starts < 1) throw UsageError("--starts: must be at least 1");
   o.engine.num_starts = c.starts;
@@ -169,9 +165,7 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
     analysis::ParameterSettingOf(o, k).lower = lo;
     analysis::ParameterSettingOf(o, k).upper = hi;
   }
-  const auto branch = analysis::BranchModeFromString(c.branch);
-  if (!branch) throw UsageError("--branch: expected auto, loading or unloading, found \"" + c.branch + "\"");
-  o.branch = *branch;
+  o.branch = ParseName<analysis::BranchMode>(analysis::kBranchModes, c.branch, "branch");
   if (!c.window.empty()) o.window = ParseWindow(c.window);
   if (c.torque_offset == "auto") {
     o.torque_offset = analysis::TorsionFitOptions::Offset::kAuto;
@@ -247,10 +241,12 @@ void SetupFit(CLI::App* sub, int* exit_code) {
   sub->add_option("--fix", opt->fix, "Hold a parameter: NAME=VALUE (repeatable)");
   sub->add_option("--bounds", opt->bounds, "Bounds of a parameter: NAME=LO:HI (repeatable)");
   sub->add_option("--start", opt->start, "Start value: NAME=VALUE (default: from the data)");
-  sub->add_option("--model", opt->model, "auto|elastic|viscoelastic")->capture_default_str();
-  sub->add_option("--ci", opt->ci, "Interval method: wald|profile|bootstrap")->capture_default_str();
+  sub->add_option("--model", opt->model, JoinNames<analysis::ModelChoice>(analysis::kModelChoices, "|"))->capture_default_str();
+  sub->add_option("--ci", opt->ci, "Interval method: " + JoinNames<fit::IntervalMethod>(fit::kIntervalMethods, "|"))
+      ->capture_default_str();
   sub->add_option("--level", opt->level, "Confidence level")->capture_default_str();
-  sub->add_option("--evaluator", opt->evaluator, "Force the master-curve evaluator: exact|fast|lubkin|series");
+  sub->add_option("--evaluator", opt->evaluator,
+                  "Force the master-curve evaluator: " + JoinNames<model::Evaluator>(model::kEvaluators, "|"));
   sub->add_option("--starts", opt->starts, "Number of solver starts (multi-start)")->capture_default_str();
   sub->add_option("--bootstrap", opt->bootstrap, "Bootstrap intervals from N replicates (implies --ci bootstrap; default 400)");
   sub->add_option("--seed", opt->seed, "Seed of multi-start and bootstrap")->capture_default_str();

@@ -1,4 +1,4 @@
-// twistfit inspect FILE [--json]: what the reader sees (docs/cli.md "inspect").
+// twistfit inspect FILE [--json]: what the reader sees (../shared/docs/cli.md "inspect").
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -168,7 +168,7 @@ int RunInspect(InspectOptions& o) {
     }
   }
   if (o.json) {
-    const auto& out = o.files.size() == 1 ? all.at(0) : all;  // one file: the object of docs/cli.md
+    const auto& out = o.files.size() == 1 ? all.at(0) : all;  // one file: the object of ../shared/docs/cli.md
     if (!all.empty()) WriteOutput("-", out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
   } else {
     WriteOutput("-", tables);

@@ -1,4 +1,4 @@
-// twistfit merge — the shard stores of one batch into one DIR (docs/cli.md, "batch").
+// twistfit merge — the shard stores of one batch into one DIR (../shared/docs/cli.md, "batch").
 #include <filesystem>
 #include <memory>
 #include <set>

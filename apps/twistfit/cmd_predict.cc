@@ -1,4 +1,4 @@
-// twistfit predict — the model on a grid of twist angles (docs/cli.md, "predict").
+// twistfit predict — the model on a grid of twist angles (../shared/docs/cli.md, "predict").
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -76,10 +76,7 @@ int RunPredict(const PredictOptions& o) {
   if (!(p.eta >= 0) || !std::isfinite(p.eta)) throw UsageError("--eta: must be >= 0 and finite");
   if (!(P >= 0) || !std::isfinite(P)) throw UsageError("--P: must be >= 0 and finite");
   if (!std::isfinite(omega)) throw UsageError("--omega: must be finite");
-  const auto ev = model::EvaluatorFromName(o.evaluator);
-  if (!ev)
-    throw UsageError("--evaluator: expected " + JoinNames<model::Evaluator>(model::kEvaluators, ", ", " or ") +
-                     ", found \"" + o.evaluator + "\"");
+  const auto ev = ParseName<model::Evaluator>(model::kEvaluators, o.evaluator, "evaluator");
   if (o.beta_range.empty() == o.beta_list.empty())
     throw UsageError("give exactly one of --beta LO:HI:N and --beta-list v1,v2,...");
   const std::vector<double> beta = o.beta_range.empty() ? ParseBetaList(o.beta_list) : ParseBetaRange(o.beta_range);
@@ -89,7 +86,7 @@ int RunPredict(const PredictOptions& o) {
   std::size_t invalid = 0;
   double first_invalid = NAN;
   for (const double b : beta) {
-    const model::Moment m = model::TwistMoment(p, P, b, omega, *ev);
+    const model::Moment m = model::TwistMoment(p, P, b, omega, ev);
     if (!m.valid && invalid++ == 0) first_invalid = b;
     for (const double v : {b, omega, m.total, m.elastic, m.viscous, m.stiffness}) {
       out += FormatDouble(v);
@@ -103,7 +100,7 @@ int RunPredict(const PredictOptions& o) {
                  "twistfit predict: warning: %zu of %zu points are outside the validity of the '%s' "
                  "evaluator (first at beta = %s rad)%s\n",
                  invalid, beta.size(), o.evaluator.c_str(), FormatDouble(first_invalid).c_str(),
-                 *ev == model::Evaluator::kSeries ? ": the two-term series has no stick radius beyond x = 33/128"
+                 ev == model::Evaluator::kSeries ? ": the two-term series has no stick radius beyond x = 33/128"
                                                   : ": the seed's route does not converge there");
   }
   WriteOutput(o.output, out);

@@ -1,4 +1,4 @@
-// twistfit slip — the friction coefficient from the full-slip torque (docs/cli.md, "slip";
+// twistfit slip — the friction coefficient from the full-slip torque (../shared/docs/cli.md, "slip";
 // the method: src/twistfit/analysis/slip.h).
 #include <unistd.h>
 

@@ -8,7 +8,7 @@
 namespace twistfit::cli {
 namespace {
 
-// Every command docs/cli.md names: one missing from the table is "not in this build".
+// Every command ../shared/docs/cli.md names: one missing from the table is "not in this build".
 constexpr std::string_view kDocumented[] = {"predict", "inspect", "convert", "fit", "slip", "batch", "merge", "dem"};
 
 const Command* Find(std::span<const Command> commands, std::string_view name) {

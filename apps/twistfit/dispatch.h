@@ -1,12 +1,12 @@
 // apps/twistfit/dispatch.h — from argv to one command of the table (commands.h).
 //
-// Contract of RunCommandLine (exit codes of docs/cli.md):
+// Contract of RunCommandLine (exit codes of ../shared/docs/cli.md):
 // - `twistfit` alone: the list of commands on stderr, exit 2 (a command is required);
 // - `twistfit help`, `twistfit --help`: the list on stdout, exit 0; `twistfit help CMD` and
 //   `twistfit CMD --help`: that command's options, exit 0; `--version` before or after a
 //   command: "twistfit VERSION", exit 0;
 // - an unknown command: "unknown command 'fitt'; did you mean 'fit'?" and the list, exit 2; a
-//   command documented in docs/cli.md but not in this build says so, exit 2;
+//   command documented in ../shared/docs/cli.md but not in this build says so, exit 2;
 // - CLI11's parse errors become plain sentences naming the option ("--json was given 2 times;
 //   give it once"), exit 2; errors thrown by a command print "twistfit: error: WHAT", exit 2;
 //   otherwise the command's own exit code.

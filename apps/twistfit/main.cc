@@ -1,6 +1,6 @@
 // twistfit — contact parameters of fruit from rotational rheometer logs.
 // Thin main: the table of commands; dispatch.cc parses, runs one and maps errors to exit codes
-// (docs/cli.md): 0 success, 1 the job ran but some of it failed, 2 bad usage or unreadable input.
+// (../shared/docs/cli.md): 0 success, 1 the job ran but some of it failed, 2 bad usage or unreadable input.
 #include "commands.h"
 #include "dispatch.h"
 #include "twistfit/common/heap.h"

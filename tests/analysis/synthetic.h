@@ -16,7 +16,7 @@
 
 namespace twistfit::testing {
 
-inline const model::Params kTruth{0.27, 3.42e6, 6658.0, 5e-3};  // seed Fig. 3 (docs/model.md)
+inline const model::Params kTruth{0.27, 3.42e6, 6658.0, 5e-3};  // seed Fig. 3 (../shared/docs/model.md)
 inline constexpr double kP = 20.05;
 
 // Constant-rate ramp from rest: beta = omega t, n points up to beta_max.
@@ -66,7 +66,7 @@ inline analysis::TorsionTest QuarterPeriod(const model::Params& p, double A, dou
 //
 // A scene is a twist history (time, beta, omega) plus a Scene (truth, load, noise, offsets):
 //   Synthesize(history, scene) -> TorsionTest
-// The moment along a history follows the Masing rule with the memory rule of docs/model.md
+// The moment along a history follows the Masing rule with the memory rule of ../shared/docs/model.md
 // (model::PredictHistory): virgin loading from rest, unloading/reloading from every turning point,
 // loops that close continue on the branch they interrupted.
 // =============================================================================================
@@ -161,7 +161,7 @@ struct Scene {
 // Data of a history. With constant P the moment is model::PredictHistory (Masing with memory).
 // With P_drift != 0 the history must be monotone loading from beta = 0 and the moment is the
 // loading curve at each point's own P (quasi-static: TwistMoment(P_i); the incremental
-// Mindlin-Deresiewicz history is outside the model, docs/model.md) — the data a constant-P fit
+// Mindlin-Deresiewicz history is outside the model, ../shared/docs/model.md) — the data a constant-P fit
 // cannot describe unless it uses the channel point by point.
 // Rows [keep_from, n) are returned (keep_from > 0: the recording starts later, e.g. at a turning
 // point); the noise is drawn for the kept rows only.

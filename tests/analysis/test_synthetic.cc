@@ -1,5 +1,5 @@
 // The scene generators of tests/analysis/synthetic.h (the stability map's and the regression
-// tests' data) against independent facts: the closed-form Masing rule of docs/model.md (computed
+// tests' data) against independent facts: the closed-form Masing rule of ../shared/docs/model.md (computed
 // here from TwistMoment, not from PredictHistory), the closed loop of a full cycle, the reach into
 // slip, the AR(1) noise's lag-1 autocorrelation, determinism in the seed, and the shape of each
 // wrong-physics scene. If a generator drifts, every map cell and regression test built on it lies.
@@ -26,7 +26,7 @@ TEST(Synthetic, RampReachesTheRequestedDimensionlessTwist) {
   EXPECT_DOUBLE_EQ(t.torque_Nm.back(), model::TwistMoment(kTruth, kP, t.beta_rad.back(), 0.05, model::Evaluator::kExact).total);
 }
 
-// docs/model.md: unloading from (beta*, M*) follows M* - 2 M_load((beta* - beta)/2), and the
+// ../shared/docs/model.md: unloading from (beta*, M*) follows M* - 2 M_load((beta* - beta)/2), and the
 // unloading branch from beta* meets the virgin curve at -beta* (moment -M*).
 TEST(Synthetic, UnloadingBranchFollowsTheMasingRuleFromItsTurningPoint) {
   Scene s;
@@ -87,7 +87,7 @@ TEST(Synthetic, OffsetDriftAndChannelSign) {
   const auto t = RampScene(s, 2, 0.05, 11);
   EXPECT_DOUBLE_EQ(t.P_N.front(), -kP);
   EXPECT_NEAR(t.P_N.back(), -1.2 * kP, 1e-12);
-  // At rest the moment is the viscous jump (16/3) eta omega a^3 (docs/model.md) plus the offset.
+  // At rest the moment is the viscous jump (16/3) eta omega a^3 (../shared/docs/model.md) plus the offset.
   EXPECT_NEAR(t.torque_Nm.front(), 1e-4 + 16.0 / 3 * kTruth.eta * 0.05 * std::pow(kTruth.a, 3), 1e-17);
   EXPECT_NEAR(t.torque_Nm.back(), 1e-4 + model::TwistMoment(kTruth, 1.2 * kP, t.beta_rad.back(), 0.05, model::Evaluator::kExact).total, 1e-15);
 }

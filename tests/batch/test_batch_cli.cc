@@ -1,4 +1,4 @@
-// Protects `twistfit batch` and `twistfit merge` end to end (docs/cli.md, batch), on TRIOS text
+// Protects `twistfit batch` and `twistfit merge` end to end (../shared/docs/cli.md, batch), on TRIOS text
 // exports generated here from the exact model (tests/analysis/synthetic.h):
 // - two groups plus broken files (empty, truncated, garbage, no torque column, a fit that does
 //   not converge): one row each in manifest order, the right status and message, exit 1; the
@@ -27,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "csv_cells.h"
 #include "run.h"
 #include "synthetic.h"
 
@@ -51,25 +52,7 @@ void WriteTrios(const fs::path& path, const analysis::TorsionTest& t, bool torqu
 
 std::string Slurp(const fs::path& p) { return ReadFile(p.string()); }
 
-std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) {  // cells with RFC 4180 quotes
-  std::vector<std::vector<std::string>> rows(1);
-  const std::string s = Slurp(p);
-  std::string cell;
-  bool q = false;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (q) {
-      if (c == '"' && i + 1 < s.size() && s[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') q = false;
-      else cell += c;
-    } else if (c == '"') q = true;
-    else if (c == ',') rows.back().push_back(cell), cell.clear();
-    else if (c == '\n') rows.back().push_back(cell), cell.clear(), rows.emplace_back();
-    else cell += c;
-  }
-  rows.pop_back();
-  return rows;
-}
+std::vector<std::vector<std::string>> ReadCsv(const fs::path& p) { return CsvCells(Slurp(p)); }
 
 // summary.csv as maps column -> cell, in row order.
 std::vector<std::map<std::string, std::string>> Rows(const fs::path& p) {

@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "csv_cells.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -107,32 +109,6 @@ inline int CompareJson(const GoldenJson& want, const GoldenJson& got,
     diffs->push_back(where + ": " + Brief(got) + ", golden " + Brief(want));
   }
   return static_cast<int>(diffs->size() - before);
-}
-
-// The cells of a CSV text, row by row ("a,\"b, c\"\n" -> {{"a", "b, c"}}).
-inline std::vector<std::vector<std::string>> CsvCells(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string cell;
-  bool quoted = false, pending = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cell += c;
-    } else if (c == '"') {
-      quoted = pending = true;
-    } else if (c == ',') {
-      row.push_back(std::move(cell)), cell.clear(), pending = true;
-    } else if (c == '\n') {
-      row.push_back(std::move(cell)), cell.clear(), rows.push_back(std::move(row)), row.clear(), pending = false;
-    } else if (c != '\r') {
-      cell += c, pending = true;
-    }
-  }
-  if (pending) row.push_back(std::move(cell)), rows.push_back(std::move(row));
-  return rows;
 }
 
 inline GoldenJson CsvCellValue(const std::string& s) {

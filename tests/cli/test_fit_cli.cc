@@ -1,6 +1,6 @@
 // `twistfit fit` through the built binary on the bundled examples (data/examples, made by
 // scripts/make_examples.py with the seed's Fig. 3 parameters: mu 0.27, G 3.42 MPa,
-// eta 6658 Pa s, a 5 mm, P 20.05 N): JSON keys of docs/cli.md, exit codes, exact messages.
+// eta 6658 Pa s, a 5 mm, P 20.05 N): JSON keys of ../shared/docs/cli.md, exit codes, exact messages.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -57,7 +57,7 @@ TEST(FitCli, JsonReportHasTheDocumentedKeysAndCoversTheTruth) {
 }
 
 TEST(FitCli, WithoutTheContactRadiusTheReportSaysWhatIsMissing) {
-  // Exit 1: a fit that ran with a status other than ok (docs/cli.md).
+  // Exit 1: a fit that ran with a status other than ok (../shared/docs/cli.md).
   const auto j = FitJson("'" + kSlow + "' --a-bounds 4mm:7mm", 1);
   EXPECT_EQ(j["status"], "not_identifiable");
   for (const char* k : {"mu", "G", "eta"}) {

@@ -1,4 +1,4 @@
-// What the `fit` report adds beyond the estimates (issue 9, item 10; docs/cli.md "fit"), through
+// What the `fit` report adds beyond the estimates (issue 9, item 10; ../shared/docs/cli.md "fit"), through
 // the built binary on the bundled examples (data/examples, made by scripts/make_examples.py:
 // P = 20.05 N with noise on the normal-force channel, omega 0.05 rad/s (slow) / 0.2 rad/s (fast)
 // in the velocity column). Protects:

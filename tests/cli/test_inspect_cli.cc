@@ -46,7 +46,7 @@ TEST(InspectCli, RangesAndDurationOfTheUsedChannels) {
   EXPECT_FALSE(Has(r.out, "[mN*m]")) << r.out;
   const auto j = nlohmann::json::parse(RunTwistfit("inspect " + Q(path) + " --json").out);
   EXPECT_EQ(j["steps"][0]["duration_s"], 2.0);
-  EXPECT_EQ(j["steps"][0]["columns"][2]["unit"], "mN*m");  // as the reader splits it off the name (docs/cli.md)
+  EXPECT_EQ(j["steps"][0]["columns"][2]["unit"], "mN*m");  // as the reader splits it off the name (../shared/docs/cli.md)
   EXPECT_EQ(j["steps"][0]["columns"][2]["unit_display"], "mN.m");
   EXPECT_EQ(j["steps"][0]["columns"][2]["range"][0], 0.001);
   EXPECT_EQ(j["steps"][0]["columns"][2]["range"][1], 0.005);
@@ -59,7 +59,7 @@ TEST(InspectCli, TriosHeaderMetadata) {
   const auto r = RunTwistfit("inspect " + Q(kArg2) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto m = nlohmann::json::parse(r.out)["metadata"];
-  // The header lines of the file (docs/formats.md 1a).
+  // The header lines of the file (../shared/docs/formats.md 1a).
   EXPECT_EQ(m["instrument"], "ARG2_11C4624");
   EXPECT_EQ(m["operator"], "Brice");
   EXPECT_EQ(m["date"], "27/07/2022");

@@ -1,4 +1,4 @@
-// `twistfit predict` driven through the built binary: the interface of docs/cli.md.
+// `twistfit predict` driven through the built binary: the interface of ../shared/docs/cli.md.
 #include <gtest/gtest.h>
 
 #include <charconv>
@@ -67,7 +67,7 @@ TEST(PredictCli, NumbersRoundTripToTheLibraryValues) {
 }
 
 TEST(PredictCli, UnitParametersGiveTheMasterCurve) {
-  // docs/cli.md: --mu 1 --G 1 --a 1 --P 1 gives the dimensionless curve, beta = x. Reference:
+  // ../shared/docs/cli.md: --mu 1 --G 1 --a 1 --P 1 gives the dimensionless curve, beta = x. Reference:
   // ../shared/reference/master_curve.csv (25 digits), row kp = 0.5. The printed x carries 25
   // digits; rounding it to double moves f by < 1 ulp (x f'/f < 1) and f', kp by < 3 ulp.
   for (const char* ev : {"exact", "fast"}) {

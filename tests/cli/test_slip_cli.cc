@@ -1,4 +1,4 @@
-// `twistfit slip` through the built binary: the JSON keys of docs/cli.md, exit codes (0 only for
+// `twistfit slip` through the built binary: the JSON keys of ../shared/docs/cli.md, exit codes (0 only for
 // ok, 1 for no_full_slip, 2 for bad input), the plot, on the TRIOS-text examples
 // (data/examples, scripts/make_examples.py: seed Fig. 3, mu 0.27, P 20.05 N, a 5 mm, ramps to
 // 0.3 rad = 4.8 twist scales, deep into slip) and a RheoCompass-layout file (tests/cli/data).

@@ -1,7 +1,7 @@
 // The command registry and the usage messages of the built binary (apps/twistfit/dispatch.cc):
 // unknown commands with a suggestion and the list, `help [CMD]`, `--version` after a command,
 // CLI11's parse errors rephrased as sentences naming the option, and the program name (not the
-// build path) in the usage line. Exact messages and exit codes (docs/cli.md: 2 = bad usage).
+// build path) in the usage line. Exact messages and exit codes (../shared/docs/cli.md: 2 = bad usage).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -38,7 +38,7 @@ TEST(UsageCli, UnknownCommandSuggestsTheNearestAndListsTheCommands) {
 }
 
 TEST(UsageCli, DocumentedCommandsMissingFromTheBuildSaySo) {
-  // Names in docs/cli.md: until a command's row is in the table it is "not in this build".
+  // Names in ../shared/docs/cli.md: until a command's row is in the table it is "not in this build".
   int missing = 0;
   for (const std::string name : {"slip", "batch", "merge", "dem"}) {
     if (RunTwistfit("help " + name).exit_code == 0) continue;  // built

@@ -1,5 +1,6 @@
 // Protects common/names.h: NameOf/ValueOf are inverse on a table and reject what is not in it;
-// JoinNames builds the lists of messages; SplitList keeps every item, empty ones included.
+// JoinNames builds the lists of messages, ParseName's error lists the table; SplitList keeps every
+// item, empty ones included.
 #include <gtest/gtest.h>
 
 #include <string_view>
@@ -29,6 +30,16 @@ TEST(Names, JoinForMessagesAndHelp) {
   EXPECT_EQ(JoinNames<Colour>(kColours, "|"), "red|green|blue");
   constexpr Named<Colour> one[] = {{Colour::kRed, "red"}};
   EXPECT_EQ(JoinNames<Colour>(one, ", ", " or "), "red");
+}
+
+TEST(Names, ParseNameOrAUsageErrorListingTheTable) {
+  EXPECT_EQ(ParseName<Colour>(kColours, "green", "colour"), Colour::kGreen);
+  try {
+    ParseName<Colour>(kColours, "Green", "colour");
+    ADD_FAILURE() << "no UsageError";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--colour: expected red, green or blue, found \"Green\"");
+  }
 }
 
 TEST(Names, SplitListKeepsEveryItem) {

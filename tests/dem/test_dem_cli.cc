@@ -1,4 +1,4 @@
-// `twistfit dem` through the built binary. Protects the interface of docs/cli.md ("dem"):
+// `twistfit dem` through the built binary. Protects the interface of ../shared/docs/cli.md ("dem"):
 // exit codes (0 within tolerance, 1 none within it or an input that is not ok, 2 bad usage
 // with the reason), the twistfit.dem/1 JSON keys, the LAMMPS fragment's named variables, the
 // batch-group input (mean, interval and between-fruit spread carried through the mapping).

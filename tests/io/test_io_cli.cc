@@ -1,4 +1,4 @@
-// The built binary: inspect/convert end to end, JSON keys of docs/cli.md, exit codes, error
+// The built binary: inspect/convert end to end, JSON keys of ../shared/docs/cli.md, exit codes, error
 // strings on stderr, and no output file left behind on failure.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Synthetic files for every layout of docs/formats.md that has no real sample here. Each file is
+// Synthetic files for every layout of ../shared/docs/formats.md that has no real sample here. Each file is
 // written by the test; expected values are the literals in the file, converted by hand.
 #include <gtest/gtest.h>
 
@@ -372,7 +372,7 @@ TEST(Velocity, LeastSquaresWindowIsExactForLinesAndCentredParabolas) {
 }
 
 TEST(PlainCsv, RheoPlusMeasPtsTableWithKeyLines) {
-  // R loader layout (docs/formats.md 2e): key lines, then "Meas. Pts." names, a units row that
+  // R loader layout (../shared/docs/formats.md 2e): key lines, then "Meas. Pts." names, a units row that
   // starts with a TAB, decimal comma.
   const Dataset ds = ReadBuffer(
       "Name:\tec_solution\nMeasuring Date/Time:\t1.1.2020\nNumber of Data Points:\t\t\t2\n\n"
@@ -406,7 +406,7 @@ TEST(TriosText, CrLfAndTrailingTabsAndEmptyUnits) {
 }
 
 TEST(RheoCompass, CommaAndSemicolonDelimitedVariants) {
-  // docs/formats.md 2d: "Interval and data points:,<i>,<n>" and ",,[s],..." comma CSV; snpl's ';'.
+  // ../shared/docs/formats.md 2d: "Interval and data points:,<i>,<n>" and ",,[s],..." comma CSV; snpl's ';'.
   const Dataset c = ReadBuffer(
       "Test:,T\nResult:,R\nInterval and data points:,1,2\nInterval data:,Point No.,Time,Torque\n,,,\n,,[s],[mN\xC2\xB7m]\n"
       ",1,0.5,2\n,2,1.5,4\n",

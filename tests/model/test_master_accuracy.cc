@@ -300,7 +300,7 @@ TEST(MasterAccuracy, SeriesErrorTableAndLimits) {
   }
   std::printf("series: f within %.0e relative up to x = %.6g, first worse at x = %.6g\n",
               kSeriesRel, last_good, first_bad);
-  // The plateau: 2/3 against 3 pi/16, 13 % high (docs/model.md).
+  // The plateau: 2/3 against 3 pi/16, 13 % high (../shared/docs/model.md).
   const MasterPoint p = EvaluateMaster(Evaluator::kSeries, 10.0);
   EXPECT_NEAR(p.f / kFullSlipF - 1, 2.0 / 3 / kFullSlipF - 1, 1e-15);
   EXPECT_GT(p.f / kFullSlipF - 1, 0.13);

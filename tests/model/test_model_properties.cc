@@ -104,8 +104,8 @@ INSTANTIATE_TEST_SUITE_P(AccurateEvaluators, EvaluatorProperties,
 
 TEST(EvaluatorNames, RoundTrip) {
   for (const Evaluator e : {Evaluator::kExact, Evaluator::kFast, Evaluator::kLubkin, Evaluator::kSeries})
-    EXPECT_EQ(EvaluatorFromName(EvaluatorName(e)), e);
-  EXPECT_FALSE(EvaluatorFromName("Exact").has_value());
+    EXPECT_EQ(ValueOf<Evaluator>(kEvaluators, EvaluatorName(e)), e);
+  EXPECT_FALSE(ValueOf<Evaluator>(kEvaluators, "Exact").has_value());
 }
 
 TEST(EllipticFromComplementaryModulus, KnownValues) {

@@ -1,6 +1,6 @@
 // twistfit/analysis/branches.h — a test's points, split into the branches of its twist history.
 //
-// A test is fitted as one twist history in time order (docs/model.md, Masing rule with memory):
+// A test is fitted as one twist history in time order (../shared/docs/model.md, Masing rule with memory):
 //   * the first branch is the virgin loading from rest at beta_0 = the first point's twist:
 //     M = M_load(beta - beta_0) (torsion.h), the first torque being the model's (a viscous jump);
 //   * every turning point the DATA show (a reversal of the twist, confirmed once the twist has

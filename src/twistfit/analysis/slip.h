@@ -1,6 +1,6 @@
 // twistfit/analysis/slip.h — the friction coefficient from the full-slip (sliding) torque.
 //
-// THE MEASUREMENT (seed Eq. 13, docs/model.md)
+// THE MEASUREMENT (seed Eq. 13, ../shared/docs/model.md)
 //   Two fruits (or a fruit and a plate) pressed together by P and twisted until they slide.
 //   In full slip the stick region has vanished and the moment is M_max = 3 pi mu P a/16, so
 //       mu = 16 M_slip / (3 pi P a)                     (model::MuFromSlipTorque)
@@ -173,7 +173,7 @@ struct SlipResult {
 // it cannot use (no torque, no normal force, a given window with < 5 points, P = 0).
 SlipResult SlipAnalysis(const std::vector<TorsionTest>& tests, const SlipOptions& options);
 
-// The JSON report of docs/cli.md ("schema": "twistfit.slip/1").
+// The JSON report of ../shared/docs/cli.md ("schema": "twistfit.slip/1").
 nlohmann::ordered_json ToJson(const SlipResult& r, const std::vector<std::string>& files);
 
 }  // namespace twistfit::analysis

@@ -1,4 +1,4 @@
-// The `slip` JSON report (docs/cli.md). Never NaN: an absent quantity is an absent key.
+// The `slip` JSON report (../shared/docs/cli.md). Never NaN: an absent quantity is an absent key.
 #include <cmath>
 #include <cstdio>
 
@@ -9,7 +9,7 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// "ci95" at 0.95, "ci90" at 0.9, "ci99.9" at 0.999 (docs/cli.md).
+// "ci95" at 0.95, "ci90" at 0.9, "ci99.9" at 0.999 (../shared/docs/cli.md).
 std::string CiKey(double level) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "ci%.10g", level * 100);

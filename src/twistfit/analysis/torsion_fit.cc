@@ -188,35 +188,10 @@ std::size_t PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>&
 
 }  // namespace
 
-const char* ToString(ModelChoice m) {
-  switch (m) {
-    case ModelChoice::kAuto: return "auto";
-    case ModelChoice::kElastic: return "elastic";
-    case ModelChoice::kViscoelastic: return "viscoelastic";
-  }
-  return "auto";
-}
+// The tables' names are string literals, so their views end in NUL.
+const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, m).data(); }
 
-std::optional<ModelChoice> ModelChoiceFromString(const std::string& s) {
-  for (const ModelChoice m : {ModelChoice::kAuto, ModelChoice::kElastic, ModelChoice::kViscoelastic})
-    if (s == ToString(m)) return m;
-  return std::nullopt;
-}
-
-const char* ToString(BranchMode m) {
-  switch (m) {
-    case BranchMode::kAuto: return "auto";
-    case BranchMode::kLoading: return "loading";
-    case BranchMode::kUnloading: return "unloading";
-  }
-  return "auto";
-}
-
-std::optional<BranchMode> BranchModeFromString(const std::string& s) {
-  for (const BranchMode m : {BranchMode::kAuto, BranchMode::kLoading, BranchMode::kUnloading})
-    if (s == ToString(m)) return m;
-  return std::nullopt;
-}
+const char* ToString(BranchMode m) { return NameOf<BranchMode>(kBranchModes, m).data(); }
 
 Bounds DefaultBounds(const std::string& name) {
   if (name == "mu") return {1e-3, 5};

@@ -21,7 +21,7 @@
 //   Several tests: parameters are shared unless listed in per_test (then one per test, named
 //   NAME_K, K = 1-based test number).
 //
-// IDENTIFIABILITY (docs/model.md)
+// IDENTIFIABILITY (../shared/docs/model.md)
 //   From one curve with P known only three combinations are determined: the slip torque
 //   M_max = 3 pi mu P a/16, the initial stiffness S0 = 16 G a^3/3 and the time constant eta/G.
 //   (mu/l, G/l^3, eta/l^3, l a) gives the same curve for every l. So when a is free with no
@@ -56,6 +56,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/common/names.h"
 #include "twistfit/fit/least_squares.h"
 #include "twistfit/model/master_curve.h"
 
@@ -77,8 +78,10 @@ struct TorsionTest {
 };
 
 enum class ModelChoice { kAuto, kElastic, kViscoelastic };
-const char* ToString(ModelChoice m);  // "auto", "elastic", "viscoelastic"
-std::optional<ModelChoice> ModelChoiceFromString(const std::string& s);
+// --model's names (common/names.h: ValueOf / ParseName / JoinNames on the table).
+inline constexpr Named<ModelChoice> kModelChoices[] = {
+    {ModelChoice::kAuto, "auto"}, {ModelChoice::kElastic, "elastic"}, {ModelChoice::kViscoelastic, "viscoelastic"}};
+const char* ToString(ModelChoice m);  // NameOf(kModelChoices, m)
 
 // Which part of a test's twist history is fitted (branches.h).
 enum class BranchMode {
@@ -86,8 +89,10 @@ enum class BranchMode {
   kLoading,    // the first monotone run only, a virgin loading from rest
   kUnloading,  // the first monotone run only, starting at a turning point (M* a nuisance parameter)
 };
-const char* ToString(BranchMode m);  // "auto", "loading", "unloading"
-std::optional<BranchMode> BranchModeFromString(const std::string& s);
+// --branch's names (common/names.h).
+inline constexpr Named<BranchMode> kBranchModes[] = {
+    {BranchMode::kAuto, "auto"}, {BranchMode::kLoading, "loading"}, {BranchMode::kUnloading, "unloading"}};
+const char* ToString(BranchMode m);  // NameOf(kBranchModes, m)
 
 // --window: the points whose time [s] (by_time) or twist [rad] lies in [lo, hi].
 struct Window {
@@ -176,7 +181,7 @@ struct TorsionFitResult {
   std::vector<double> fitted_torque;
   int restarts = 0;  // deterministic restarts tried after the data start (0: it looked right)
   LackOfFit lack_of_fit;  // the checks of lack_of_fit.h (zero when they could not run)
-  // Exit 0 (docs/cli.md): only `ok` is a result to use unattended.
+  // Exit 0 (../shared/docs/cli.md): only `ok` is a result to use unattended.
   bool usable() const { return status == "ok"; }
 };
 
@@ -184,7 +189,7 @@ struct TorsionFitResult {
 // tests with too few points; all numerical outcomes are in the result.
 TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& options);
 
-// The JSON report of docs/cli.md ("schema": "twistfit.fit/1").
+// The JSON report of ../shared/docs/cli.md ("schema": "twistfit.fit/1").
 nlohmann::ordered_json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files);
 
 }  // namespace twistfit::analysis

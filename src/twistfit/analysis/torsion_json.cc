@@ -1,4 +1,4 @@
-// The `fit` JSON report (docs/cli.md). Never NaN: an absent quantity is an absent key.
+// The `fit` JSON report (../shared/docs/cli.md). Never NaN: an absent quantity is an absent key.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -15,7 +15,7 @@ void PutIfFinite(Json& j, const char* key, double v) {
   if (std::isfinite(v)) j[key] = v;
 }
 
-// The interval key names its level (docs/cli.md): ci95, ci90, ci99.9.
+// The interval key names its level (../shared/docs/cli.md): ci95, ci90, ci99.9.
 std::string CiKey(double level) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "ci%.10g", std::round(level * 1e6) / 1e4);

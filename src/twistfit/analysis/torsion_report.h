@@ -1,4 +1,4 @@
-// twistfit/analysis/torsion_report.h — what the `fit` report adds to the result (docs/cli.md,
+// twistfit/analysis/torsion_report.h — what the `fit` report adds to the result (../shared/docs/cli.md,
 // "fit"): the correlation of the free parameters, the effective options and, per test, where
 // the data came from (provenance). Pure functions of their arguments.
 #pragma once

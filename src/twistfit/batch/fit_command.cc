@@ -1,6 +1,6 @@
 // The batch's `fit` command: read the export, build the tests (analysis/from_dataset.h), fit
 // (analysis::FitTorsion) and keep the JSON report (analysis::ToJson) with the summary fields
-// taken from it, so that the summary follows the report's contract (docs/cli.md, fit) and
+// taken from it, so that the summary follows the report's contract (../shared/docs/cli.md, fit) and
 // whatever statuses the fit gives.
 //
 // The option mapping is the batch's own thin copy of the fit command's (apps/twistfit/cmd_fit.cc):
@@ -16,6 +16,7 @@
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/batch/command.h"
 #include "twistfit/common/error.h"
+#include "twistfit/common/names.h"
 #include "twistfit/common/units.h"
 #include "twistfit/io/reader.h"
 
@@ -103,22 +104,14 @@ void ApplyOne(FitJob& j, const std::string& k, const std::string& v) {
   else if (k == "a_sd") o.a_prior_sd = Positive(v, Dimension::kLength, "a-sd");
   else if (k == "a_bounds") std::tie(o.a_min, o.a_max) = Range(v, Dimension::kLength, "a-bounds");
   else if (k == "hertz") o.hertz = Hertz(v);
-  else if (k == "model") {
-    const auto m = analysis::ModelChoiceFromString(v);
-    if (!m) throw UsageError("--model: expected auto, elastic or viscoelastic, found \"" + v + "\"");
-    o.model = *m;
-  } else if (k == "ci") {
-    const auto m = fit::StringToIntervalMethod(v);
-    if (!m) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + v + "\"");
-    o.engine.interval_method = *m;
-  } else if (k == "level") {
+  else if (k == "model") o.model = ParseName<analysis::ModelChoice>(analysis::kModelChoices, v, "model");
+  else if (k == "ci") o.engine.interval_method = ParseName<fit::IntervalMethod>(fit::kIntervalMethods, v, "ci");
+  else if (k == "level") {
     const double l = ParseQuantity(v, Dimension::kDimensionless, "level");
     if (!(l > 0 && l < 1)) throw UsageError("--level: must be in (0, 1), found \"" + v + "\"");
     o.engine.confidence_level = l;
   } else if (k == "evaluator") {
-    const auto ev = model::EvaluatorFromName(v);
-    if (!ev) throw UsageError("--evaluator: expected exact, fast, lubkin or series, found \"" + v + "\"");
-    o.evaluator = *ev;
+    o.evaluator = ParseName<model::Evaluator>(model::kEvaluators, v, "evaluator");
   } else if (k == "starts" || k == "seed") {
     char* end = nullptr;
     const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
@@ -192,10 +185,10 @@ class Fit final : public SampleCommand {
         {"a_sd", "Standard uncertainty of a (Gaussian prior)"},
         {"a_bounds", "Range of a, LO:HI (e.g. 4mm:7mm)"},
         {"hertz", "Tie a to the load by Hertz: R=RADIUS,Estar=MODULUS (or R=..,nu=..)"},
-        {"model", "auto|elastic|viscoelastic"},
-        {"ci", "Interval method: wald|profile|bootstrap"},
+        {"model", JoinNames<analysis::ModelChoice>(analysis::kModelChoices, "|")},
+        {"ci", "Interval method: " + JoinNames<fit::IntervalMethod>(fit::kIntervalMethods, "|")},
         {"level", "Confidence level (default 0.95)"},
-        {"evaluator", "Force the master-curve evaluator: exact|fast|lubkin|series"},
+        {"evaluator", "Force the master-curve evaluator: " + JoinNames<model::Evaluator>(model::kEvaluators, "|")},
         {"starts", "Number of solver starts (multi-start)"},
         {"seed", "Seed of multi-start and bootstrap"},
         {"fix", "Hold a parameter: NAME=VALUE", true},

@@ -16,7 +16,7 @@
 
 namespace twistfit::batch {
 
-// The per-sample quantities of summary.csv, in column order (docs/cli.md, batch).
+// The per-sample quantities of summary.csv, in column order (../shared/docs/cli.md, batch).
 inline constexpr std::array<const char*, 7> kQuantities = {
     "mu", "G", "eta", "a", "torque_max_Nm", "stiffness0_Nm_per_rad", "time_constant_s"};
 

@@ -4,8 +4,11 @@
 // listed in messages). NameOf(table, v) is the printed name ("?" for a value not in the table),
 // ValueOf(table, name) the parse (exact, case-sensitive match; nullopt otherwise), and
 // JoinNames(table, ", ", " or ") the list for messages ("exact, fast, lubkin or series") or
-// JoinNames(table, "|") for help texts ("exact|fast|lubkin|series"). So a parser, a printer and
-// the messages cannot disagree.
+// JoinNames(table, "|") for help texts ("exact|fast|lubkin|series"). ParseName(table, text,
+// "evaluator") is ValueOf for an option's value: the value, or UsageError "--evaluator: expected
+// exact, fast, lubkin or series, found \"x\"". So a parser, a printer and the messages cannot
+// disagree; a registry's header declares only its table (and a printer if it likes), no parser
+// of its own.
 // SplitList("a,b,,c") = {"a", "b", "", "c"}: every item, empty ones included (the caller says
 // what an empty item means); SplitList("") = {""}. Views into `text`.
 #pragma once
@@ -15,6 +18,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "twistfit/common/error.h"
 
 namespace twistfit {
 
@@ -48,6 +53,14 @@ std::string JoinNames(std::span<const Named<E>> table, std::string_view sep,
     out += table[i].name;
   }
   return out;
+}
+
+// The value named `text`; else UsageError "--OPTION: expected a, b or c, found \"text\"".
+template <class E>
+E ParseName(std::span<const Named<E>> table, std::string_view text, std::string_view option) {
+  if (const auto v = ValueOf<E>(table, text)) return *v;
+  throw UsageError("--" + std::string(option) + ": expected " + JoinNames<E>(table, ", ", " or ") + ", found \"" +
+                   std::string(text) + "\"");
 }
 
 std::vector<std::string_view> SplitList(std::string_view text, char sep = ',');

@@ -1,4 +1,4 @@
-// The twistfit.dem/1 JSON (docs/cli.md "dem"). Numbers are shortest round-trip doubles
+// The twistfit.dem/1 JSON (../shared/docs/cli.md "dem"). Numbers are shortest round-trip doubles
 // (nlohmann prints doubles that way).
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,7 @@
 // The chosen law is the simplest (twist_laws.h order) of the laws the code has that is within
 // the scene's tolerance. When none is, status is "no_law_within_tolerance", the law with the
 // smallest error among the code's own is written anyway (marked so in the output and the JSON),
-// and the command exits 1 (docs/cli.md: the job ran but failed).
+// and the command exits 1 (../shared/docs/cli.md: the job ran but failed).
 // Codes and the laws they have (LAMMPS 29 Sep 2021 pair granular; LIGGGHTS-PUBLIC 3.x;
 // Yade 2023.02; EDEM built-in models):
 //   lammps    none, sds, marshall   an `include`-able fragment: pair_style granular + pair_coeff
@@ -57,7 +57,7 @@ std::string KnownCodes();  // "lammps, liggghts, yade, edem"
 Export MakeExport(const PairFit& fit, PairKind pair, double nu, const Scene& scene, const std::string& code,
                   const std::string& version);
 
-// The JSON (schema twistfit.dem/1, docs/cli.md "dem").
+// The JSON (schema twistfit.dem/1, ../shared/docs/cli.md "dem").
 std::string ToJson(const Export& e);
 
 // The error report every writer carries, each line prefixed with `comment` ("# ", "// ").

@@ -16,13 +16,7 @@ Estimate Estimate::Scaled(double factor) const {
   return e;
 }
 
-const char* PairKindName(PairKind k) { return k == PairKind::kIdentical ? "identical" : "plate"; }
-
-std::optional<PairKind> PairKindFromName(const std::string& name) {
-  if (name == "identical") return PairKind::kIdentical;
-  if (name == "plate") return PairKind::kPlate;
-  return std::nullopt;
-}
+const char* PairKindName(PairKind k) { return NameOf<PairKind>(kPairKinds, k).data(); }  // literals: NUL-terminated
 
 Material MapMaterial(const PairFit& fit, PairKind pair, double nu) {
   if (!(nu >= 0 && nu < 0.5))
@@ -32,7 +26,7 @@ Material MapMaterial(const PairFit& fit, PairKind pair, double nu) {
   if (!(fit.mu.value > 0) || !std::isfinite(fit.mu.value))
     throw UsageError("the fit's mu must be positive and finite, found " + FormatDouble(fit.mu.value));
   // Two identical bodies in series: 1/G = 2/G_material, so G_material = 2 G; a rigid plate adds
-  // nothing: G_material = G. The viscosities combine the same way (docs/model.md).
+  // nothing: G_material = G. The viscosities combine the same way (../shared/docs/model.md).
   const double body = pair == PairKind::kIdentical ? 2.0 : 1.0;
   Material m;
   m.nu = nu;

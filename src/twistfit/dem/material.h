@@ -1,6 +1,6 @@
 // twistfit/dem/material.h — material parameters of one fruit from a fit of a pair.
 //
-// The fit's G and eta are the pair's effective values, 1/G = 1/G1 + 1/G2 (docs/model.md,
+// The fit's G and eta are the pair's effective values, 1/G = 1/G1 + 1/G2 (../shared/docs/model.md,
 // Conventions). A DEM code wants each body's own material:
 //   two identical fruits (--pair identical):  G_material = 2 G,  eta_material = 2 eta
 //   fruit on a rigid plate (--pair plate):    G_material = G,    eta_material = eta
@@ -12,6 +12,8 @@
 
 #include <optional>
 #include <string>
+
+#include "twistfit/common/names.h"
 
 namespace twistfit::dem {
 
@@ -36,8 +38,9 @@ struct PairFit {
 };
 
 enum class PairKind { kIdentical, kPlate };
-const char* PairKindName(PairKind k);
-std::optional<PairKind> PairKindFromName(const std::string& name);
+// --pair's names (common/names.h: ValueOf / ParseName / JoinNames on the table).
+inline constexpr Named<PairKind> kPairKinds[] = {{PairKind::kIdentical, "identical"}, {PairKind::kPlate, "plate"}};
+const char* PairKindName(PairKind k);  // NameOf(kPairKinds, k)
 
 struct Material {
   Estimate G;    // G_material [Pa]

@@ -75,9 +75,6 @@ const char* ToString(BoundSide b) {
   }
   return "?";
 }
-std::optional<IntervalMethod> StringToIntervalMethod(const std::string& s) {
-  return ValueOf<IntervalMethod>(kIntervalMethods, s);
-}
 
 const ParameterResult& FitResult::parameter(const std::string& name) const {
   for (const auto& q : parameters)

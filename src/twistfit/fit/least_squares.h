@@ -164,8 +164,8 @@ struct Problem {
 };
 
 enum class IntervalMethod { kWald, kProfile, kBootstrap };
-// The registry of interval methods (common/names.h), shared by ToString, StringToIntervalMethod
-// and the CLI's messages.
+// The registry of interval methods (common/names.h), shared by ToString, the parsers (ValueOf,
+// ParseName) and the CLI's messages.
 inline constexpr Named<IntervalMethod> kIntervalMethods[] = {{IntervalMethod::kWald, "wald"},
                                                              {IntervalMethod::kProfile, "profile"},
                                                              {IntervalMethod::kBootstrap, "bootstrap"}};
@@ -331,7 +331,7 @@ const char* ToString(ParameterStatus s);   // "free", "fixed", "at_bound", "prio
 const char* ToString(IntervalKind k);      // "none", "wald", "profile", "bootstrap_residual", ...
 const char* ToString(IntervalMethod m);    // "wald", "profile", "bootstrap" (kIntervalMethods)
 const char* ToString(BoundSide b);         // "none", "lower", "upper"
-std::optional<IntervalMethod> StringToIntervalMethod(const std::string& s);
+// Parsing an interval method: ValueOf / ParseName on kIntervalMethods (common/names.h).
 
 // Residual diagnostics as used by Fit (exposed for the CLI and for tests).
 // Pairs straddling a segment start are left out. Return 0 for fewer than 2 residuals.

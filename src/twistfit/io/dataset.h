@@ -6,7 +6,7 @@
 //   (never 0). Values are SI: s, rad, rad/s, N.m, N.
 // - `angular_velocity_derived` is true when the file had no velocity channel and it was derived
 //   from angle and time (the method is named in `warnings`).
-// - Steps are numbered from 1 in file order (docs/cli.md, inspect).
+// - Steps are numbered from 1 in file order (../shared/docs/cli.md, inspect).
 #pragma once
 
 #include <cstdint>

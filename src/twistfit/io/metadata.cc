@@ -1,5 +1,5 @@
 // Header facts of the exports (Dataset::metadata), vendor spellings -> the standard keys of
-// dataset.h (docs/formats.md: TRIOS 1a/1c header lines, RheoCompass "Project:"/"Test:", RheoWin's
+// dataset.h (../shared/docs/formats.md: TRIOS 1a/1c header lines, RheoCompass "Project:"/"Test:", RheoWin's
 // four header lines).
 #include <string>
 

@@ -6,7 +6,7 @@
 // (LINE is the 1-based physical line, COL the 1-based field index). A UsageError is thrown for
 // a bad option value (an unknown --format, an ambiguous --torque-column).
 //
-// Formats (docs/formats.md), auto-detected unless ReadOptions::format is set:
+// Formats (../shared/docs/formats.md), auto-detected unless ReadOptions::format is set:
 //   trios-text, trios-csv, trios-lims, rheocompass, rspace, rheowin, csv.
 // Encodings: UTF-8 (with or without BOM), UTF-16LE/BE (BOM, or NULs in every other byte),
 // cp1252/Latin-1 when the first 64 KiB are not valid UTF-8. Line ends \n, \r\n and lone \r.

@@ -22,10 +22,6 @@ MasterPoint EvaluateNonNegative(Evaluator e, double x) {
 
 std::string_view EvaluatorName(Evaluator e) { return NameOf<Evaluator>(kEvaluators, e); }
 
-std::optional<Evaluator> EvaluatorFromName(std::string_view name) {
-  return ValueOf<Evaluator>(kEvaluators, name);
-}
-
 MasterPoint EvaluateMaster(Evaluator e, double x) {
   // The series saturates at 2/3 (and is outside its validity there); the others reach 3 pi/16.
   const MasterPoint at_inf = e == Evaluator::kSeries ? MasterPoint{2.0 / 3, 0, 0, 0, false}

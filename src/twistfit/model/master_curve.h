@@ -49,9 +49,8 @@ inline constexpr Named<Evaluator> kEvaluators[] = {
     {Evaluator::kExact, "exact"}, {Evaluator::kFast, "fast"},
     {Evaluator::kLubkin, "lubkin"}, {Evaluator::kSeries, "series"}};
 
-// "exact", "fast", "lubkin", "series" (NameOf / ValueOf on kEvaluators).
+// "exact", "fast", "lubkin", "series": NameOf(kEvaluators, e). Parse with ValueOf / ParseName.
 std::string_view EvaluatorName(Evaluator e);
-std::optional<Evaluator> EvaluatorFromName(std::string_view name);
 // The default: the most accurate of the fast ones.
 inline constexpr Evaluator kDefaultEvaluator = Evaluator::kFast;
 
