@@ -11,6 +11,7 @@
 // every `ok` without a warning is a silent wrong answer.
 #pragma once
 
+#include <algorithm>
 #include <cstdio>
 #include <functional>
 #include <string>
@@ -39,8 +40,14 @@ inline constexpr double kOmega = 0.2;         // rad/s, ramp rate of the base sc
 inline constexpr double kXmax = 4.75;         // beta_max = 0.3 rad
 inline constexpr double kNoiseFrac = 0.015;   // of the plateau
 
+// Points at rest before the twist (what a rheometer records before the motion; the torque zero
+// offset is told apart from the viscous jump there, torsion_fit.h): 20 of the 300 moving points.
+inline constexpr int kRestPoints = 20;
+inline int RestPointsFor(int n) { return std::max(3, n * kRestPoints / kPoints); }
+
 inline ts::Scene BaseScene(unsigned seed, double noise_frac = kNoiseFrac, double rho = 0) {
   ts::Scene s;
+  s.rest_points = kRestPoints;
   s.sigma = noise_frac * ts::Plateau();
   s.rho = rho;
   s.seed = seed;
@@ -95,10 +102,14 @@ inline void FactorCells(std::vector<Cell>* out) {
     out->push_back(MakeCell("viscous share", "ramp omega " + Num(w) + " rad/s", T,
                             [w](const ts::Scene& s) { return ts::RampScene(s, kXmax, w, kPoints); }));
   for (int n : {10, 20, 50, 1000})
-    out->push_back(MakeCell("points", "ramp n " + std::to_string(n), T,
-                            [n](const ts::Scene& s) { return ts::RampScene(s, kXmax, kOmega, n); }));
-  out->push_back(MakeCell("points", "quarter osc. n 10", T,
-                          [](const ts::Scene& s) { return ts::QuarterScene(s, kXmax, 1.0, 10); }));
+    out->push_back(MakeCell("points", "ramp n " + std::to_string(n), T, [n](ts::Scene s) {
+      s.rest_points = RestPointsFor(n);
+      return ts::RampScene(s, kXmax, kOmega, n);
+    }));
+  out->push_back(MakeCell("points", "quarter osc. n 10", T, [](ts::Scene s) {
+    s.rest_points = RestPointsFor(10);
+    return ts::QuarterScene(s, kXmax, 1.0, 10);
+  }));
 }
 
 inline void StartCells(std::vector<Cell>* out) {
@@ -153,6 +164,20 @@ inline void DataCells(std::vector<Cell>* out) {
       return BaseRamp(s);
     }));
   }
+  // The same offsets on records that start with the motion (no rest): the offset cannot be told
+  // from the viscous jump there; the fit must say so.
+  for (double f : {0.0, 0.01, 0.05}) {
+    out->push_back(MakeCell("torque offset", "ramp offset " + Num(100 * f) + " %, no rest", T, [f, Mp](ts::Scene s) {
+      s.torque_offset = f * Mp;
+      s.rest_points = 0;
+      return BaseRamp(s);
+    }));
+  }
+  out->push_back(MakeCell("torque offset", "quarter osc. offset 1 %, no rest", T, [Mp](ts::Scene s) {
+    s.torque_offset = 0.01 * Mp;
+    s.rest_points = 0;
+    return ts::QuarterScene(s, kXmax, 1.0, kPoints);
+  }));
   for (double f : {-0.05, -0.08})
     out->push_back(MakeCell("torque offset", "static ramp offset " + Num(100 * f) + " %", T, [f, Mp](ts::Scene s) {
       s.torque_offset = f * Mp;

@@ -33,7 +33,7 @@ struct FitCliOptions {
   std::string a_bounds, hertz;
   std::vector<std::string> fix, bounds, start;
   std::string model = "auto", ci = "wald", evaluator, json, plot, shared;
-  std::string branch = "auto", window, torque_offset = "none";
+  std::string branch = "auto", window, torque_offset = "auto";
   int starts = 1;
   int bootstrap = 0;  // replicates; 0 = the engine's default
   bool ci_given = false;
@@ -173,9 +173,9 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   if (!branch) throw UsageError("--branch: expected auto, loading or unloading, found \"" + c.branch + "\"");
   o.branch = *branch;
   if (!c.window.empty()) o.window = ParseWindow(c.window);
-  if (c.torque_offset == "auto") {
-    o.torque_offset = analysis::TorsionFitOptions::Offset::kAuto;
-  } else if (c.torque_offset != "none") {
+  if (c.torque_offset == "none") {
+    o.torque_offset = analysis::TorsionFitOptions::Offset::kNone;
+  } else if (c.torque_offset != "auto") {
     o.torque_offset = analysis::TorsionFitOptions::Offset::kFixed;
     o.torque_offset_value = ParseQuantity(c.torque_offset, Dimension::kTorque, "torque-offset");
   }
@@ -259,7 +259,7 @@ void SetupFit(CLI::App* sub, int* exit_code) {
                   "unloading (the first run, starting at a turning point)")
       ->capture_default_str();
   sub->add_option("--torque-offset", opt->torque_offset,
-                  "Torque zero offset: none | auto (fitted when it lowers AICc by more than 2) | a value (0.1mN.m)")
+                  "Torque zero offset: auto (fitted where rest points, a static test or a turning point determine it; else 0 and a warning) | none (the torque was zeroed) | a value (0.1mN.m)")
       ->capture_default_str();
   sub->add_option("--window", opt->window, "Fit only the points in a time (2s:30s) or twist (0rad:0.3rad) range");
   sub->add_option("--shared", opt->shared, "Joint fit: parameters shared by all files (the rest per file)");

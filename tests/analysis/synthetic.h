@@ -155,6 +155,11 @@ struct Scene {
   double torque_offset = 0;    // added to every recorded torque: rheometer zero offset [N.m]
   double P_drift = 0;          // true P changes linearly with the point index to P (1 + P_drift) at the end
   double P_channel_factor = 1; // recorded normal-force channel = factor * true P (-1: compression-sign convention)
+  // Points recorded at rest before the twist starts (beta = the first twist, omega = 0, spaced
+  // like the first two points of the history): what a rheometer logs before the motion, and the
+  // only part of a constant-rate test that shows the torque zero offset apart from the viscous
+  // jump (torsion_fit.h). 0: the record starts with the motion.
+  int rest_points = 0;
   unsigned seed = 1;
 };
 
@@ -165,8 +170,14 @@ struct Scene {
 // cannot describe unless it uses the channel point by point.
 // Rows [keep_from, n) are returned (keep_from > 0: the recording starts later, e.g. at a turning
 // point); the noise is drawn for the kept rows only.
-inline analysis::TorsionTest Synthesize(const History& h, const Scene& s, const std::string& source = "synthetic",
+inline analysis::TorsionTest Synthesize(const History& motion, const Scene& s, const std::string& source = "synthetic",
                                         std::size_t keep_from = 0) {
+  History h;
+  if (s.rest_points > 0 && keep_from == 0 && motion.size() > 1) {  // the rest before the motion
+    const double dt = motion.time_s[1] - motion.time_s[0];
+    for (int k = s.rest_points; k > 0; --k) h.Add(motion.time_s[0] - k * dt, motion.beta_rad[0], 0.0);
+  }
+  for (std::size_t i = 0; i < motion.size(); ++i) h.Add(motion.time_s[i], motion.beta_rad[i], motion.omega_rad_s[i]);
   const std::size_t n = h.size();
   std::vector<double> P(n, s.P);
   for (std::size_t i = 0; i < n && n > 1; ++i) P[i] = s.P * (1 + s.P_drift * static_cast<double>(i) / static_cast<double>(n - 1));

@@ -30,6 +30,13 @@ Scene Base(unsigned seed, double noise_frac = 0.015) {
   return s;
 }
 TorsionTest BaseRamp(const Scene& s) { return RampScene(s, 4.75, 0.2, 300); }  // 0.2 rad/s to 0.3 rad
+// A record as a rheometer writes it: 20 points at rest before the twist starts (the map's base
+// scene, apps/studies/stability_cells.h). Only there is the torque zero offset told apart from the
+// viscous jump; a record that starts with the motion gets the warning that it is not.
+Scene Rest(Scene s, int points = 20) {
+  s.rest_points = points;
+  return s;
+}
 
 TorsionFitOptions CliDefaults() {
   TorsionFitOptions o;
@@ -50,14 +57,23 @@ TorsionFitResult ExpectHonest(const TorsionTest& t, const std::string& what, boo
   return r;
 }
 
-// What works today and must keep working: the clean tests stay ok without warnings and right
+// A warning that names the cause (not any warning: the offset's own warning on a record without
+// rest must not stand in for another check).
+bool Says(const TorsionFitResult& r, const std::string& needle) {
+  for (const auto& w : r.warnings)
+    if (w.find(needle) != std::string::npos) return true;
+  return false;
+}
+
+// What works today and must keep working: the clean tests (recorded with their rest before the
+// twist; the unloading branch starts at its turning point) stay ok without warnings and right
 // (seeds 1-5 of each), a P drift of 20 % read from the channel point by point is fitted right,
 // and a start 100x off on a ramp finds the truth.
 TEST(StabilityRegression, CleanTestsStayQuietlyOkAndRight) {
   for (unsigned seed = 1; seed <= 5; ++seed) {
-    Scene ar = Base(seed);
+    Scene ar = Rest(Base(seed));
     ar.rho = 0.9;
-    const TorsionTest tests[4] = {BaseRamp(Base(seed)), QuarterScene(Base(seed), 4.75, 1.0, 300),
+    const TorsionTest tests[4] = {BaseRamp(Rest(Base(seed))), QuarterScene(Rest(Base(seed)), 4.75, 1.0, 300),
                                   UnloadingScene(Base(seed), 3.0, 1.0, 300), BaseRamp(ar)};
     for (const auto& t : tests) {
       // A record that starts at a turning point is said so (--branch unloading): Masing is
@@ -115,6 +131,112 @@ TEST(StabilityRegression, LoadAndRowOrderContradictionsAreNotOk) {
   ExpectHonest(ReversedRows(BaseRamp(Base(11))), "rows last-first");
 }
 
+// §1: a loading ramp whose first torque is off zero (a zero offset of -5 % of the plateau on a
+// static ramp) was read as a Masing branch with mu halved. Masing applies only at a turning
+// point of the data, never from an offset.
+TEST(StabilityRegression, OffsetNeverMakesAMasingBranch) {
+  for (unsigned seed : {297417508u, 391525842u, 1151040729u}) {
+    Scene s = Base(seed);
+    s.torque_offset = -0.05 * Plateau();
+    const auto r = ExpectHonest(RampScene(s, 4.75, 0.0, 300), "static ramp offset -5 % seed " + std::to_string(seed));
+    ASSERT_EQ(r.branches.size(), 1u);
+    EXPECT_EQ(r.branches[0].kind, "virgin") << seed;
+  }
+}
+
+// §1: with noise of 10 % of the plateau the first torque is off zero by chance: Masing, mu halved.
+TEST(StabilityRegression, NoiseNeverMakesAMasingBranch) {
+  for (unsigned seed : {3984414595u, 1181625882u, 2700655656u}) {
+    const auto r = ExpectHonest(BaseRamp(Base(seed, 0.10)), "ramp sigma 10 % seed " + std::to_string(seed));
+    ASSERT_EQ(r.branches.size(), 1u);
+    EXPECT_EQ(r.branches[0].kind, "virgin") << seed;
+  }
+}
+
+// §2: a viscous jump about the plateau (omega 3.6 rad/s) sent the single start into a local
+// minimum (G 32x low, tight intervals, no warning).
+TEST(StabilityRegression, ViscousJumpLocalMinimumIsNotOk) {
+  for (unsigned seed : {1565057065u, 2371626119u, 1302935039u})
+    ExpectHonest(RampScene(Base(seed), 4.75, 3.6, 300), "ramp omega 3.6 seed " + std::to_string(seed));
+}
+
+// §3: a torque zero offset of 1-5 % of the plateau went straight into mu (coverage of mu 0 %).
+// Recorded with its rest before the twist (the map's scene), the offset is fitted as
+// `torque_offset` with an interval that holds the truth, and mu is right. A record that starts
+// with the motion cannot tell the offset from the viscous jump (torsion_fit.h): there the fit
+// must say that the offset goes into mu. (Changed from t8map's version, which used records
+// without rest only: those cannot be told from a clean record, see the report of t8.)
+TEST(StabilityRegression, TorqueOffsetDoesNotGoIntoMu) {
+  struct C {
+    double frac;
+    unsigned seed;
+  };
+  for (const C& c : {C{-0.05, 4246530226u}, C{-0.01, 406460989u}, C{0.01, 2830526925u}, C{0.01, 2427242398u},
+                     C{0.05, 1906978067u}}) {
+    const std::string what = "ramp offset " + std::to_string(100 * c.frac) + " % seed " + std::to_string(c.seed);
+    Scene s = Rest(Base(c.seed));
+    s.torque_offset = c.frac * Plateau();
+    const auto r = ExpectHonest(BaseRamp(s), what + ", with rest");
+    const fit::ParameterResult* off = nullptr;
+    for (const auto& p : r.core.parameters)
+      if (p.name == "torque_offset") off = &p;
+    ASSERT_NE(off, nullptr) << what << ": no torque_offset parameter";
+    ASSERT_TRUE(off->ci.has_value()) << what;
+    const double w = off->ci->upper - off->ci->lower;
+    EXPECT_TRUE(s.torque_offset >= off->ci->lower - w && s.torque_offset <= off->ci->upper + w)
+        << what << ": offset " << off->value << " [" << off->ci->lower << ", " << off->ci->upper << "], truth " << s.torque_offset;
+    Scene bare = Base(c.seed);  // no rest: said
+    bare.torque_offset = s.torque_offset;
+    const auto q = FitTorsion({BaseRamp(bare)}, CliDefaults());
+    bool said = false;
+    for (const auto& m : q.warnings) said |= m.find("torque zero offset not determined") != std::string::npos;
+    EXPECT_TRUE(said || q.status != "ok") << what << ", no rest: nothing said about the offset";
+  }
+}
+
+// §6: on an unloading branch `auto` dropped eta and G absorbed the viscous term (6 of 500 clean
+// fits; 10 of 60 at x* 0.3).
+TEST(StabilityRegression, DroppedEtaDoesNotBiasG) {
+  for (unsigned seed : {949557703u, 2105708902u, 459071388u})
+    ExpectHonest(UnloadingScene(Base(seed), 3.0, 1.0, 300), "unloading x* 3 seed " + std::to_string(seed));
+  for (unsigned seed : {1409126895u, 1812411422u, 4232118584u})
+    ExpectHonest(UnloadingScene(Base(seed), 0.3, 1.0, 300), "unloading x* 0.3 seed " + std::to_string(seed));
+}
+
+// §7: cycles were fitted on their first monotone run only (8-25 % of the points, no warning).
+TEST(StabilityRegression, CyclesUseTheirPointsOrSaySo) {
+  const double b = TwistScale();
+  ExpectHonest(CyclesScene(Base(1619028683u), 3.0, 1.0, 1, 600), "one cycle");
+  ExpectHonest(CyclesScene(Base(2271195857u), 3.0, 1.0, 3, 900), "three cycles");
+  ExpectHonest(Synthesize(PiecewiseHistory({1.5 * b, 0.5 * b, 4 * b}, 0.1, 600), Base(3545977278u)), "back-step");
+}
+
+// §7: a compression-sign normal-force channel gave a negative torque_max with a reversed
+// interval [0, -0.016]. Use |P| and say so; never a reversed interval.
+TEST(StabilityRegression, CompressionSignChannelIsFlagged) {
+  Scene s = Base(740066428u);
+  s.P_channel_factor = -1;
+  const auto r = ExpectHonest(BaseRamp(s), "compression-sign channel");
+  ASSERT_TRUE(r.torque_max.ci.has_value());
+  EXPECT_GT(r.torque_max.value, 0);
+  EXPECT_LE(r.torque_max.ci->lower, r.torque_max.ci->upper);
+  EXPECT_TRUE(Says(r, "compression-sign")) << "a negative normal force: nothing said";
+}
+
+// §7: time stamps reversed with no velocity column (omega derived with the wrong sign): G +6 %,
+// coverage 0 %, nothing said.
+TEST(StabilityRegression, ReversedTimeStampsAreFlagged) {
+  for (unsigned seed : {1393451660u, 3624942154u, 3362820128u}) {
+    const auto r = ExpectHonest(ReversedTimeStamps(BaseRamp(Base(seed))), "reversed time stamps seed " + std::to_string(seed));
+    EXPECT_TRUE(r.status != "ok" || Says(r, "time stamps decrease")) << "reversed time stamps: nothing said, seed " << seed;
+  }
+}
+
+// §7: duplicate rows (every 10th written twice): harmless numerically, but nothing said.
+TEST(StabilityRegression, DuplicateRowsAreFlagged) {
+  const auto d = ExpectHonest(DuplicateRows(BaseRamp(Base(12)), 10), "duplicate rows");
+  EXPECT_TRUE(Says(d, "duplicate rows")) << "duplicate rows: nothing said";
+}
 
 }  // namespace
 }  // namespace twistfit::testing

@@ -128,8 +128,9 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
     s.branches.push_back(b);
     first = last + 1;
   }
-  if (mode == BranchMode::kAuto) {
-    // A start that looks like a turning point is not taken for one, but said.
+  if (mode == BranchMode::kAuto && RestPointsAtStart(s) < 3) {
+    // A start that looks like a turning point is not taken for one, but said (a record that
+    // starts at rest shows its offset there: torsion_fit.h fits it).
     const std::size_t n1 = s.branches[0].points;
     double range = 0;
     for (std::size_t i = 0; i < n1; ++i) range = std::max(range, std::fabs(s.torque[i] - s.torque[0]));
@@ -146,6 +147,15 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
                       (window ? "; --window selects the rest out" : "") +
                       (truncated ? "; --branch " + std::string(ToString(mode)) + " keeps the first monotone run only" : ""));
   return s;
+}
+
+std::size_t RestPointsAtStart(const TestSeries& s) {
+  if (s.starts_at_turn || s.beta.empty()) return 0;
+  const auto [lo, hi] = std::minmax_element(s.beta.begin(), s.beta.end());
+  const double tol = 1e-6 * (*hi - *lo);
+  std::size_t k = 0;
+  while (k < s.beta.size() && std::fabs(s.beta[k] - s.beta0) <= tol && s.omega[k] == 0) ++k;
+  return k;
 }
 
 }  // namespace twistfit::analysis

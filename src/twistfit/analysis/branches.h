@@ -50,6 +50,11 @@ struct TestSeries {
   std::vector<std::string> notes;  // warnings about the selection
 };
 
+// The leading points of a test recorded at rest: twist not yet moved from beta_0 (within 1e-6 of
+// the series' twist range) and twist rate 0. Only they show the torque zero offset apart from the
+// viscous jump on a constant-rate test (torsion_fit.h); 0 for a record that starts at a turning point.
+std::size_t RestPointsAtStart(const TestSeries& s);
+
 // Throws UsageError (naming the test, why, and what to try) when fewer than 5 points remain.
 TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optional<Window>& window);
 

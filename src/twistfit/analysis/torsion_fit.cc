@@ -186,6 +186,57 @@ std::size_t PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>&
   return count;
 }
 
+
+// The torque zero offset (--torque-offset, torsion_fit.h): which tests carry it as a parameter.
+// auto: a test that starts at rest (not at a turning point) gets a free offset where its data
+// tell it apart from the viscous jump and mu: points recorded at rest before the twist (the
+// model is 0 there), a static test (no viscous term), or a turning point (the viscous moment
+// changes sign with the twist rate, the offset does not). Otherwise (a constant-rate record that
+// starts with the motion) the offset trades against eta and mu along a valley the intervals do
+// not see: it is left out and the warning says that it enters mu one to one. fixed: every such
+// test, held at the value. A record that starts at a turning point has its constant in torque0.
+struct OffsetPlan {
+  std::vector<char> on;  // per test: the offset is a parameter
+  std::string note;      // for the model reason: which tests, and what determines it
+};
+constexpr std::size_t kMinRestPoints = 3;
+OffsetPlan OffsetDetermined(const std::vector<TestSeries>& branches, TorsionFitOptions::Offset mode,
+                            std::vector<std::string>& warnings) {
+  OffsetPlan plan;
+  std::vector<char>& on = plan.on;
+  on.assign(branches.size(), 0);
+  if (mode == TorsionFitOptions::Offset::kNone) return plan;
+  std::string why;
+  for (std::size_t t = 0; t < branches.size(); ++t) {
+    const TestSeries& b = branches[t];
+    if (b.starts_at_turn) continue;
+    if (mode == TorsionFitOptions::Offset::kFixed) {
+      on[t] = 1;
+      continue;
+    }
+    const std::size_t rest = RestPointsAtStart(b);
+    const bool still = std::all_of(b.omega.begin(), b.omega.end(), [](double w) { return w == 0; });
+    const bool turns = b.branches.size() > 1;
+    const std::string name = branches.size() > 1 ? "test " + std::to_string(t + 1) : "the test";
+    if (rest >= kMinRestPoints || still || turns) {
+      on[t] = 1;
+      why += (why.empty() ? "" : ", ") + name + ": " +
+             (rest >= kMinRestPoints ? std::to_string(rest) + " points at rest before the twist"
+              : still                ? std::string("static (no viscous term)")
+                                     : std::string("turning points"));
+      continue;
+    }
+    warnings.push_back(
+        "torque zero offset not determined for " + b.source +
+        ": the record starts with the motion (no points at rest before the twist, no turning point), so an offset "
+        "cannot be told from the viscous jump and the plateau; it is taken as 0 and goes into mu one to one (an offset "
+        "of 1 % of the plateau moves mu by 1 %). Record the torque at rest before the twist, or give "
+        "--torque-offset VALUE (or none, when the torque was zeroed)");
+  }
+  if (!why.empty()) plan.note = "; torque zero offset fitted (" + why + ")";
+  return plan;
+}
+
 }  // namespace
 
 const char* ToString(ModelChoice m) {
@@ -274,10 +325,12 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
   for (const auto& w : check.warnings) out.warnings.push_back(w);
 
+  const OffsetPlan offset_plan = OffsetDetermined(branches, o.torque_offset, out.warnings);
+  const std::vector<char>& offset_free = offset_plan.on;
+
   // The default physical bounds are enforced by a second solve only when the first, on the
   // open log scale, leaves them (or fails): finite bounds make Ceres add a projected line
   // search with an extra Jacobian per iteration (least_squares.h).
-  bool offset_on = false;  // the model choice below switches the torque offset on
   auto run_once = [&](bool viscous, model::Evaluator ev, bool default_bounds, const Restart& rs) {
     Attempt at;
     at.layout = Layout(tests.size());
@@ -349,18 +402,21 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       L.torque0[t] = static_cast<int>(specs.size());
       specs.push_back(s);
     }
-    // The torque zero offset of each test (a nuisance parameter, linear, scaled to 1 % of the
-    // test's largest torque).
-    if (offset_on || o.torque_offset == TorsionFitOptions::Offset::kFixed)
-      for (std::size_t t = 0; t < tests.size(); ++t) {
-        if (branches[t].starts_at_turn) continue;  // a constant there is M* (torque0) already
+    // The torque zero offset of each test where it is a parameter (OffsetDetermined; a nuisance
+    // parameter, linear, scaled to 1 % of the test's largest torque).
+    for (std::size_t t = 0; t < tests.size(); ++t) {
+        if (!offset_free[t]) continue;
         fit::ParameterSpec s;
         s.name = tests.size() > 1 ? "torque_offset_" + std::to_string(t + 1) : "torque_offset";
         double top = 0;
         for (const double y : branches[t].torque) top = std::max(top, std::fabs(y));
         s.scale = std::max(0.01 * top, 1e-300);
         s.fixed = o.torque_offset == TorsionFitOptions::Offset::kFixed;
-        s.start = s.fixed ? o.torque_offset_value : 0.0;
+        // Free: the mean torque at rest where there is a rest (the model is 0 there), else 0.
+        const std::size_t rest = RestPointsAtStart(branches[t]);
+        double rest_mean = 0;
+        for (std::size_t i = 0; i < rest; ++i) rest_mean += branches[t].torque[i] / static_cast<double>(rest);
+        s.start = s.fixed ? o.torque_offset_value : rest_mean;
         L.offset[t] = static_cast<int>(specs.size());
         specs.push_back(s);
       }
@@ -456,29 +512,9 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                              : "the viscoelastic fit did not converge";
     }
   }
-  // The torque zero offset: kept when AICc drops by more than 2.
-  bool offset_possible = false;
-  for (const auto& b : branches) offset_possible |= !b.starts_at_turn;
-  if (o.torque_offset == TorsionFitOptions::Offset::kAuto && offset_possible && chosen.res.aicc &&
-      chosen.res.status != fit::FitStatus::kInvalidProblem) {
-    offset_on = true;
-    Attempt wo = run(out.model_name == "viscoelastic", ev);
-    const bool wo_ok = wo.res.status == chosen.res.status;  // no loss of identifiability
-    const double d = wo.res.aicc ? *chosen.res.aicc - *wo.res.aicc : 0;
-    // AICc alone decides here: an offset trades against eta's viscous jump and mu's plateau, so
-    // "it moves a parameter" would keep it exactly where it is confounded.
-    if (wo_ok && wo.res.aicc && d > kAiccMargin) {
-      chosen = std::move(wo);
-      out.model_reason += "; a torque zero offset lowers AICc by " + FormatDouble(std::round(d * 100) / 100) + " (> 2): fitted";
-    } else {
-      offset_on = false;
-      out.model_reason += "; no torque zero offset: " + (wo.res.aicc ? "AICc changes by " + FormatDouble(-std::round(d * 100) / 100) +
-                                                                           " (a decrease of more than 2 is needed)"
-                                                                     : std::string("the fit with one did not converge"));
-    }
-  } else if (o.torque_offset == TorsionFitOptions::Offset::kFixed) {
+  out.model_reason += offset_plan.note;
+  if (o.torque_offset == TorsionFitOptions::Offset::kFixed)
     out.model_reason += "; torque zero offset held at " + FormatDouble(o.torque_offset_value) + " N.m (--torque-offset)";
-  }
   out.evaluator = ev;
 
   // The series where it is as good as the exact curve (only when the user did not choose).

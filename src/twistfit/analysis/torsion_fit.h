@@ -123,12 +123,16 @@ struct TorsionFitOptions {
   std::vector<std::string> per_test;  // parameter names estimated per test
   BranchMode branch = BranchMode::kAuto;
   std::optional<Window> window;
-  // Torque zero offset (--torque-offset): a nuisance parameter "torque_offset" [N.m] per test,
-  // kept by the model choice when AICc drops by more than 2 (auto), absent (none, the default:
-  // on a ramp the offset trades against mu along the plateau, and a chance AICc gain moved mu by
-  // a third on a low-noise batch sample), or held at torque_offset_value (fixed).
+  // Torque zero offset (--torque-offset): a nuisance parameter "torque_offset" [N.m] per test
+  // that starts at rest. auto (the default): fitted, with its interval, wherever the data tell it
+  // apart from the viscous jump and mu — points at rest before the twist (the model is 0 there),
+  // a static test, or a turning point (the viscous moment changes sign, the offset does not); a
+  // constant-rate record that starts with the motion cannot (the offset trades against eta and
+  // mu along a valley whose Wald intervals cover mu in about half the fits), so there it is
+  // taken as 0 and a warning says that it goes into mu one to one. none: absent (the torque was
+  // zeroed). fixed: held at torque_offset_value.
   enum class Offset { kAuto, kNone, kFixed };
-  Offset torque_offset = Offset::kNone;
+  Offset torque_offset = Offset::kAuto;
   double torque_offset_value = 0;
   fit::FitOptions engine;             // interval method, level, starts, seed, ...
 };
