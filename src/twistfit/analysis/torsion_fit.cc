@@ -228,10 +228,9 @@ OffsetPlan OffsetDetermined(const std::vector<TestSeries>& branches, TorsionFitO
     }
     warnings.push_back(
         "torque zero offset not determined for " + b.source +
-        ": the record starts with the motion (no points at rest before the twist, no turning point), so an offset "
-        "cannot be told from the viscous jump and the plateau; it is taken as 0 and goes into mu one to one (an offset "
-        "of 1 % of the plateau moves mu by 1 %). Record the torque at rest before the twist, or give "
-        "--torque-offset VALUE (or none, when the torque was zeroed)");
+        ": the record starts with the motion (no rest before the twist, no turning point), so an offset cannot be told "
+        "from the viscous jump; taken as 0, it goes into mu one to one. Record the rest before the twist, or give "
+        "--torque-offset VALUE (none: the torque was zeroed)");
   }
   if (!why.empty()) plan.note = "; torque zero offset fitted (" + why + ")";
   return plan;
