@@ -91,6 +91,7 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   const auto ci = fit::StringToIntervalMethod(c.ci);
   if (!ci) throw UsageError("--ci: expected wald, profile or bootstrap, found \"" + c.ci + "\"");
   o.engine.interval_method = *ci;
+  o.intervals_auto = !c.ci_given && c.bootstrap == 0;  // the Wald check may switch to profile
   if (c.bootstrap != 0) {  // --bootstrap N: the replicate count, and bootstrap intervals
     if (c.bootstrap < 20) throw UsageError("--bootstrap: expected at least 20 replicates, found " + std::to_string(c.bootstrap));
     if (c.ci_given && *ci != fit::IntervalMethod::kBootstrap)

@@ -238,5 +238,42 @@ TEST(StabilityRegression, DuplicateRowsAreFlagged) {
   EXPECT_TRUE(Says(d, "duplicate rows")) << "duplicate rows: nothing said";
 }
 
+// §5: data that barely leave stick (x_max 0.01): mu 5x low with a tight interval and nothing said.
+// Protects the warning that mu is extrapolated from the stick region (torsion_fit.cc,
+// kSlipReachedX); the status is not yet changed (see the README's failure-mode table).
+TEST(StabilityRegression, NearStickSaysMuIsExtrapolated) {
+  for (unsigned seed : {3052027769u, 3455312296u, 511361082u}) {
+    const auto r = FitTorsion({RampScene(Rest(Base(seed)), 0.01, 0.2, 300)}, CliDefaults());
+    EXPECT_TRUE(r.status != "ok" || Says(r, "extrapolated from the curvature of the stick region")) << "seed " << seed;
+  }
+  const auto full = FitTorsion({BaseRamp(Rest(Base(1)))}, CliDefaults());  // full slip: not said
+  EXPECT_FALSE(Says(full, "extrapolated")) << full.warnings.size();
+}
+
+// §5: few points far from linearity (a quarter oscillation of 10 points): the Wald check
+// (torsion_intervals.h) switches to profile intervals, and the result says so; a clean ramp of
+// 300 points keeps Wald.
+TEST(StabilityRegression, FarFromLinearityUsesProfileIntervals) {
+  int profile = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    Scene s = Rest(Base(seed), 3);
+    const auto r = FitTorsion({QuarterScene(s, 4.75, 1.0, 10)}, CliDefaults());
+    if (r.interval_method == "profile") {
+      ++profile;
+      EXPECT_TRUE(r.wald_check.off()) << seed;
+      // Each parameter's ci_method says what it got (a profile that fails keeps Wald, warned).
+      int profiled = 0;
+      for (const auto& p : r.core.parameters) profiled += p.ci_method == fit::IntervalKind::kProfile;
+      EXPECT_GT(profiled, 0) << seed;
+    }
+  }
+  EXPECT_GT(profile, 0) << "no 10-point quarter oscillation was found far from linearity";
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const auto r = FitTorsion({BaseRamp(Rest(Base(seed)))}, CliDefaults());
+    EXPECT_EQ(r.interval_method, "wald") << seed << ": min rise " << r.wald_check.min_rise;
+    EXPECT_TRUE(r.wald_check.ran) << seed;
+  }
+}
+
 }  // namespace
 }  // namespace twistfit::testing

@@ -4,11 +4,14 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <functional>
+#include <limits>
 #include <span>
 
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/analysis/torsion_intervals.h"
 #include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
@@ -19,6 +22,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr const char* kBase[4] = {"mu", "G", "eta", "a"};
+// Below this largest dimensionless twist (x = 1: beta = mu P/(G a^2)) the data have not reached
+// slip (full slip from about x = 3): mu comes from the stick region's curvature.
+constexpr double kSlipReachedX = 1;
 
 // Lack of fit and parameters at bounds (lack_of_fit.h): an `ok` that the numbers do not
 // support becomes poor_fit / at_bound, with the reason in the warnings.
@@ -167,9 +173,10 @@ bool Better(const Attempt& a, const Attempt& b) {
 
 // Points whose dimensionless twist at the fitted parameters lies beyond the two-term series'
 // validity (x > 33/128, master_curve.h).
-std::size_t PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>& series,
-                               const std::optional<HertzTie>& hertz) {
-  std::size_t count = 0;
+// With limit < 0: the largest |x| over the points instead of a count.
+double PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz,
+                          double limit = model::kSeriesValidMaxX) {
+  double count = 0;
   if (at.res.parameters.size() != at.layout.names.size()) return 0;
   for (std::size_t t = 0; t < series.size(); ++t) {
     const auto& b = series[t];
@@ -180,12 +187,45 @@ std::size_t PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>&
     model::Params p{val(0), val(1), val(2), val(3)};
     for (std::size_t i = 0; i < b.dbeta.size(); ++i) {
       if (hertz) p.a = HertzRadius(*hertz, b.P[i], p.G);
-      count += std::fabs(model::DimensionlessTwist(p, b.P[i], b.dbeta[i])) / b.fac[i] > model::kSeriesValidMaxX;
+      const double x = std::fabs(model::DimensionlessTwist(p, b.P[i], b.dbeta[i])) / b.fac[i];
+      count = limit < 0 ? std::max(count, x) : count + (x > limit);
     }
   }
   return count;
 }
 
+
+// Far from linearity (near stick, few points, a parameter near a bound) Wald intervals
+// under-cover: a cheap check of their quadratic approximation (torsion_intervals.h) switches to
+// profile intervals, unless the user chose the method (--ci). `refit(true)` repeats the chosen
+// fit with profile intervals.
+void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& branches,
+                    const std::function<Attempt(bool)>& refit, Attempt& chosen, TorsionFitResult& out) {
+  out.interval_method = fit::ToString(o.engine.interval_method);
+  if (!o.intervals_auto || o.engine.interval_method != fit::IntervalMethod::kWald || !chosen.res.usable()) return;
+  const Evaluation eval{&branches, &chosen.layout, o.hertz, out.evaluator};
+  std::vector<double> r(static_cast<std::size_t>(chosen.res.n));
+  out.wald_check = CheckWald(chosen.res, [&](const std::vector<double>& th) {
+    if (!eval.Eval(th.data(), r.data(), nullptr, r.size())) return std::numeric_limits<double>::quiet_NaN();
+    double s = 0;
+    for (const double v : r) s += v * v;
+    return s;
+  });
+  if (!out.wald_check.off()) return;
+  Attempt pr = refit(true);
+  const std::string why = "; Wald intervals far from linearity (at the Wald end of " + out.wald_check.parameter +
+                          " the SSE rises by " + FormatDouble(std::round(out.wald_check.min_rise * 100) / 100) +
+                          " of the interval threshold, < " + FormatDouble(kMinWaldRise) + ")";
+  if (pr.res.usable() && pr.res.sse <= chosen.res.sse * (1 + 1e-6)) {
+    chosen = std::move(pr);
+    out.interval_method = "profile";
+    out.model_reason += why + ": profile intervals";
+  } else {
+    out.model_reason += why + ": the profile refit did not reproduce the fit, Wald intervals kept";
+    out.warnings.push_back("the Wald intervals are far from linearity here (" + out.wald_check.parameter +
+                           ") and the profile refit failed: the intervals may under-cover");
+  }
+}
 
 // The torque zero offset (--torque-offset, torsion_fit.h): which tests carry it as a parameter.
 // auto: a test that starts at rest (not at a turning point) gets a free offset where its data
@@ -330,6 +370,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   // The default physical bounds are enforced by a second solve only when the first, on the
   // open log scale, leaves them (or fails): finite bounds make Ceres add a projected line
   // search with an extra Jacobian per iteration (least_squares.h).
+  fit::FitOptions engine = o.engine;  // the interval check below may ask for profile intervals
   auto run_once = [&](bool viscous, model::Evaluator ev, bool default_bounds, const Restart& rs) {
     Attempt at;
     at.layout = Layout(tests.size());
@@ -436,7 +477,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       return eval.Eval(th, r, J, static_cast<std::size_t>(n));
     };
     // Fixed user values outside the bounds are the engine's to report.
-    at.res = fit::Fit(prob, o.engine);
+    at.res = fit::Fit(prob, engine);
     return at;
   };
   auto run_bounded = [&](bool viscous, model::Evaluator ev, const Restart& rs) {
@@ -527,7 +568,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   };
   if (!o.evaluator && chosen.res.usable()) {
     // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
-    const bool valid = PointsBeyondSeries(chosen, branches, o.hertz) == 0;
+    const bool valid = PointsBeyondSeries(chosen, branches, o.hertz) == 0;  // none beyond
     double dev = 0;
     if (valid) {
       const auto rf = predictions(chosen, model::Evaluator::kFast);
@@ -548,6 +589,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                                 : "; exact curve (fast evaluator): the data go beyond the series' validity (x > 33/128)";
     }
   }
+
+  CheckIntervals(o, branches, [&](bool profile) {
+    engine.interval_method = profile ? fit::IntervalMethod::kProfile : o.engine.interval_method;
+    return run(out.model_name == "viscoelastic", out.evaluator);
+  }, chosen, out);
 
   out.core = chosen.res;  // a copy: `chosen` is still used below
   out.restarts = chosen.restarts;
@@ -671,9 +717,14 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
 
   JudgeFit(branches, out);
+  // Data that end before slip: mu is the curvature of the stick region, not a plateau.
+  if (const double xmax = PointsBeyondSeries(chosen, branches, o.hertz, -1); xmax < kSlipReachedX && out.status == "ok")
+    out.warnings.push_back("the data end at dimensionless twist x = " + FormatDouble(std::round(xmax * 1e4) / 1e4) +
+                           " (full slip from about x = 3): mu is extrapolated from the curvature of the stick region, "
+                           "not read from a slip plateau; twist further to measure it");
   if (check.untrusted && out.status == "ok") out.status = "inconsistent_data";
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
-    const std::size_t beyond = PointsBeyondSeries(chosen, branches, o.hertz);
+    const auto beyond = static_cast<std::size_t>(PointsBeyondSeries(chosen, branches, o.hertz));
     if (beyond > 0) {
       out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
                              " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "

@@ -56,6 +56,7 @@
 #include <nlohmann/json.hpp>
 
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/analysis/torsion_intervals.h"
 #include "twistfit/fit/least_squares.h"
 #include "twistfit/model/master_curve.h"
 
@@ -135,6 +136,9 @@ struct TorsionFitOptions {
   Offset torque_offset = Offset::kAuto;
   double torque_offset_value = 0;
   fit::FitOptions engine;             // interval method, level, starts, seed, ...
+  // With Wald intervals (the default), check them (torsion_intervals.h) and switch to profile
+  // intervals where they are far from linearity. false: the user chose the method (--ci).
+  bool intervals_auto = true;
 };
 
 // Physical default bounds (SI): mu [1e-3, 5], G [1e2, 1e11] Pa, eta [0, 1e9] Pa.s
@@ -180,6 +184,8 @@ struct TorsionFitResult {
   std::vector<double> fitted_torque;
   int restarts = 0;  // deterministic restarts tried after the data start (0: it looked right)
   LackOfFit lack_of_fit;  // the checks of lack_of_fit.h (zero when they could not run)
+  WaldCheck wald_check;   // the Wald intervals' linearity check (torsion_intervals.h)
+  std::string interval_method = "wald";  // what the parameters' intervals are: wald, profile, bootstrap
   // Exit 0 (docs/cli.md): only `ok` is a result to use unattended.
   bool usable() const { return status == "ok"; }
 };

@@ -98,6 +98,11 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
                         {"misfit", l.misfit},                {"f_signal", l.f_signal},
                         {"no_signal", l.no_signal}};
   }
+  Json iv = {{"method", r.interval_method}};
+  if (r.wald_check.ran)
+    iv["wald_check"] = {{"min_rise", r.wald_check.min_rise}, {"parameter", r.wald_check.parameter},
+                        {"limit", kMinWaldRise}, {"off", r.wald_check.off()}};
+  j["intervals"] = iv;
   Json br = Json::array();
   for (const auto& b : r.branches)
     br.push_back({{"kind", b.kind}, {"first_row", b.first}, {"last_row", b.last}, {"beta0_rad", b.beta0},

@@ -1,0 +1,43 @@
+// twistfit/analysis/torsion_intervals.h — are the Wald intervals of a torsion fit honest? A cheap
+// check of the quadratic approximation they rest on (issue 8: data near stick, few points, a
+// parameter near a bound), used by FitTorsion to switch to profile intervals. Internal to
+// twistfit::analysis.
+//
+// Under a linear model the objective S rises by exactly t^2 c s^2 at the two points of the Wald
+// ellipsoid that are extreme in parameter j,
+//   theta_j+- = theta^ +- t C e_j / sqrt(C_jj)     (C the covariance, c its AR(1) inflation,
+//                                                   s^2 = sse/dof, t the intervals' quantile),
+// which is the threshold of the profile interval (fit/least_squares.h). The profile at that
+// theta_j is at or below S there (it minimises over the other parameters), so a rise of less
+// than kMinWaldRise times the threshold at either end says that the profile interval reaches
+// beyond Wald's on that side: Wald under-covers there. A Wald end outside a positive parameter's
+// domain (theta^_j - t se_j <= 0), or a model that cannot be evaluated there, is the same
+// finding. Cost: 2 evaluations of the residuals (no Jacobian) per free parameter.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "twistfit/fit/least_squares.h"
+
+namespace twistfit::analysis {
+
+// A rise below 0.8 of the threshold: the profile half-width exceeds Wald's by more than about
+// 1/sqrt(0.8) - 1 = 12 % on that side (for a locally quadratic profile).
+inline constexpr double kMinWaldRise = 0.8;
+
+struct WaldCheck {
+  bool ran = false;        // free parameters with a covariance, no priors
+  double min_rise = 1;     // the smallest rise over the threshold at any end (0: an end left the domain)
+  std::string parameter;   // where it was smallest
+  bool off() const { return ran && min_rise < kMinWaldRise; }
+};
+
+// `sse` evaluates the data objective at a full parameter vector (Problem order); NaN or inf when
+// the model cannot be evaluated there. Runs only when every estimated parameter is free (a prior
+// or a parameter at a bound has its own interval rule), the fit has a covariance and no AR(1)
+// correction was applied (those intervals are inflated by n/n_eff and conservative already).
+WaldCheck CheckWald(const fit::FitResult& r, const std::function<double(const std::vector<double>&)>& sse);
+
+}  // namespace twistfit::analysis
