@@ -65,20 +65,24 @@ struct Starts {
 Starts DataStarts(const TestSeries& b, double a_ref, const std::optional<HertzTie>& hertz) {
   // The first branch: virgin loading from rest, or (a record that starts at a turning point)
   // a Masing branch from the first point, the loading curve with 2 mu.
+  // Points at rest before the twist are the zero (the offset), not the curve: skipped.
+  const std::size_t i0 = std::min(RestPointsAtStart(b), b.torque.size() - 1);
+  double rest = 0;
+  for (std::size_t i = 0; i < i0; ++i) rest += b.torque[i] / static_cast<double>(i0);
   const double fac = b.starts_at_turn ? 2.0 : 1.0;
-  const double M0 = b.starts_at_turn ? b.torque[0] : 0.0;
+  const double M0 = b.starts_at_turn ? b.torque[0] : rest;
   const std::size_t n1 = b.branches.empty() ? b.torque.size() : b.branches[0].points;
   double plateau = 0, Pm = 0;
-  for (std::size_t i = 0; i < n1; ++i) {
+  for (std::size_t i = i0; i < n1; ++i) {
     plateau = std::max(plateau, std::fabs(b.torque[i] - M0));
     Pm += b.P[i];
   }
-  Pm /= static_cast<double>(n1);
+  Pm /= static_cast<double>(n1 - i0);
   plateau /= fac;
   // Initial slope and intercept: least squares over the points below 30 % of the plateau.
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int m = 0;
-  for (std::size_t i = 0; i < n1; ++i) {
+  for (std::size_t i = i0; i < n1; ++i) {
     const double y = std::fabs(b.torque[i] - M0), x = std::fabs(b.dbeta[i]);
     if (y > 0.3 * fac * plateau && m >= 3) break;
     sx += x, sy += y, sxx += x * x, sxy += x * y, ++m;
@@ -88,8 +92,8 @@ Starts DataStarts(const TestSeries& b, double a_ref, const std::optional<HertzTi
   double intercept = m > 0 ? (sy - slope * sx) / m : 0;
   if (!(slope > 0)) slope = plateau / std::max(1e-12, std::fabs(b.dbeta[n1 - 1]));
   double wbar = 0;
-  for (std::size_t i = 0; i < n1; ++i) wbar += std::fabs(b.omega[i]);
-  wbar /= static_cast<double>(n1);
+  for (std::size_t i = i0; i < n1; ++i) wbar += std::fabs(b.omega[i]);
+  wbar /= static_cast<double>(n1 - i0);
   Starts s;
   s.a = a_ref;
   s.mu = 16 * plateau / (3 * kPi * Pm * s.a);
