@@ -89,6 +89,7 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   o.model = ParseName<analysis::ModelChoice>(analysis::kModelChoices, c.model, "model");
   const auto ci = ParseName<fit::IntervalMethod>(fit::kIntervalMethods, c.ci, "ci");
   o.engine.interval_method = ci;
+  o.intervals_auto = !c.ci_given && c.bootstrap == 0;  // the Wald check may switch to profile
   if (c.bootstrap != 0) {  // --bootstrap N: the replicate count, and bootstrap intervals
     if (c.bootstrap < 20) throw UsageError("--bootstrap: expected at least 20 replicates, found " + std::to_string(c.bootstrap));
     if (c.ci_given && ci != fit::IntervalMethod::kBootstrap)
