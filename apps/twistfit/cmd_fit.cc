@@ -157,13 +157,9 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
   if (!c.shared.empty()) {
     // --shared mu,G,eta: every other parameter is estimated per file.
     std::vector<std::string> shared;
-    std::size_t start = 0;
-    while (start <= c.shared.size()) {
-      const auto comma = c.shared.find(',', start);
-      shared.push_back(c.shared.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    for (const std::string_view item : SplitList(c.shared)) {  // an empty item is a bad name, as any other
+      shared.emplace_back(item);
       analysis::ParameterDimension(shared.back());
-      if (comma == std::string::npos) break;
-      start = comma + 1;
     }
     for (const char* n : {"mu", "G", "eta", "a"})
       if (std::find(shared.begin(), shared.end(), n) == shared.end()) o.per_test.push_back(n);

@@ -108,7 +108,7 @@ LackOfFit CheckLackOfFit(const std::vector<BranchSeries>& branches, const std::v
     if (out.misfit)
       out.warnings.push_back(
           "poor fit: the residual variance is " + Num(out.ratio) + " times the noise variance estimated without the model "
-          "(from the scatter of each point about the line through its neighbours: sigma " + FormatDouble(out.noise.sd) +
+          "(from the scatter of each point about the line through its neighbours: sigma " + FormatHuman(out.noise.sd) +
           " N.m, noise lag-1 correlation " + Num(out.noise.rho) + "; the limit is " + Num(out.ratio_limit) +
           "; residual lag-1 correlation " + Num(residual_rho) + "): the model does not describe this curve");
   }

@@ -551,7 +551,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
   out.model_reason += offset_plan.note;
   if (o.torque_offset == TorsionFitOptions::Offset::kFixed)
-    out.model_reason += "; torque zero offset held at " + FormatDouble(o.torque_offset_value) + " N.m (--torque-offset)";
+    out.model_reason += "; torque zero offset held at " + FormatHuman(o.torque_offset_value) + " N.m (--torque-offset)";
   out.evaluator = ev;
 
   // The series where it is as good as the exact curve (only when the user did not choose).
@@ -701,7 +701,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
         "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
         "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "
         "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz (--hertz R=35mm,nu=0.3). The fit was "
-        "made at a = " + FormatDouble(a_ref) + " m.");
+        "made at a = " + FormatHuman(a_ref) + " m.");
     if (o.a_min && o.a_max) {
       const double lo = *o.a_min, hi = *o.a_max;
       const auto value = [&](int k) { return out.core.parameters[chosen.layout.index[k][0]].value; };
