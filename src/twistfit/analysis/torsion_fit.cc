@@ -221,7 +221,9 @@ void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& b
   const std::string why = "; Wald intervals far from linearity (at the Wald end of " + out.wald_check.parameter +
                           " the SSE rises by " + FormatDouble(std::round(out.wald_check.min_rise * 100) / 100) +
                           " of the interval threshold, < " + FormatDouble(kMinWaldRise) + ")";
-  if (pr.res.usable() && pr.res.sse <= chosen.res.sse * (1 + 1e-6)) {
+  int profiled = 0;  // a profile that fails keeps that parameter's Wald interval (least_squares.h)
+  for (const auto& p : pr.res.parameters) profiled += p.ci_method == fit::IntervalKind::kProfile;
+  if (pr.res.usable() && pr.res.sse <= chosen.res.sse * (1 + 1e-6) && profiled > 0) {
     chosen = std::move(pr);
     out.interval_method = "profile";
     out.model_reason += why + ": profile intervals";
