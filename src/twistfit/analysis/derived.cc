@@ -27,11 +27,17 @@ struct Quantity {
   }
 };
 
+// The fitted parameter vector, Problem order.
+std::vector<double> Values(const fit::FitResult& core) {
+  std::vector<double> theta(core.parameters.size());
+  for (std::size_t j = 0; j < theta.size(); ++j) theta[j] = core.parameters[j].value;
+  return theta;
+}
+
 DerivedQuantity Derive(const fit::FitResult& core, const Quantity& f) {
   DerivedQuantity q;
   const int npar = static_cast<int>(core.parameters.size());
-  std::vector<double> theta(npar);
-  for (int j = 0; j < npar; ++j) theta[j] = core.parameters[j].value;
+  const std::vector<double> theta = Values(core);
   q.value = f(theta);
   const bool have_cov = static_cast<int>(core.covariance.size()) == npar * npar;
   if (!have_cov || (!core.usable() && core.status != fit::FitStatus::kNotIdentifiable)) {
@@ -107,11 +113,7 @@ DerivedSet DeriveQuantities(const fit::FitResult& core, const Layout& layout, in
   out.stiffness0 = Derive(core, f);
   f.which = 2;
   if (elastic) {
-    out.time_constant.value = f([&] {
-      std::vector<double> th(core.parameters.size());
-      for (std::size_t j = 0; j < th.size(); ++j) th[j] = core.parameters[j].value;
-      return th;
-    }());
+    out.time_constant.value = f(Values(core));
     out.time_constant.note = "elastic model: eta = 0";
   } else {
     out.time_constant = Derive(core, f);
