@@ -50,6 +50,8 @@ std::pair<double, std::string> DisplayUnit(const std::string& name) {
 std::string ParameterText(const fit::ParameterResult& p, const analysis::TorsionFitResult& r) {
   const auto [f, unit] = DisplayUnit(p.name);
   const std::string base = p.name.substr(0, p.name.find('_'));
+  if (const auto* nd = r.FindNotDetermined(p.name))  // no value or no interval: said so
+    return p.name + (nd->has_value ? " " + Num(p.value * f) + unit : std::string()) + " (not determined)";
   std::string s = p.name + " " + Num(p.value * f);
   if (r.a_reference && base == "a") return s + unit + " (the reference radius: a is not determined)";
   if (r.a_reference && base != "torque0") {

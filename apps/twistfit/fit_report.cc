@@ -93,6 +93,10 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
     } else if (p.ci) {
       interval = "[" + Num(p.ci->lower) + ", " + Num(p.ci->upper) + "]" + (p.ci->one_sided ? " 1-sided" : "");
     }
+    if (const auto* nd = r.FindNotDetermined(p.name)) {  // no interval (a dropped term: no value)
+      Row(out, p.name, nd->has_value ? Num(p.value) : "-", "not determined", "-", Unit(p.name), "not determined");
+      continue;
+    }
     std::string status = fit::ToString(p.status);
     if (p.ci_method != fit::IntervalKind::kNone && !nid) status += ", " + std::string(fit::ToString(p.ci_method));
     if (nid && base == "a") status = "held at a_ref";
@@ -109,7 +113,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
             {"time_constant (eta/G)", &r.time_constant, "s"}};
   auto row = [&](const std::string& name, const analysis::DerivedQuantity& q, const char* unit, const std::string& note) {
     const std::string interval = q.ci ? "[" + Num(q.ci->lower) + ", " + Num(q.ci->upper) + "]" : "-";
-    Row(out, name, Num(q.value), interval, RelativeSe(q.standard_error, q.value), unit, note);
+    Row(out, name, std::isfinite(q.value) ? Num(q.value) : "-", interval, RelativeSe(q.standard_error, q.value), unit, note);
   };
   if (r.derived_per_test.empty()) {
     for (const auto& d : dq) row(d.name, *d.q, d.unit, d.q->note);
@@ -131,6 +135,8 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   out += d.correction == "none" ? ", intervals uncorrected\n"
                                 : ", intervals corrected (" + d.correction + ", n_eff " + Num(d.effective_n) + ")\n";
   out += BootstrapLine(r, o);
+  for (const auto& nd : r.not_determined)
+    if (!nd.has_value) out += "  " + nd.name + " not determined: " + nd.reason + "\n";
   if (!r.warnings.empty()) {
     out += "\n  warnings:\n";
     for (const auto& w : r.warnings) out += "  - " + w + "\n";

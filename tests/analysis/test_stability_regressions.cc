@@ -9,6 +9,7 @@
 // A fit may answer with another status, or warn, or be right: all three satisfy the contract.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -272,6 +273,80 @@ TEST(StabilityRegression, FarFromLinearityUsesProfileIntervals) {
     const auto r = FitTorsion({BaseRamp(Rest(Base(seed)))}, CliDefaults());
     EXPECT_EQ(r.interval_method, "wald") << seed << ": min rise " << r.wald_check.min_rise;
     EXPECT_TRUE(r.wald_check.ran) << seed;
+  }
+}
+
+}  // namespace
+}  // namespace twistfit::testing
+
+namespace twistfit::testing {
+namespace {
+
+// §4: a Coulomb step (rigid-plastic: the slip torque from the first moving point) came back ok
+// with G "determined" as 1e8-1e9 Pa, interval [0, 2e21]. Protects UndeterminedIntervals and
+// StickPoints (torsion_fit.cc): an interval of G over ten decades, or a profile that does not
+// close, or no point in the stick region, is "not determined", never ok.
+TEST(StabilityRegression, CoulombStepIsNotOk) {
+  for (unsigned seed : {369268665u, 2338637133u, 1364054387u}) {
+    const auto r = ExpectHonest(WrongPhysicsScene(Physics::kCoulombStep, Base(seed), 300),
+                                "Coulomb step seed " + std::to_string(seed), true);
+    EXPECT_TRUE(r.FindNotDetermined("G") != nullptr) << "Coulomb step seed " << seed << ": G not reported as not determined";
+  }
+}
+
+// §5: data barely leaving stick (x_max 0.01): mu 5-8x low with a tight interval, no warning.
+// Protects the profile intervals near stick and JudgeStickMu (torsion_fit.cc): an ok fit's
+// interval holds mu, or mu is not determined (status not ok).
+TEST(StabilityRegression, NearStickIsHonest) {
+  for (unsigned seed : {3052027769u, 3455312296u, 511361082u})
+    ExpectHonest(RampScene(Base(seed), 0.01, 0.2, 300), "ramp x_max 0.01 seed " + std::to_string(seed));
+}
+
+// §5: a quarter oscillation of 10 points: G 2.5-3.5x low, interval missing by far. Protects
+// kMinPointsPerParameter and the failed-profile rule (torsion_fit.cc).
+TEST(StabilityRegression, FewPointsAreHonest) {
+  for (unsigned seed : {2633494381u, 664125913u, 45773527u})
+    ExpectHonest(QuarterScene(Base(seed), 4.75, 1.0, 10), "quarter osc. 10 points seed " + std::to_string(seed));
+}
+
+// §2 (fixed in 1aecba6): a ramp at omega 3.6 rad/s recorded with its rest before the twist
+// ended in a local minimum (G -97 %, ok, tight interval, 60/60 fits of the map): the data start
+// took the points at rest as part of the curve, so the viscous jump share was wrong and no
+// restart ran. Protects DataStarts' skipping of the rest points: the fit is ok and right.
+TEST(StabilityRegression, ViscousJumpWithRestFindsTheTruth) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    const auto r = ExpectHonest(RampScene(Rest(Base(seed)), 4.75, 3.6, 300), "ramp omega 3.6 with rest seed " + std::to_string(seed));
+    EXPECT_EQ(r.status, "ok") << seed;
+    const Verdict v = Judge(r, {RampScene(Rest(Base(seed)), 4.75, 3.6, 300)}, kTruth);
+    // G within a factor 1.5 (its interval is +-20 % here; the local minimum had G 35x low).
+    EXPECT_LT(std::fabs(std::log(v.est[1] / kTruth.G)), std::log(1.5)) << "seed " << seed << ": " << v.Describe();
+  }
+}
+
+// §6: a dropped eta is not a measured 0: it is reported as not determined (no value), and so is
+// eta/G; the clean unloading seeds of DroppedEtaDoesNotBiasG keep eta. Protects the
+// not_determined list (torsion_fit.h) that the JSON, the table and the plot read.
+TEST(StabilityRegression, DroppedEtaIsNotDetermined) {
+  Scene s = Rest(Base(5));
+  const auto r = FitTorsion({RampScene(s, 4.75, 0.0, 300)}, CliDefaults());  // static: no viscous term
+  ASSERT_EQ(r.model_name, "elastic");
+  const auto* nd = r.FindNotDetermined("eta");
+  ASSERT_NE(nd, nullptr);
+  EXPECT_FALSE(nd->has_value);
+  EXPECT_FALSE(nd->reason.empty());
+  EXPECT_FALSE(std::isfinite(r.time_constant.value)) << r.time_constant.value;
+  const nlohmann::ordered_json j = analysis::ToJson(r, {"x"});
+  const auto& eta = j["parameters"]["eta"];
+  EXPECT_FALSE(eta.contains("value"));
+  EXPECT_FALSE(eta.contains("ci95"));
+  EXPECT_EQ(eta["status"], "not_determined");
+  EXPECT_TRUE(eta.contains("reason"));
+  EXPECT_FALSE(j["derived"]["time_constant_s"].contains("value"));
+  for (unsigned seed : {949557703u, 2105708902u}) {  // the unloading seeds: eta kept, G covered
+    TorsionFitOptions o = CliDefaults();
+    o.branch = analysis::BranchMode::kUnloading;
+    const auto u = FitTorsion({UnloadingScene(Base(seed), 3.0, 1.0, 300)}, o);
+    EXPECT_EQ(u.model_name, "viscoelastic") << seed << ": " << u.model_reason;
   }
 }
 

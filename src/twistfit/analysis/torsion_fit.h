@@ -33,7 +33,17 @@
 //
 // MODEL CHOICE ("model no more than the scene needs")
 //   kAuto fits the elastic (eta = 0) and the viscoelastic model and keeps the viscoelastic one
-//   only when its AICc is lower by more than 2 (and eta is determined); the reason is reported.
+//   when its AICc is lower by more than 2, or when dropping eta moves mu, G or a by more than the
+//   narrower of the two models' interval half-widths (G absorbs a viscous term that AICc cannot
+//   see); the reason is reported. A dropped eta is not determined (not_determined: no value, and
+//   eta/G has none either), never "0, fixed".
+//
+// HONEST INTERVALS (status not_identifiable, the parameter in not_determined with the reason)
+//   mu or G whose interval spans more than ten decades, reaches 0 or ends at a bound the fit did
+//   not sit on; a parameter whose Wald interval is far from linearity and whose profile failed;
+//   G with fewer than 3 fitted points in the stick region (0 < x < 1); mu, for data that end
+//   before slip (x < 1: profile intervals always), with an interval wider than a factor 2; and
+//   fewer than 4 points in motion per estimated parameter (the whole fit).
 //   The master curve is evaluated with `fast` (the exact curve to <= 4 ulp); the two-term series
 //   is chosen instead when every point lies within its validity (x <= 33/128) and its largest
 //   deviation from the exact curve at the fitted parameters is below sigma/10 (then it is the
@@ -196,6 +206,21 @@ struct TorsionFitResult {
   int restarts = 0;  // deterministic restarts tried after the data start (0: it looked right)
   LackOfFit lack_of_fit;  // the checks of lack_of_fit.h (zero when they could not run)
   WaldCheck wald_check;   // the Wald intervals' linearity check (torsion_intervals.h)
+  // Parameters the data do not determine: eta dropped by the model choice (no value), or a mu,
+  // G, eta whose interval cannot be stood behind (the value stays, without an interval; status
+  // not_identifiable). The JSON, the table and the plot report them as "not determined" with
+  // the reason; core.parameters keeps what the engine returned (eta 0 fixed when dropped).
+  struct NotDetermined {
+    std::string name;    // parameter name ("eta", "G", "mu_2", ...)
+    std::string reason;  // why, in words
+    bool has_value = false;  // false: no value at all (a term the chosen model does not have)
+  };
+  std::vector<NotDetermined> not_determined;
+  const NotDetermined* FindNotDetermined(const std::string& name) const {
+    for (const auto& d : not_determined)
+      if (d.name == name) return &d;
+    return nullptr;
+  }
   std::string interval_method = "wald";  // what the parameters' intervals are: wald, profile, bootstrap
   // Exit 0 (../shared/docs/cli.md): only `ok` is a result to use unattended.
   bool usable() const { return status == "ok"; }

@@ -35,6 +35,8 @@ WaldCheck CheckWald(const fit::FitResult& r, const std::function<double(const st
       const double s = inside ? sse(th) : NAN;
       const double rise = std::isfinite(s) ? (s - r.sse) / threshold : 0.0;
       if (rise < w.min_rise) w.min_rise = rise, w.parameter = p.name;
+      if (rise < kMinWaldRise && (w.off_parameters.empty() || w.off_parameters.back() != p.name))
+        w.off_parameters.push_back(p.name);
     }
   }
   return w;

@@ -31,6 +31,12 @@ struct WaldCheck {
   bool ran = false;        // free parameters with a covariance, no priors
   double min_rise = 1;     // the smallest rise over the threshold at any end (0: an end left the domain)
   std::string parameter;   // where it was smallest
+  std::vector<std::string> off_parameters;  // every parameter with an end below kMinWaldRise
+  bool off(const std::string& name) const {
+    for (const auto& n : off_parameters)
+      if (n == name) return true;
+    return false;
+  }
   bool off() const { return ran && min_rise < kMinWaldRise; }
 };
 

@@ -53,6 +53,14 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   const bool not_id = r.a_reference.has_value();
   for (const auto& p : c.parameters) {
     Json q;
+    // Not determined (torsion_fit.h): no interval, the reason; a dropped term has no value.
+    if (const auto* nd = r.FindNotDetermined(p.name)) {
+      if (nd->has_value) PutIfFinite(q, "value", p.value);
+      q["status"] = "not_determined";
+      q["reason"] = nd->reason;
+      params[p.name] = q;
+      continue;
+    }
     PutIfFinite(q, "value", p.value);
     const bool base_not_id = not_id && (p.name == "mu" || p.name == "G" || p.name == "eta" || p.name == "a");
     if (!base_not_id) {
