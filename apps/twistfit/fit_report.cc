@@ -92,11 +92,18 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
         if (rg.name == base) interval = "range [" + Num(rg.lo) + ", " + Num(rg.hi) + "]";
     } else if (p.ci) {
       interval = "[" + Num(p.ci->lower) + ", " + Num(p.ci->upper) + "]" + (p.ci->one_sided ? " 1-sided" : "");
+    } else {
+      for (const auto& rg : r.ranges)  // Hertz with E* from G: the range along the null direction
+        if (rg.name == p.name) interval = "range [" + Num(rg.lo) + ", " + Num(rg.hi) + "]";
     }
     std::string status = fit::ToString(p.status);
     if (p.ci_method != fit::IntervalKind::kNone && !nid) status += ", " + std::string(fit::ToString(p.ci_method));
     if (nid && base == "a") status = "held at a_ref";
     Row(out, p.name, Num(p.value), interval, nid ? "-" : RelativeSe(p.standard_error, p.value), Unit(p.name), status);
+  }
+  if (const auto& a = r.hertz_a) {  // a from Hertz with E* given
+    const std::string interval = a->ci ? "[" + Num(a->ci->lower) + ", " + Num(a->ci->upper) + "]" : "-";
+    Row(out, "a", Num(a->value), interval, RelativeSe(a->standard_error, a->value), "m", "derived (Hertz)");
   }
   out += "\n";
   Row(out, "derived", "value", std::to_string(level) + "% interval", "rel. se", "unit", "");

@@ -7,3 +7,4 @@ twistfit_add_test(test_derived_width_and_choice SOURCES test_derived_width_and_c
 twistfit_add_test(test_derived SOURCES test_derived.cc LIBS twistfit::analysis)
 twistfit_add_test(test_rspace_waveform SOURCES test_rspace_waveform.cc LIBS twistfit::analysis)
 twistfit_add_test(test_fit_methods_regressions SOURCES test_fit_methods_regressions.cc LIBS twistfit::analysis)
+twistfit_add_test(test_hertz_fit SOURCES test_hertz_fit.cc LIBS twistfit::analysis)

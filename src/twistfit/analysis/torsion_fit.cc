@@ -11,6 +11,7 @@
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
 #include "twistfit/analysis/derived.h"
+#include "twistfit/analysis/hertz_fit.h"
 #include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/analysis/torsion_intervals.h"
 #include "twistfit/analysis/torsion_problem.h"
@@ -702,7 +703,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     out.warnings.push_back(
         "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
         "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "
-        "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz (--hertz R=35mm,nu=0.3). The fit was "
+        "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz with E* from an independent compression "
+        "test (--hertz R=35mm,Estar=5MPa; nu= instead leaves mu and G confounded). The fit was "
         "made at a = " + FormatHuman(a_ref) + " m.");
     if (o.a_min && o.a_max) {
       const double lo = *o.a_min, hi = *o.a_max;
@@ -715,6 +717,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.ranges.push_back({"a", lo, hi});
     }
   }
+  JudgeHertz(o, branches, chosen.layout, out);
   return out;
 }
 

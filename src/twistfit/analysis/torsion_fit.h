@@ -167,13 +167,16 @@ struct TorsionFitResult {
   model::Evaluator evaluator = model::Evaluator::kFast;
   std::string model_reason;
   fit::FitResult core;  // the chosen fit, parameters in the order mu, G, eta, a (+ per test)
-  // Ranges of mu, G, eta over the a bounds when they are not identifiable.
+  // Ranges of mu, G, eta over the a bounds when they are not identifiable, or along the family
+  // (mu l, G l^3, eta l^3) within the bounds under Hertz with E* from G (hertz_fit.h).
   struct Range {
     std::string name;
     double lo, hi;
   };
   std::vector<Range> ranges;
   std::optional<double> a_reference;  // the a the fit was made at when a is not identifiable
+  // a from Hertz with E* given, at the mean normal force, with its interval (hertz_fit.h).
+  std::optional<DerivedQuantity> hertz_a;
   DerivedQuantity torque_max, stiffness0, time_constant;
   // A joint fit with per-test parameters: each test's own quantities (its parameters, its mean P).
   struct TestDerived {

@@ -70,12 +70,18 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
         if (rg.name == p.name) q["range_over_a_bounds"] = {rg.lo, rg.hi};
       if (p.name == "a") q["note"] = "held at the reference radius: a cannot be fitted from one torque-twist curve";
       else q["note"] = "value at a = a_reference; not determined by the data";
-    } else if (!p.note.empty()) {
-      q["note"] = p.note;
+    } else {
+      for (const auto& rg : r.ranges)  // Hertz with E* from G (hertz_fit.h): the family's range
+        if (rg.name == p.name) q["identifiable"] = false, q["range_along_null_direction"] = {rg.lo, rg.hi};
+      if (!p.note.empty()) q["note"] = p.note;
     }
     params[p.name] = q;
   }
   if (!params.contains("a") && r.a_reference) params["a"] = {{"value", *r.a_reference}, {"status", "fixed"}};
+  if (!params.contains("a") && r.hertz_a) {  // a from Hertz with E* given (hertz_fit.h)
+    params["a"] = Derived(*r.hertz_a, "delta", key);
+    params["a"]["status"] = "derived";
+  }
   j["parameters"] = params;
   if (r.a_reference) j["a_reference_m"] = *r.a_reference;
   const char* method = "delta";
