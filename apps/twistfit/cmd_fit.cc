@@ -161,8 +161,8 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
       shared.emplace_back(item);
       analysis::ParameterDimension(shared.back());
     }
-    for (const char* n : {"mu", "G", "eta", "a"})
-      if (std::find(shared.begin(), shared.end(), n) == shared.end()) o.per_test.push_back(n);
+    for (const analysis::ParameterInfo& p : analysis::kParameters)
+      if (std::find(shared.begin(), shared.end(), p.name) == shared.end()) o.per_test.emplace_back(p.name);
   }
   return o;
 }

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "fit_report.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/common/format.h"
 
 namespace twistfit::cli {
@@ -36,12 +37,11 @@ std::string Colour(std::size_t k, bool faded) {
 }
 
 // The display unit of a parameter: (factor from SI, unit).
+// The base parameters' report units come from the parameter table (parameters.h).
 std::pair<double, std::string> DisplayUnit(const std::string& name) {
-  const std::string base = name.substr(0, name.find('_'));
-  if (base == "G") return {1e-6, " MPa"};
-  if (base == "eta") return {1, " Pa.s"};
-  if (base == "a") return {1e3, " mm"};
-  if (base == "torque0") return {1e3, " mN.m"};
+  if (const analysis::ParameterInfo* p = analysis::BaseParameterOf(name))
+    return {p->report_factor, p->report_unit.empty() ? "" : " " + std::string(p->report_unit)};
+  if (name.substr(0, name.find('_')) == "torque0") return {1e3, " mN.m"};
   return {1, ""};
 }
 

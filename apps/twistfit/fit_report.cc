@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_report.h"
 
 namespace twistfit::cli {
@@ -11,12 +12,10 @@ namespace {
 
 std::string Num(double v) { return HumanNumber(v, 6); }
 
+// The SI unit of a parameter (parameters.h); "-" for mu and the nuisance parameters.
 std::string Unit(const std::string& name) {
-  const std::string base = name.substr(0, name.find('_'));
-  if (base == "G") return "Pa";
-  if (base == "eta") return "Pa.s";
-  if (base == "a") return "m";
-  return "-";
+  const analysis::ParameterInfo* p = analysis::BaseParameterOf(name);
+  return p && !p->unit.empty() ? std::string(p->unit) : "-";
 }
 
 void Row(std::string& out, const std::string& name, const std::string& value, const std::string& interval,
@@ -84,7 +83,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   const bool not_id = r.a_reference.has_value();
   for (const auto& p : c.parameters) {
     const std::string base = p.name.substr(0, p.name.find('_'));
-    const bool nid = not_id && (base == "mu" || base == "G" || base == "eta" || base == "a");
+    const bool nid = not_id && analysis::FindParameter(base) != nullptr;
     std::string interval = "-";
     if (nid) {
       interval = "not identifiable";

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "twistfit/analysis/derived.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/format.h"
 
@@ -22,10 +23,6 @@ std::string BaseOf(const std::string& name) { return name.substr(0, name.find('_
 // 0 for the others (nuisance parameters do not move).
 int FamilyExponent(const std::string& base) { return base == "mu" ? 1 : base == "G" || base == "eta" ? 3 : 0; }
 
-const ParameterSetting& SettingOf(const TorsionFitOptions& o, const std::string& base) {
-  return base == "mu" ? o.mu : base == "G" ? o.G : o.eta;
-}
-
 // The range of l > 0 that keeps every moving parameter within its bounds (the user's or the
 // physical defaults), as [lo, hi]; l = 1 is the fit.
 std::pair<double, double> FamilyRange(const TorsionFitOptions& o, const fit::FitResult& c) {
@@ -34,8 +31,9 @@ std::pair<double, double> FamilyRange(const TorsionFitOptions& o, const fit::Fit
     const std::string base = BaseOf(p.name);
     const int k = FamilyExponent(base);
     if (k == 0 || !(p.value > 0)) continue;
-    const Bounds d = DefaultBounds(base);
-    const ParameterSetting& s = SettingOf(o, base);
+    const ParameterInfo& info = *BaseParameterOf(base);
+    const Bounds d = info.bounds;
+    const ParameterSetting& s = SettingOf(o, info.id);
     const double blo = s.lower.value_or(d.lower), bhi = s.upper.value_or(d.upper);
     lo = std::max(lo, std::pow(blo / p.value, 1.0 / k));
     hi = std::min(hi, std::pow(bhi / p.value, 1.0 / k));

@@ -13,6 +13,7 @@
 #include "twistfit/analysis/derived.h"
 #include "twistfit/analysis/hertz_fit.h"
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_intervals.h"
 #include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/error.h"
@@ -23,7 +24,6 @@ namespace twistfit::analysis {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr const char* kBase[4] = {"mu", "G", "eta", "a"};
 // Below this largest dimensionless twist (x = 1: beta = mu P/(G a^2)) the data have not reached
 // slip (full slip from about x = 3): mu comes from the stick region's curvature.
 constexpr double kSlipReachedX = 1;
@@ -291,13 +291,6 @@ const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, 
 
 const char* ToString(BranchMode m) { return NameOf<BranchMode>(kBranchModes, m).data(); }
 
-Bounds DefaultBounds(const std::string& name) {
-  if (name == "mu") return {1e-3, 5};
-  if (name == "G") return {1e2, 1e11};
-  if (name == "eta") return {1e-6, 1e9};
-  return {1e-5, 0.2};  // a
-}
-
 TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& o) {
   if (tests.empty()) throw UsageError("no test to fit");
   const bool a_given = o.a.fixed || o.a_prior_mean;
@@ -313,13 +306,13 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     CheckLoad(clean, branches.back().row, check);
   }
   {  // a user's start must lie within the bounds that apply (given or physical defaults)
-    const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
-    for (int k = 0; k < 4; ++k) {
-      if (!given[k]->start) continue;
-      const Bounds d = DefaultBounds(kBase[k]);
-      const double lo = given[k]->lower.value_or(d.lower), hi = given[k]->upper.value_or(d.upper);
-      if (!(*given[k]->start >= lo && *given[k]->start <= hi))
-        throw UsageError(std::string("parameter '") + kBase[k] + "': start " + FormatDouble(*given[k]->start) +
+    for (const ParameterInfo& info : kParameters) {
+      const ParameterSetting& given = SettingOf(o, info.id);
+      if (!given.start) continue;
+      const Bounds d = info.bounds;
+      const double lo = given.lower.value_or(d.lower), hi = given.upper.value_or(d.upper);
+      if (!(*given.start >= lo && *given.start <= hi))
+        throw UsageError("parameter '" + std::string(info.name) + "': start " + FormatDouble(*given.start) +
                          " is outside its bounds [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]");
     }
   }
@@ -328,19 +321,20 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   // but it is said: everything else is fitted given it.
   std::vector<std::string> held_notes;
   {
-    const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
-    const char* unit[4] = {"", " Pa", " Pa.s", " m"};
-    for (int k = 0; k < 4; ++k) {
-      if (!given[k]->fixed) continue;
-      const Bounds d = DefaultBounds(kBase[k]);
-      if (*given[k]->fixed < d.lower || *given[k]->fixed > d.upper)
-        held_notes.push_back(std::string(kBase[k]) + " is held at " + FormatHuman(*given[k]->fixed) + unit[k] +
+    for (const ParameterInfo& info : kParameters) {
+      const ParameterSetting& given = SettingOf(o, info.id);
+      const std::string unit = info.unit.empty() ? "" : " " + std::string(info.unit);
+      if (!given.fixed) continue;
+      const Bounds d = info.bounds;
+      if (*given.fixed < d.lower || *given.fixed > d.upper)
+        held_notes.push_back(std::string(info.name) + " is held at " + FormatHuman(*given.fixed) + unit +
                              ", outside its physical range [" + FormatHuman(d.lower) + ", " + FormatHuman(d.upper) + "]" +
-                             unit[k] + ": the other parameters are fitted given that value");
+                             unit + ": the other parameters are fitted given that value");
     }
   }
 
-  const ParameterSetting* set[4] = {&o.mu, &o.G, &o.eta, &o.a};
+  const ParameterSetting* set[kParameters.size()];
+  for (std::size_t k = 0; k < kParameters.size(); ++k) set[k] = &SettingOf(o, kParameters[k].id);
   const bool a_identifiable = a_given || o.hertz.has_value() || o.a.fixed;
   const double a_ref = o.a_prior_mean ? *o.a_prior_mean
                        : o.a.fixed   ? *o.a.fixed
@@ -379,7 +373,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     const Starts st = DataStarts(branches[0], a_ref, o.hertz);
     const double start_of[4] = {st.mu, st.G, st.eta, st.a};
     for (int k = 0; k < 4; ++k) {
-      const std::string base = kBase[k];
+      const std::string base(kParameters[k].name);
       const bool per = std::find(o.per_test.begin(), o.per_test.end(), base) != o.per_test.end();
       for (std::size_t t = 0; t < tests.size(); ++t) L.index[k][t] = -1;
       if (k == 3 && o.hertz) continue;

@@ -147,7 +147,8 @@ struct TorsionFitOptions {
 };
 
 // Physical default bounds (SI): mu [1e-3, 5], G [1e2, 1e11] Pa, eta [0, 1e9] Pa.s
-// (eta > 0 strictly on a log scale: [1e-6, 1e9]), a [1e-5, 0.2] m.
+// (eta > 0 strictly on a log scale: [1e-6, 1e9]), a [1e-5, 0.2] m: the parameter table
+// (parameters.h, kParameters), where DefaultBounds is defined; a name not in it gets a's bounds.
 struct Bounds {
   double lower, upper;
 };

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/fit/fit_json.h"
 
@@ -54,7 +55,7 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   for (const auto& p : c.parameters) {
     Json q;
     PutIfFinite(q, "value", p.value);
-    const bool base_not_id = not_id && (p.name == "mu" || p.name == "G" || p.name == "eta" || p.name == "a");
+    const bool base_not_id = not_id && FindParameter(p.name) != nullptr;  // the exact name: mu_1 is not
     if (!base_not_id) {
       if (p.standard_error) q["stderr"] = *p.standard_error;
       if (p.ci) {

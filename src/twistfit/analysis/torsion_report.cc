@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "twistfit/analysis/parameters.h"
+
 namespace twistfit::analysis {
 namespace {
 
@@ -69,13 +71,14 @@ Json OptionsJson(const TorsionFitOptions& o) {
   j["starts"] = o.engine.num_starts;
   j["seed"] = o.engine.seed;
   Json params;
-  const std::pair<const char*, const ParameterSetting*> settings[] = {{"mu", &o.mu}, {"G", &o.G}, {"eta", &o.eta}, {"a", &o.a}};
-  for (const auto& [name, s] : settings) {
+  for (const ParameterInfo& info : kParameters) {
+    const std::string name(info.name);
+    const ParameterSetting* s = &SettingOf(o, info.id);
     Json p;
     if (s->fixed) {
       p["fixed"] = *s->fixed;
     } else {
-      const Bounds d = DefaultBounds(name);
+      const Bounds d = info.bounds;
       p["lower"] = s->lower.value_or(std::string(name) == "a" && o.a_min ? *o.a_min : d.lower);
       p["upper"] = s->upper.value_or(std::string(name) == "a" && o.a_max ? *o.a_max : d.upper);
       if (s->start) p["start"] = *s->start;
