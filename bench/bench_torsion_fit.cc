@@ -4,7 +4,11 @@
 // i.i.d. noise of 1 % of the plateau (fixed seed); a given (options.a.fixed, `--a 5mm`).
 // Issue 4's budgets (portable build, this machine): Wald <= 300 us median, profile <= 5 ms.
 //
-//   torsion_fit/wald        model forced viscoelastic, Wald intervals (the budgeted case)
+//   torsion_fit/wald        model forced viscoelastic, Wald intervals (issue 14's "one solve + Wald")
+//   torsion_fit/default     every option at its default but a (`twistfit fit --a 5mm`): model auto
+//                           (elastic and viscoelastic fits, AICc), the data starts and whatever
+//                           deterministic restarts FitTorsion runs, the series check, Wald
+//                           intervals with their linearity check: issue 8's budget, <= 1 ms
 //   torsion_fit/profile     the same with profile-likelihood intervals (budgeted)
 //   torsion_fit/auto        model kAuto (elastic + viscoelastic fits, AICc), Wald: for reference
 //   torsion_fit/wald_fast   as wald with options.evaluator = fast (skips the series check)
@@ -12,7 +16,8 @@
 //   torsion_fit/wald_points/N  the Wald fit with N = 500, 2000, 5000 points (heap policy, below)
 //   model/residuals_jacobian one evaluation of the 1000 moments with their gradient (fast
 //                           evaluator): the model's share of each solver iteration
-// Counters: the winning solve's iterations, residual and Jacobian evaluations (Ceres's counts).
+// Counters: the winning solve's iterations, residual and Jacobian evaluations (Ceres's counts),
+// and the deterministic restarts FitTorsion ran after the data start.
 //
 //   bench_torsion_fit --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -65,6 +70,7 @@ void RunFit(benchmark::State& state, const analysis::TorsionTest& test, const an
   state.counters["iterations"] = r.core.solver.iterations;
   state.counters["residual_evals"] = r.core.solver.residual_evaluations;
   state.counters["jacobian_evals"] = r.core.solver.jacobian_evaluations;
+  state.counters["restarts"] = r.restarts;  // deterministic restarts after the data start
 }
 
 void BM_Wald(benchmark::State& state) {
@@ -74,6 +80,12 @@ void BM_Wald(benchmark::State& state) {
 void BM_WaldPoints(benchmark::State& state) {
   RunFit(state, MakeTest(false, static_cast<int>(state.range(0))),
          Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kWald));
+}
+// Issue 8's budget: the library's default path, options as `twistfit fit --a 5mm` sets them.
+void BM_Default(benchmark::State& state) {
+  analysis::TorsionFitOptions o;
+  o.a.fixed = kTruth.a;
+  RunFit(state, MakeTest(false), o);
 }
 void BM_Profile(benchmark::State& state) {
   RunFit(state, MakeTest(false), Options(analysis::ModelChoice::kViscoelastic, fit::IntervalMethod::kProfile));
@@ -111,6 +123,7 @@ void BM_ModelResidualsJacobian(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Wald)->Name("torsion_fit/wald")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Default)->Name("torsion_fit/default")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WaldPoints)->Name("torsion_fit/wald_points")->Arg(500)->Arg(2000)->Arg(5000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Profile)->Name("torsion_fit/profile")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Auto)->Name("torsion_fit/auto")->Unit(benchmark::kMicrosecond);

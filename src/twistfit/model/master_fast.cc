@@ -28,12 +28,16 @@ constexpr double kFastMaxX = kPieces * kWidth;  // 3.25; beyond, f = 3 pi/16 in 
 constexpr int kDegree = 11;
 constexpr int kN = kDegree + 1;
 
-// Two lanes per vector (GCC/Clang vector extension = one SSE2 register in the portable build):
-// lo = {f (f/x on the first piece), f'}, hi = {f'', kp}.
-typedef double V2 __attribute__((vector_size(16)));
+// Four lanes per point, {f (f/x on the first piece), f', f'', kp} (GCC/Clang vector extension).
+// The portable build works on them as two SSE2 halves (V2: {f, f'}, {f'', kp}); the AVX2 clone
+// of the batch loop below (run-time dispatch) as one V4. Each lane sees the same
+// multiplications and additions in the same order either way (no FMA contraction: the clone
+// enables AVX2 only, not FMA), so both paths give bit-identical results.
+typedef double V4 __attribute__((vector_size(32)));
+typedef double V2 __attribute__((vector_size(16), may_alias));
 
 struct Piece {
-  V2 lo[kN], hi[kN];  // monomial coefficients in the local variable t in [-1, 1]
+  V4 c[kN];  // monomial coefficients in the local variable t in [-1, 1]
 };
 
 struct Table {
@@ -75,13 +79,13 @@ Table Build() {
           tk[i] = tkp1[i];
         }
       }
-      // Plain element stores: a subscript on a conditional of two vector lvalues lost the
-      // store to hi[k][0] under -fsanitize=address with GCC 12.
+      // Whole-vector stores through a plain array: a subscript on a conditional of two vector
+      // lvalues lost a store under -fsanitize=address with GCC 12.
       for (int k = 0; k < kN; ++k) {
-        V2& lane = q < 2 ? t.piece[p].lo[k] : t.piece[p].hi[k];
-        double tmp[2] = {lane[0], lane[1]};
-        tmp[q % 2] = static_cast<double>(mono[k]);
-        lane = V2{tmp[0], tmp[1]};
+        V4& lane = t.piece[p].c[k];
+        double tmp[4] = {lane[0], lane[1], lane[2], lane[3]};
+        tmp[q] = static_cast<double>(mono[k]);
+        lane = V4{tmp[0], tmp[1], tmp[2], tmp[3]};
       }
     }
   }
@@ -94,30 +98,44 @@ const Table& GetTable() {
 }
 
 // Estrin's scheme: the same polynomial as Horner with a dependency chain of depth log2(n)
-// instead of n, so consecutive points overlap in the pipeline.
-inline V2 Estrin(const V2* c, double t, double t2, double t4, double t8) {
+// instead of n, so consecutive points overlap in the pipeline. Coefficient k is c[k * stride].
+// (The result goes through a reference: a V4 returned by value changes the ABI without AVX.)
+template <class V>
+inline __attribute__((always_inline)) void Estrin(const V* c, int stride, double t, double t2, double t4, double t8,
+                                                  V& out) {
   static_assert(kN == 12, "Estrin below is written for 12 coefficients");
-  const V2 p01 = c[0] + c[1] * t, p23 = c[2] + c[3] * t, p45 = c[4] + c[5] * t;
-  const V2 p67 = c[6] + c[7] * t, p89 = c[8] + c[9] * t, pab = c[10] + c[11] * t;
-  const V2 p03 = p01 + p23 * t2, p47 = p45 + p67 * t2, p8b = p89 + pab * t2;
-  return (p03 + p47 * t4) + p8b * t8;
+  const int s = stride;
+  const V p01 = c[0] + c[s] * t, p23 = c[2 * s] + c[3 * s] * t, p45 = c[4 * s] + c[5 * s] * t;
+  const V p67 = c[6 * s] + c[7 * s] * t, p89 = c[8 * s] + c[9 * s] * t, pab = c[10 * s] + c[11 * s] * t;
+  const V p03 = p01 + p23 * t2, p47 = p45 + p67 * t2, p8b = p89 + pab * t2;
+  out = (p03 + p47 * t4) + p8b * t8;
 }
 
 }  // namespace
 
-inline MasterPoint FastMasterInline(double x) {
+template <bool kWide>  // one V4 per point (AVX2), else two V2
+inline __attribute__((always_inline)) MasterPoint FastMasterInline(double x, const Table& tab) {
   if (x < kFastMaxX) {
-    const Table& tab = GetTable();
     const int p = static_cast<int>(x * kInvWidth);
     // Local variable in [-1, 1] (x*16 and the subtraction are exact). No std::fma: without an
     // FMA instruction in the portable build it is a slow library call.
     const double t = (x * kInvWidth - p) * 2 - 1;
     const double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
     const Piece& pc = tab.piece[p];
-    const V2 lo = Estrin(pc.lo, t, t2, t4, t8);
-    const V2 hi = Estrin(pc.hi, t, t2, t4, t8);
-    const double f = p == 0 ? x * lo[0] : lo[0];
-    return {f, lo[1], hi[0], hi[1], true};
+    double v[4];
+    if constexpr (kWide) {
+      V4 w;
+      Estrin(pc.c, 1, t, t2, t4, t8, w);
+      for (int q = 0; q < 4; ++q) v[q] = w[q];
+    } else {
+      const V2* half = reinterpret_cast<const V2*>(pc.c);  // {f, f'} at 2k, {f'', kp} at 2k + 1
+      V2 lo, hi;
+      Estrin(half, 2, t, t2, t4, t8, lo);
+      Estrin(half + 1, 2, t, t2, t4, t8, hi);
+      v[0] = lo[0], v[1] = lo[1], v[2] = hi[0], v[3] = hi[1];
+    }
+    const double f = p == 0 ? x * v[0] : v[0];
+    return {f, v[1], v[2], v[3], true};
   }
   if (x >= kExactPlateauX) return {kFullSlipF, 0, 0, 0, true};
   constexpr double kC = 4 * std::numbers::pi / 3;
@@ -136,11 +154,33 @@ inline MasterPoint FastMasterInline(double x) {
 
 namespace twistfit::model::internal {
 
-MasterPoint FastMaster(double x) { return FastMasterInline(x); }
+namespace {
+
+constexpr MasterPoint kAtInfinity{kFullSlipF, 0, 0, 0, true};
+
+// The batch loop, compiled twice: for the portable baseline and for AVX2 (see V4 above).
+template <bool kWide>
+inline __attribute__((always_inline)) void SpanLoop(const double* x, MasterPoint* out, std::size_t n) {
+  const Table& tab = GetTable();
+  const auto eval = [&tab](double ax) { return FastMasterInline<kWide>(ax, tab); };
+  for (std::size_t i = 0; i < n; ++i) out[i] = WithSymmetry(x[i], kAtInfinity, eval);
+}
+void SpanPortable(const double* x, MasterPoint* out, std::size_t n) { SpanLoop<false>(x, out, n); }
+__attribute__((target("avx2"))) void SpanAvx2(const double* x, MasterPoint* out, std::size_t n) {
+  SpanLoop<true>(x, out, n);
+}
+
+}  // namespace
+
+MasterPoint FastMaster(double x) {
+  return FastMasterInline<false>(x, GetTable());
+}
 
 void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
-  constexpr MasterPoint kAtInfinity{kFullSlipF, 0, 0, 0, true};
-  for (std::size_t i = 0; i < n; ++i) out[i] = WithSymmetry(x[i], kAtInfinity, FastMasterInline);
+  // Once per process (thread-safe static): the CPU's AVX2, as the running kernel reports it.
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) SpanAvx2(x, out, n);
+  else SpanPortable(x, out, n);
 }
 
 }  // namespace twistfit::model::internal
