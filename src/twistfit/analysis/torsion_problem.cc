@@ -33,6 +33,13 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
     const double offset = ioff >= 0 ? th[ioff] : 0.0;
     const double mu = v[0], G = v[1], eta = v[2];
     const double inv_mu = 1 / mu, inv_G = 1 / G;
+    // fac is 1 (virgin) or 2 (Masing): the per-point quotients inv_mu / fac and 1 / (fac mu),
+    // formed once here (the same roundings), keep two divisions out of the point loop.
+    const double inv_mu_fac[2] = {inv_mu / 1.0, inv_mu / 2.0};
+    const double inv_fac_mu[2] = {1 / (1.0 * mu), 1 / (2.0 * mu)};
+    const auto pick = [](const double (&pair)[2], double fac, double general) {
+      return fac == 1.0 ? pair[0] : fac == 2.0 ? pair[1] : general;
+    };
     const bool a_of_G = hertz && hertz->Estar <= 0;
     const std::size_t n = b.dbeta.size();
     std::array<double, 6> turn_stack[kTurns];
@@ -49,7 +56,8 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
       for (std::size_t q = 0; q < len; ++q) {
         const std::size_t i = c0 + q;
         a[q] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
-        x[q] = (G * a[q]) * (a[q] * b.dbeta[i]) * (inv_mu / b.fac[i] * b.inv_P[i]);
+        const double fac = b.fac[i];
+        x[q] = (G * a[q]) * (a[q] * b.dbeta[i]) * (pick(inv_mu_fac, fac, inv_mu / fac) * b.inv_P[i]);
       }
       model::EvaluateMaster(ev, std::span<const double>(x, len), std::span<model::MasterPoint>(mp, len));
       for (std::size_t q = 0; q < len; ++q, ++row) {
@@ -57,7 +65,8 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
         const double fac = b.fac[i];
         const model::Params pm{fac * mu, G, eta, a[q]};
         model::MomentGradient g;
-        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], J ? &g : nullptr);
+        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], J ? &g : nullptr,
+                                                        pick(inv_fac_mu, fac, 1 / pm.mu), inv_G);  // pm.G = G
         const int o = b.origin[i];
         const std::array<double, 6>* ds = o >= 0 ? &turn[o] : nullptr;
         const double Mstar = ds ? (*ds)[0] : 0.0;

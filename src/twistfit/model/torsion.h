@@ -48,8 +48,10 @@ double DimensionlessTwist(const Params& p, double P, double beta);
 // The moment (and, when grad != nullptr, its gradient) at dimensionless twist x from the master
 // curve's point mp = EvaluateMaster(e, x): the formulas above, for callers that evaluate the
 // master curve in batches (the fit). Inline so that 1/mu and 1/G leave a caller's loop.
+// The same with 1/p.mu and 1/p.G given (inv_mu, inv_G: exactly those quotients), for a caller
+// that forms them once per parameter vector instead of twice per point.
 inline Moment MomentFromMaster(const Params& p, double P, double x, double omega, const MasterPoint& mp,
-                               MomentGradient* grad) {
+                               MomentGradient* grad, double inv_mu, double inv_G) {
   Moment m;
   const double a3 = p.a * p.a * p.a;
   const double muPa = p.mu * P * p.a;
@@ -62,13 +64,16 @@ inline Moment MomentFromMaster(const Params& p, double P, double x, double omega
   m.valid = mp.valid;
   if (grad) {
     const double xf1 = x * mp.dfdx, xf2 = x * mp.d2fdx2;
-    const double inv_mu = 1 / p.mu, inv_G = 1 / p.G;
     grad->d_mu = P * p.a * (mp.f - xf1) - ev * xf2 * inv_mu;
     grad->d_G = (muPa * xf1 + ev * xf2) * inv_G;
     grad->d_eta = omega * a3 * mp.dfdx;
     grad->d_a = p.mu * P * (mp.f + 2 * xf1) + p.eta * omega * p.a * p.a * (3 * mp.dfdx + 2 * xf2);
   }
   return m;
+}
+inline Moment MomentFromMaster(const Params& p, double P, double x, double omega, const MasterPoint& mp,
+                               MomentGradient* grad) {
+  return MomentFromMaster(p, P, x, omega, mp, grad, 1 / p.mu, 1 / p.G);
 }
 
 Moment TwistMoment(const Params& p, double P, double beta, double omega,
