@@ -3,7 +3,8 @@
 # fit of each with a given, default starts, Wald intervals), run by `twistfit batch` with 1 and 2
 # jobs into a fresh --out; then the same batch again (every result reused from the store), and
 # the peak memory at several batch sizes. Prints a table: wall time, speed-up, per-sample thread
-# time of each phase (read, hash, parse, fit, store) and the output, peak RSS.
+# time of each phase (read, hash, parse, fit, store) and the output, peak RSS; and, as the
+# ceiling of a second job on this machine, two independent --jobs 1 processes on the two halves.
 # Usage: scripts/bench_batch.sh [BUILD_DIR]   (N=1000 POINTS=300 SIZES="250 1000 2000" by default)
 # Not a test: nothing passes or fails. The files go to ${TMPDIR:-/tmp}/twistfit_bench_batch.
 set -euo pipefail
@@ -74,6 +75,19 @@ for jobs in 1 2; do
   printf "  %-28s %8s %8.2f %9s %9s %9s %9.1f %9s %9.1f\n" "fresh, --jobs $jobs" "$wall" "$(echo "$wall1 / $wall" | bc -l)" \
     "$(phase parse)" "$(phase fit)" "$(phase store)" "$hash_us" "$(output_s)" "$(echo "$rss / 1024" | bc -l)"
 done
+# The machine's own ceiling for two jobs: two independent processes, --jobs 1 each on half the
+# samples (--shard 1/2, 2/2: no shared store, no shared output), started together; wall time
+# until both are done. What --jobs 2 could reach if nothing in the process were serial.
+rm -rf "$WORK/sh1" "$WORK/sh2"
+t0=$(date +%s.%N)
+for k in 1 2; do
+  "$TW" batch "$WORK/manifest_$N.csv" --a 5mm --model viscoelastic --jobs 1 --shard "$k/2" --out "$WORK/sh$k" \
+    --no-plots >/dev/null 2>&1 &
+done
+wait
+wall=$(echo "$(date +%s.%N) - $t0" | bc -l)
+printf "  %-28s %8.2f %8.2f\n" "2 processes x --jobs 1, 1/2" "$wall" "$(echo "$wall1 / $wall" | bc -l)"
+rm -rf "$WORK/sh1" "$WORK/sh2"
 read -r wall rss < <(run 2 "$N" "$WORK/out" --no-plots)
 printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9.1f\n" "rerun, all reused, --jobs 2" "$wall" "-" "-" "-" "-" "-" "$(output_s)" \
   "$(echo "$rss / 1024" | bc -l)"

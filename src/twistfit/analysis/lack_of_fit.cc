@@ -37,6 +37,9 @@ double LagFactor(int h, double rho) {
 namespace {
 double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h) {
   std::vector<double> e;
+  std::size_t total = 0;
+  for (const auto& b : branches) total += b.n > 2 * h ? b.n - 2 * h : 0;
+  e.reserve(total);  // one allocation (it is called several times a fit)
   for (const auto& b : branches)
     for (std::size_t i = h; i + h < b.n; ++i) {
       const double span = b.beta[i + h] - b.beta[i - h];

@@ -58,10 +58,10 @@ class AllResiduals final : public ceres::CostFunction {
         compress_(core.opt.compress_residuals),
         m_(static_cast<int>(active.size())),
         rows_(core.n + static_cast<int>(core.priors.size())),
-        raw_(static_cast<std::size_t>(core.n), 0.0),
-        acc_r_(static_cast<std::size_t>(core.n), 0.0),
-        jac_(MatrixXd::Zero(core.n, core.p)),
-        acc_jac_(MatrixXd::Zero(core.n, core.p)),
+        // raw_/jac_ come from `known` (the start's evaluation, swapped in) or are allocated at
+        // the first Compute that needs them; acc_r_/acc_jac_ start empty and trade places with
+        // them at the first accepted point (Buffers()). At 1e5 points a zeroed n x p Jacobian is
+        // 3.2 MB of fresh pages: two of them per solve were zeroed and never used.
         slope_(active.size(), 0.0),
         s_(rows_),
         R_(MatrixXd::Zero(m_, m_)),
@@ -140,7 +140,7 @@ class AllResiduals final : public ceres::CostFunction {
       raw_.swap(known_->r);
       jac_.swap(known_->J);
       known_ = nullptr;
-    } else if (!core_.pb.model.eval(theta_.data(), raw_.data(), jac_.data())) {
+    } else if (Buffers(); !core_.pb.model.eval(theta_.data(), raw_.data(), jac_.data())) {
       return false;
     }
     for (int k = 0; k < m_; ++k)
@@ -164,6 +164,13 @@ class AllResiduals final : public ceres::CostFunction {
     valid_ = true;
     accepted_here_ = false;
     return true;
+  }
+
+  // The model writes into raw_ and jac_ (zeroed once: it need not write the entries that are
+  // always 0, e.g. another test's per-test parameter), allocated here when they are empty.
+  void Buffers() const {
+    if (raw_.size() != static_cast<std::size_t>(core_.n)) raw_.assign(static_cast<std::size_t>(core_.n), 0.0);
+    if (jac_.rows() != core_.n || jac_.cols() != core_.p) jac_.setZero(core_.n, core_.p);
   }
 
   // Column k of A over the data rows, unscaled (A = column * slope_[k]).
