@@ -144,9 +144,9 @@ std::vector<analysis::TorsionTest> ReadTests(const std::vector<std::string>& fil
   read.step = step;
   std::vector<analysis::TorsionTest> tests;
   for (const auto& file : files) {
-    const io::Dataset ds = io::ReadFile(file, read);
+    io::Dataset ds = io::ReadFile(file, read);
     PrintWarnings(ds);
-    for (auto& t : analysis::TestsFromDataset(ds, step, P_si)) tests.push_back(std::move(t));
+    for (auto& t : analysis::TestsFromDataset(std::move(ds), step, P_si)) tests.push_back(std::move(t));
   }
   return tests;
 }

@@ -20,5 +20,9 @@ TorsionTest TestFromStep(const io::Dataset& ds, const io::Step& step, std::optio
 
 std::vector<TorsionTest> TestsFromDataset(const io::Dataset& ds, const std::string& step,
                                           std::optional<double> P_override);
+// The same from a Dataset given away: its channels are moved into the tests, not copied
+// (ds's steps are left empty of them).
+std::vector<TorsionTest> TestsFromDataset(io::Dataset&& ds, const std::string& step,
+                                          std::optional<double> P_override);
 
 }  // namespace twistfit::analysis

@@ -46,9 +46,9 @@ std::optional<std::vector<analysis::TorsionTest>> ReadSampleTests(std::string_vi
   try {
     io::ReadOptions ro;
     ro.step = step;
-    const io::Dataset ds = io::ReadBuffer(bytes, path, ro);
+    io::Dataset ds = io::ReadBuffer(bytes, path, ro);
     try {
-      tests = analysis::TestsFromDataset(ds, step, P);
+      tests = analysis::TestsFromDataset(std::move(ds), step, P);
     } catch (const std::exception& e) {
       r.status = "invalid_input", r.message = e.what();
     }
