@@ -23,6 +23,8 @@ find_package(GSL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(Threads REQUIRED)
+# Shortest round-trip number output (common/format.cc), header-only: Debian libfmt-dev.
+find_package(fmt REQUIRED)
 # The batch layer's results store (Debian libsqlite3-dev).
 option(TWISTFIT_WITH_BATCH "Build the batch layer (batch, merge; needs SQLite)" ON)
 if(TWISTFIT_WITH_BATCH)

@@ -7,7 +7,7 @@ BUILD_DIR=${1:-build}
 shift || true
 
 PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
-          nlohmann-json3-dev libsqlite3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath
+          nlohmann-json3-dev libfmt-dev libsqlite3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath
           python3-scipy python3-lmfit python3-matplotlib  # the Python route of scripts/python_route.py (issue 13)
           lammps)  # lammps: the real client of `twistfit dem` (tests/dem/test_dem_lammps.cc)
 have_mpmath=0

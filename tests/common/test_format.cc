@@ -1,8 +1,10 @@
 // Number printing (common/format.h): FormatHuman gives 6 significant digits and a short exponent
 // for messages; FormatDouble keeps the shortest round-trip form for machine output. The expected
 // strings are the ones issue 9 asked for (decimal rounding of the given doubles, by hand).
-// FormatDoubleTo (the in-place form behind predict and convert) must be the same characters as
-// FormatDouble and parse back to the same bits, for random bit patterns of every exponent; and
+// FormatDoubleTo (the in-place form behind predict and convert; Dragonbox digits) must be the
+// same characters as std::to_chars (libstdc++: Ryu, an independent implementation) and parse
+// back to the same bits, for random bit patterns of every exponent, reader-like short decimals,
+// model-like values and the layout's boundaries; and
 // BlockWriter (format_writer.h) must write exactly what was put, across many blocks, and leave no
 // file when it is not committed.
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <vector>
 #include <unistd.h>
 
 #include "twistfit/common/format.h"
@@ -52,15 +55,70 @@ TEST(FormatDouble, StaysRoundTrip) {
   EXPECT_EQ(FormatDouble(0.0010000000000000002), "0.0010000000000000002");
 }
 
-TEST(FormatDoubleTo, SameTextAsFormatDoubleAndRoundTripsEveryBitPattern) {
+// libstdc++'s std::to_chars (Ryu with its own layout): an implementation independent of the
+// Dragonbox digits and the layout of format.cc, so the two must agree byte for byte.
+std::string StdToChars(double v) {
+  char buf[64];
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+
+std::string To(double v) {
+  char buf[kFormatDoubleChars];
+  return std::string(buf, FormatDoubleTo(buf, v));
+}
+
+// The %f / %e choice of [charconv.to.chars] ("shortest, %f on a tie"), by hand.
+TEST(FormatDoubleTo, PicksTheShorterOfFixedAndScientificFixedOnATie) {
+  EXPECT_EQ(To(10000), "10000");       // 5 chars against "1e+04": a tie
+  EXPECT_EQ(To(100000), "1e+05");      // 6 against 5
+  EXPECT_EQ(To(123456), "123456");
+  EXPECT_EQ(To(0.001), "0.001");       // 5 against "1e-03": a tie
+  EXPECT_EQ(To(0.0001), "1e-04");
+  EXPECT_EQ(To(0.00015), "0.00015");   // 7 against "1.5e-04": a tie
+  EXPECT_EQ(To(-1.5e-06), "-1.5e-06");
+  EXPECT_EQ(To(1e100), "1e+100");
+  EXPECT_EQ(To(1.5707963267948966), "1.5707963267948966");
+  EXPECT_EQ(To(0.00100464), "0.00100464");
+  EXPECT_EQ(To(0.0), "0");
+  EXPECT_EQ(To(-0.0), "-0");
+  EXPECT_EQ(To(5e-324), "5e-324");
+  EXPECT_EQ(To(1.7976931348623157e308), "1.7976931348623157e+308");
+}
+
+// Random bit patterns of every exponent, short decimals as readers produce them (file value /
+// 10^k), model-like values of every decade, integers and the neighbours of powers of ten (where
+// the layout changes): the same text as std::to_chars, and that text parses back to the bits.
+TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
   std::mt19937_64 rng(20261215);
-  int checked = 0;
-  for (int k = 0; k < 200000; ++k) {
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<double> values;
+  for (int k = 0; k < 300000; ++k) {
     const std::uint64_t bits = rng();
     double v;
     std::memcpy(&v, &bits, sizeof v);
-    char buf[kFormatDoubleChars];
-    const std::string s(buf, FormatDoubleTo(buf, v));
+    values.push_back(v);
+  }
+  for (int k = 0; k < 200000; ++k) {
+    const double digits = std::round(unit(rng) * std::pow(10.0, 1 + k % 9));
+    values.push_back((k % 2 ? -1 : 1) * digits / std::pow(10.0, k % 23));
+    values.push_back(unit(rng) * std::pow(10.0, k % 40 - 20));
+  }
+  for (int p = -30; p <= 30; ++p) {
+    const double t = std::pow(10.0, p);
+    for (double v : {t, std::nextafter(t, 0.0), std::nextafter(t, 1e300), 9.5 * t, 99999.5 * t}) values.push_back(v);
+  }
+  for (std::int64_t i = -5000; i < 5000; ++i) values.push_back(static_cast<double>((std::int64_t{1} << 53) + 2 * i));
+  values.insert(values.end(), {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1e22, 1e23, 123456789012345680000.0,
+                               std::numeric_limits<double>::max(), std::numeric_limits<double>::infinity(),
+                               -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()});
+  int checked = 0;
+  for (const double v : values) {
+    const std::string s = To(v);
+    if (std::isnan(v)) {
+      ASSERT_EQ(s, "nan");
+      continue;
+    }
+    ASSERT_EQ(s, StdToChars(v)) << "bits of " << StdToChars(v);
     ASSERT_EQ(s, FormatDouble(v));
     if (!std::isfinite(v)) continue;
     double back = 0;
@@ -69,11 +127,9 @@ TEST(FormatDoubleTo, SameTextAsFormatDoubleAndRoundTripsEveryBitPattern) {
     ASSERT_EQ(std::memcmp(&back, &v, sizeof v), 0) << s;
     ++checked;
   }
-  EXPECT_GT(checked, 199000);
-  char buf[kFormatDoubleChars];
-  EXPECT_EQ(std::string(buf, FormatDoubleTo(buf, -std::numeric_limits<double>::infinity())), "-inf");
-  EXPECT_EQ(std::string(buf, FormatDoubleTo(buf, std::numeric_limits<double>::quiet_NaN())), "nan");
-  EXPECT_EQ(std::string(buf, FormatDoubleTo(buf, -2.2250738585072014e-308)), "-2.2250738585072014e-308");
+  EXPECT_GT(checked, 700000);
+  EXPECT_EQ(To(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(To(-2.2250738585072014e-308), "-2.2250738585072014e-308");
 }
 
 std::string Slurp(const std::string& path) {
