@@ -1,7 +1,12 @@
 // The number parser (bad-input #21-#23) and the unit spellings of the issue, through a column.
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
 #include <numbers>
 
 #include "twistfit/io/number.h"
@@ -40,6 +45,46 @@ TEST(Number, MissingBadNonFiniteUnderflow) {
     EXPECT_EQ(ParseNumber(n, '.', &v), NumberStatus::kNonFinite) << n;
   EXPECT_EQ(ParseNumber("1e-400", '.', &v), NumberStatus::kUnderflow);
   EXPECT_EQ(v, 0.0);
+}
+
+// ParseNumber's fast path (Clinger's, number.cc) must give the bits std::from_chars gives (the
+// correctly rounded value, an independent implementation) on decimal cells of every shape:
+// 1-25 digits, the point anywhere or absent, exponents e/E with sign or none, +-0, and the
+// edges of the fast path (2^53, 10^22, 19 digits); cells outside it go to from_chars anyway.
+TEST(Number, SameBitsAsFromCharsOnRandomDecimalCells) {
+  std::mt19937_64 rng(20261215);
+  std::vector<std::string> cells = {"9007199254740992", "9007199254740993", "9007199254740991e22", "1e22", "1e23",
+                                    "1e-22", "1e-23", "1234567890123456789", "12345678901234567890", "0e9999",
+                                    "-0", "-0.0e-5", "0.000000e+00", "32768.00", "1004.64", "-183.214", "5.",
+                                    ".5", "4.9406564584124654e-324", "2.2250738585072014e-308"};
+  for (int k = 0; k < 300000; ++k) {
+    std::string c = rng() % 2 ? "-" : "";
+    const int n = 1 + static_cast<int>(rng() % 25);
+    const int point = static_cast<int>(rng() % (n + 2)) - 1;  // -1: none
+    for (int i = 0; i < n; ++i) {
+      if (i == point) c += '.';
+      c += static_cast<char>('0' + (i == 0 && rng() % 4 ? 1 + rng() % 9 : rng() % 10));
+    }
+    if (point == n) c += '.';
+    if (rng() % 2) {
+      c += rng() % 2 ? 'e' : 'E';
+      const int r = static_cast<int>(rng() % 3);
+      if (r == 1) c += '+';
+      if (r == 2) c += '-';
+      c += std::to_string(rng() % (rng() % 2 ? 30 : 400));
+    }
+    cells.push_back(c);
+  }
+  int compared = 0;
+  for (const std::string& c : cells) {
+    double want = 0, got = 0;
+    const auto r = std::from_chars(c.data(), c.data() + c.size(), want);
+    if (r.ec != std::errc() || r.ptr != c.data() + c.size() || !std::isfinite(want)) continue;
+    ASSERT_EQ(ParseNumber(c, '.', &got), NumberStatus::kOk) << c;
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << c << ": " << got << " instead of " << want;
+    ++compared;
+  }
+  EXPECT_GT(compared, 250000);
 }
 
 struct UnitCase {

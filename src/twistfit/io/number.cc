@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 
 namespace twistfit::io {
@@ -40,6 +41,46 @@ NumberStatus OutOfRange(const char* b, const char* e, double* out) {
   return NumberStatus::kUnderflow;
 }
 
+// Clinger's fast path (W. D. Clinger, "How to read floating point numbers accurately", PLDI
+// 1990): a cell [-]digits[.digits][(e|E)[+-]digits] whose significand m has at most 19 digits,
+// m <= 2^53, and whose decimal exponent k is within +-22 is m * 10^k or m / 10^-k in one IEEE
+// operation on two exact doubles, hence correctly rounded: the bits std::from_chars gives, at a
+// fraction of its cost (rheometer cells are short decimals). False: not of that form, leave it
+// to from_chars (which then also reports what is wrong).
+bool FastDecimal(const char* p, const char* e, double* out) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const bool neg = p != e && *p == '-';
+  p += neg;
+  std::uint64_t m = 0;
+  int digits = 0, frac = 0;
+  for (; p != e && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits) m = m * 10 + static_cast<unsigned>(*p - '0');
+  if (p != e && *p == '.') {
+    for (++p; p != e && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits, ++frac)
+      m = m * 10 + static_cast<unsigned>(*p - '0');
+  }
+  if (digits == 0 || digits > 19) return false;
+  int k = -frac;
+  if (p != e) {
+    if (*p != 'e' && *p != 'E') return false;
+    ++p;
+    const bool eneg = p != e && *p == '-';
+    p += (p != e && (*p == '-' || *p == '+'));
+    int x = 0, xd = 0;
+    for (; p != e && static_cast<unsigned>(*p - '0') < 10; ++p, ++xd) x = x * 10 + (*p - '0');
+    if (p != e || xd == 0 || xd > 4) return false;
+    k += eneg ? -x : x;
+  }
+  if (m > (std::uint64_t{1} << 53)) return false;
+  double v = static_cast<double>(m);
+  if (m != 0) {
+    if (k < -22 || k > 22) return false;
+    v = k < 0 ? v / kPow10[-k] : v * kPow10[k];
+  }
+  *out = neg ? -v : v;
+  return true;
+}
+
 }  // namespace
 
 bool IsMissingToken(std::string_view t) {
@@ -73,6 +114,10 @@ NumberStatus ParseNumber(std::string_view cell, char decimal, double* out) {
     e = buf + num.size();
   }
   double v = 0;
+  if (FastDecimal(b, e, &v)) {  // finite by construction
+    *out = v;
+    return NumberStatus::kOk;
+  }
   const auto r = std::from_chars(b, e, v);
   if (r.ptr == e && r.ec == std::errc()) {
     if (std::isnan(v)) return NumberStatus::kMissing;
