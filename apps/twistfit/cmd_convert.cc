@@ -23,9 +23,9 @@ struct ConvertOptions {
   std::string delimiter, decimal;
 };
 
-void Cell(BlockWriter& out, const std::vector<double>& v, std::size_t i) {
+void Cell(BlockWriter& out, const double* v, std::size_t i) {
   out.Put(',');
-  if (i < v.size() && !std::isnan(v[i])) out.PutDouble(v[i]);
+  if (v && !std::isnan(v[i])) out.PutDouble(v[i]);
 }
 
 bool HasTorque(const io::Step& s) {
@@ -33,6 +33,36 @@ bool HasTorque(const io::Step& s) {
     if (c.used && c.quantity == io::Quantity::kTorque) return true;
   return false;
 }
+
+// The rows of every kept step with torque, into the CSV as the reader hands them over (memory
+// stays flat however long the file).
+class CsvRows : public io::RowSink {
+ public:
+  explicit CsvRows(BlockWriter& out) : out_(out) {}
+  void Rows(const io::RowChunk& c) override {
+    if (c.step.index != index_) {
+      index_ = c.step.index;
+      index_text_ = std::to_string(index_);
+      torque_ = HasTorque(c.step);
+    }
+    if (!torque_) return;
+    for (std::size_t i = 0; i < c.rows; ++i) {
+      out_.Put(index_text_);
+      Cell(out_, c.time_s, i);
+      Cell(out_, c.angle_rad, i);
+      Cell(out_, c.angular_velocity_rad_s, i);
+      Cell(out_, c.torque_Nm, i);
+      Cell(out_, c.normal_force_N, i);
+      out_.Put('\n');
+    }
+  }
+
+ private:
+  BlockWriter& out_;
+  int index_ = 0;
+  std::string index_text_;
+  bool torque_ = false;
+};
 
 // --step named a step without a torque column: say which columns it has and which steps have torque.
 [[noreturn]] void NoTorque(const io::Dataset& ds, const io::Step& s) {
@@ -50,35 +80,27 @@ bool HasTorque(const io::Step& s) {
 int RunConvert(ConvertOptions& o) {
   CheckOutputPaths({{"-o", o.out}});
   FinishReadOptions(&o.read, o.delimiter, o.decimal);
+  // Rows go out in blocks (format_writer.h) as they are read; the file (or stdout) gets them
+  // only when the whole input was read without error.
+  BlockWriter csv(o.out, BlockWriter::kWholeOutput);
+  csv.Put("step,time_s,angle_rad,angular_velocity_rad_s,torque_Nm,normal_force_N\n");
+  CsvRows rows(csv);
+  o.read.sink = &rows;
   const io::Dataset ds = io::ReadFile(o.file, o.read);
   if (!o.read.step.empty())  // the step asked for must have torque (before any warning about the file)
     for (const auto& s : ds.steps)
-      if (s.has_data && !HasTorque(s)) NoTorque(ds, s);
+      if (s.streamed && !HasTorque(s)) NoTorque(ds, s);
   PrintWarnings(ds);
   std::size_t written = 0;
-  for (const auto& s : ds.steps) written += s.has_data && HasTorque(s);
+  for (const auto& s : ds.steps) written += s.streamed && HasTorque(s);
   if (!written)
     throw InputError({ds.path, 0, 0}, "expected at least one step with a torque column, found none (" +
                                           std::to_string(ds.steps.size()) +
                                           " step(s); see `twistfit inspect`, or name the torque column with --torque-column)");
-  BlockWriter csv(o.out);  // rows go out in blocks (format_writer.h), the file atomically
-  csv.Put("step,time_s,angle_rad,angular_velocity_rad_s,torque_Nm,normal_force_N\n");
-  for (const auto& s : ds.steps) {
-    if (!s.has_data) continue;
-    if (!HasTorque(s)) continue;
-    const std::string idx = std::to_string(s.index);
-    for (std::size_t i = 0; i < s.rows; ++i) {
-      csv.Put(idx);
-      Cell(csv, s.time_s, i);
-      Cell(csv, s.angle_rad, i);
-      Cell(csv, s.angular_velocity_rad_s, i);
-      Cell(csv, s.torque_Nm, i);
-      Cell(csv, s.normal_force_N, i);
-      csv.Put('\n');
-    }
-    std::fprintf(stderr, "%s: step %d \"%s\": %zu rows%s\n", ds.path.c_str(), s.index, s.name.c_str(), s.rows,
-                 s.angular_velocity_derived ? " (angular velocity derived from angle and time)" : "");
-  }
+  for (const auto& s : ds.steps)
+    if (s.streamed && HasTorque(s))
+      std::fprintf(stderr, "%s: step %d \"%s\": %zu rows%s\n", ds.path.c_str(), s.index, s.name.c_str(), s.rows,
+                   s.angular_velocity_derived ? " (angular velocity derived from angle and time)" : "");
   csv.Commit();
   return 0;
 }

@@ -7,6 +7,10 @@
 // early; an error after the first block leaves the rows before it on stdout, as a stream
 // does). Any other path is an AtomicFile: Commit() renames the finished file into place, and a
 // writer destroyed without Commit() (an exception) leaves no output file behind.
+// With kWholeOutput, stdout too gets nothing before Commit(): the blocks go to an unnamed
+// temporary file (in $TMPDIR or /tmp; memory stays flat) that Commit() copies to stdout, so an
+// error mid-way leaves stdout empty, as it leaves no file (convert: rows stream from the reader,
+// and a bad row near the end must not leave the rows before it on stdout).
 // Throws std::runtime_error naming the path on a write error (stdout: none, as before).
 #pragma once
 
@@ -24,7 +28,9 @@ class BlockWriter {
  public:
   static constexpr std::size_t kBlockBytes = std::size_t{1} << 16;
 
-  explicit BlockWriter(const std::string& path);
+  enum Stdout { kStreamed, kWholeOutput };
+  explicit BlockWriter(const std::string& path, Stdout mode = kStreamed);
+  ~BlockWriter();
   BlockWriter(const BlockWriter&) = delete;
   BlockWriter& operator=(const BlockWriter&) = delete;
 
@@ -48,6 +54,7 @@ class BlockWriter {
   char* end_;
   char* limit_;
   std::optional<AtomicFile> file_;  // empty: stdout
+  int spool_ = -1;                  // kWholeOutput to stdout: the unnamed temporary file
 };
 
 }  // namespace twistfit

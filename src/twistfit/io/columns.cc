@@ -188,7 +188,9 @@ StepBuilder::StepBuilder(ReadContext& ctx, int index, std::string name, std::uin
   step_.name = std::move(name);
   step_.first_line = first_line;
   keep_ = ctx.Wanted(index, step_.name);
-  step_.has_data = keep_;
+  stream_ = keep_ && ctx.opt.sink;
+  step_.has_data = keep_ && !stream_;
+  step_.streamed = stream_;
 }
 
 void StepBuilder::SetColumns(const std::vector<std::string>& names, const std::vector<std::string>& units,
@@ -340,6 +342,41 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
   std::vector<double>* chans[kNumQuantities] = {&step_.torque_Nm, &step_.angle_rad, &step_.angular_velocity_rad_s,
                                                 &step_.normal_force_N, &step_.time_s};
   for (int q = 0; q < kNumQuantities; ++q) channel_[q] = used_field_[q] >= 0 && keep_ ? chans[q] : nullptr;
+  const int a = static_cast<int>(Quantity::kAngle), t = static_cast<int>(Quantity::kTime),
+            w = static_cast<int>(Quantity::kAngularVelocity);
+  derive_ = used_field_[w] < 0 && used_field_[a] >= 0 && used_field_[t] >= 0;
+  step_.angular_velocity_derived = derive_;
+  if (stream_)
+    for (auto* ch : channel_)
+      if (ch) ch->reserve(kChunkRows);
+}
+
+// Streaming: rows [held_, end) of the buffer go to the sink. A derived velocity needs the two
+// rows after each (and the two before: held_ of them stay as context), so the last two wait for
+// the next chunk unless this is the end of the step; the values are those of the whole-step
+// DeriveVelocity, window by window.
+void StepBuilder::Emit(bool last) {
+  const std::size_t end = last || !derive_ ? buffered_ : buffered_ - 2;
+  auto at = [&](Quantity q) -> const double* {
+    const auto* ch = channel_[static_cast<int>(q)];
+    return ch ? ch->data() + held_ : nullptr;
+  };
+  if (end > held_) {
+    const double* velocity = at(Quantity::kAngularVelocity);
+    if (derive_) {
+      velocity_.resize(end - held_);
+      DeriveVelocity(step_.time_s.data(), step_.angle_rad.data(), buffered_, held_, end, velocity_.data());
+      velocity = velocity_.data();
+    }
+    ctx_.opt.sink->Rows({step_, emitted_, end - held_, at(Quantity::kTime), at(Quantity::kAngle), velocity,
+                         at(Quantity::kTorque), at(Quantity::kNormalForce)});
+    emitted_ += end - held_;
+  }
+  const std::size_t keep = last ? 0 : buffered_ - (derive_ ? end - 2 : end);  // context + waiting rows
+  for (auto* ch : channel_)
+    if (ch) ch->erase(ch->begin(), ch->end() - static_cast<std::ptrdiff_t>(keep));
+  held_ = derive_ && !last ? 2 : 0;
+  buffered_ = keep;
 }
 
 void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint64_t line, bool last_line_hint) {
@@ -408,7 +445,7 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
       if (!TrimView(f).empty()) { blank = false; break; }
     if (blank) return;
   }
-  if (step_.rows == 0 && size_hint_ && keep_ && !fields.empty()) {
+  if (step_.rows == 0 && size_hint_ && keep_ && !stream_ && !fields.empty()) {
     const std::size_t line_bytes = static_cast<std::size_t>(fields.back().data() + fields.back().size() - fields.front().data()) + 1;
     const std::size_t estimate = std::min<std::size_t>(size_hint_ / line_bytes + size_hint_ / line_bytes / 4 + 16, std::size_t{1} << 27);
     for (auto* ch : channel_)
@@ -428,6 +465,7 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     if (channel_[q]) channel_[q]->push_back(values[q]);
   }
   ++step_.rows;
+  if (stream_ && ++buffered_ >= kChunkRows) Emit(false);
 }
 
 Step StepBuilder::Finish() {
@@ -446,11 +484,14 @@ Step StepBuilder::Finish() {
   if (underflow_) ctx_.Warn(tag + std::to_string(underflow_) + " value(s) below the smallest double, read as 0 or subnormal");
   if (bad_rows_) ctx_.Warn(tag + "skipped " + std::to_string(bad_rows_) + " row(s) with a wrong field count (first lines " + lines(bad_lines_) + ")");
   if (dropped_) ctx_.Warn(tag + std::to_string(dropped_) + " row(s) with no value in any used column skipped");
-  const int a = static_cast<int>(Quantity::kAngle), t = static_cast<int>(Quantity::kTime),
-            w = static_cast<int>(Quantity::kAngularVelocity);
-  if (used_field_[w] < 0 && used_field_[a] >= 0 && used_field_[t] >= 0) {
-    step_.angular_velocity_derived = true;
-    if (keep_) step_.angular_velocity_rad_s = DeriveVelocity(step_.time_s, step_.angle_rad);
+  if (stream_) {
+    Emit(true);
+    for (auto* ch : channel_)
+      if (ch) *ch = {};
+  }
+  const int a = static_cast<int>(Quantity::kAngle), t = static_cast<int>(Quantity::kTime);
+  if (derive_) {
+    if (keep_ && !stream_) step_.angular_velocity_rad_s = DeriveVelocity(step_.time_s, step_.angle_rad);
     ctx_.Warn(tag + "angular velocity derived from " + Quote(step_.columns[static_cast<std::size_t>(used_field_[a])].name) +
               " and " + Quote(step_.columns[static_cast<std::size_t>(used_field_[t])].name) +
               " (least-squares slope over a centred 5-point window)");
@@ -460,9 +501,15 @@ Step StepBuilder::Finish() {
 
 std::vector<double> DeriveVelocity(const std::vector<double>& t, const std::vector<double>& angle) {
   const std::size_t n = std::min(t.size(), angle.size());
-  std::vector<double> out(n, std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> out(n);
+  DeriveVelocity(t.data(), angle.data(), n, 0, n, out.data());
+  return out;
+}
+
+void DeriveVelocity(const double* t, const double* angle, std::size_t n, std::size_t from, std::size_t to, double* out) {
   constexpr std::size_t kHalf = 2;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = from; i < to; ++i) {
+    out[i - from] = std::numeric_limits<double>::quiet_NaN();
     const std::size_t lo = i >= kHalf ? i - kHalf : 0;
     const std::size_t hi = std::min(n - 1, i + kHalf);
     double st = 0, sa = 0;
@@ -479,9 +526,8 @@ std::vector<double> DeriveVelocity(const std::vector<double>& t, const std::vect
       num += dt * (angle[j] - am);
       den += dt * dt;
     }
-    if (den > 0) out[i] = num / den;
+    if (den > 0) out[i - from] = num / den;
   }
-  return out;
 }
 
 char SniffDecimal(const std::vector<std::vector<std::string>>& rows, bool* mixed, std::string* ex_dot,

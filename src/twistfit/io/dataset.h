@@ -48,6 +48,7 @@ struct Step {
   bool angular_velocity_derived = false;
   std::uint64_t first_line = 0;  // physical line of the step's header (or first row), 1-based
   bool has_data = false;         // channel vectors were kept (ReadOptions::step/metadata_only)
+  bool streamed = false;         // the rows went to ReadOptions::sink instead (vectors empty)
   // Per Quantity (kTorque .. kTime): the range of the used column, filled also with
   // metadata_only (a derived angular velocity has none).
   ChannelRange range[5];

@@ -65,6 +65,7 @@ void AddMetadata(ReadContext& ctx, std::string_view key, std::string_view value)
 // Builds one Step: maps the columns, parses the used cells of each row, derives velocity.
 class StepBuilder {
  public:
+  static constexpr std::size_t kChunkRows = 4096;  // streaming: rows per RowSink call (~160 KiB)
   StepBuilder(ReadContext& ctx, int index, std::string name, std::uint64_t first_line);
 
   // names[i]/units[i] describe field i (0-based) of the data rows. Fields listed in `skip` (e.g.
@@ -84,10 +85,15 @@ class StepBuilder {
 
  private:
   void SelectColumns(std::uint64_t units_line, bool symbols, const std::vector<int>& skip);
+  void Emit(bool last);  // streaming: hands the buffered rows to ReadOptions::sink
   void PairOscillationKinds(std::vector<std::optional<NameMatch>>& matches);
   ReadContext& ctx_;
   Step step_;
   bool keep_ = false;
+  bool stream_ = false;     // keep_ with ReadOptions::sink: the vectors buffer one chunk
+  bool derive_ = false;     // no velocity column: derived from angle and time
+  std::size_t buffered_ = 0, held_ = 0, emitted_ = 0;  // rows in the buffer, of them context only, rows handed over
+  std::vector<double> velocity_;  // streaming: the derived velocity of one chunk
   bool allow_short_ = false;
   std::size_t size_hint_ = 0;
   std::size_t nfields_ = 0;
@@ -121,5 +127,7 @@ std::vector<std::vector<std::string>> SampleRows(const ReadContext& ctx, char de
 
 // Velocity by the windowed least-squares slope documented in reader.h.
 std::vector<double> DeriveVelocity(const std::vector<double>& t, const std::vector<double>& angle);
+// The same for rows [from, to) of n (the windows clipped to [0, n)) into out[0, to - from).
+void DeriveVelocity(const double* t, const double* angle, std::size_t n, std::size_t from, std::size_t to, double* out);
 
 }  // namespace twistfit::io

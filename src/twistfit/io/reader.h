@@ -26,7 +26,8 @@
 //
 // Memory: UTF-8 and cp1252 files are memory-mapped and read line by line; channel vectors are
 // kept only for the steps ReadOptions::step selects (all steps when it is empty; with
-// `metadata_only` none), so memory follows the selected step, not the file. UTF-16 files are
+// `metadata_only` none), so memory follows the selected step, not the file; with
+// ReadOptions::sink they are handed over in chunks and memory stays flat. UTF-16 files are
 // transcoded in memory once (RheoCompass exports are small).
 #pragma once
 
@@ -38,6 +39,27 @@
 #include "twistfit/io/dataset.h"
 
 namespace twistfit::io {
+
+// Streaming (ReadOptions::sink): the rows of a kept step in order, a chunk at a time. `step` has
+// the index, name, columns and angular_velocity_derived of the step (its channel vectors are
+// empty); each pointer is null when the step lacks the channel, else `rows` SI values (NaN for
+// a missing cell), exactly the values the Dataset would have held. Valid during the call only.
+struct RowChunk {
+  const Step& step;
+  std::size_t first_row;  // 0-based within the step
+  std::size_t rows;
+  const double* time_s;
+  const double* angle_rad;
+  const double* angular_velocity_rad_s;
+  const double* torque_Nm;
+  const double* normal_force_N;
+};
+
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  virtual void Rows(const RowChunk& chunk) = 0;
+};
 
 struct ReadOptions {
   std::string format;        // "" = auto, else one of the format names above
@@ -53,6 +75,11 @@ struct ReadOptions {
   int skip_lines = -1;       // -1 = find the header; else lines before the header row
   bool no_header = false;    // columns are named column1..columnN (then give units with column_units)
   bool skip_bad_rows = false;// ragged rows are skipped with a warning instead of an error
+  // Streaming: the rows of the steps `step` selects go to the sink in chunks of a few thousand
+  // as they are read, and are not kept (Step::streamed instead of has_data), so memory does not
+  // grow with the file. Warnings and errors are the same as without it; an error may come after
+  // rows of the file were handed over (the caller discards what it made of them).
+  RowSink* sink = nullptr;
 };
 
 // The format names accepted by ReadOptions::format, comma-separated (for help and errors).

@@ -1,0 +1,132 @@
+// Streaming reads (ReadOptions::sink, what convert uses): the rows handed over in chunks must be
+// exactly the values a whole-Dataset read holds, bit for bit, in order, for every kept step and
+// none of the others, including the velocity derived from angle and time across chunk borders
+// (its 5-point window reaches into the previous and the next chunk) and missing cells; the
+// warnings must be the same. Files of 3 chunks and a few rows, so that the borders fall inside.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "io_test_util.h"
+#include "twistfit/io/internal.h"
+#include "twistfit/io/reader.h"
+
+namespace twistfit::io {
+namespace {
+
+struct Collected : RowSink {
+  struct Got {
+    int index = 0;
+    bool derived = false;
+    std::vector<double> ch[5];  // time, angle, velocity, torque, force
+    std::size_t next_row = 0;
+  };
+  std::vector<Got> steps;
+  void Rows(const RowChunk& c) override {
+    if (steps.empty() || steps.back().index != c.step.index) {
+      steps.emplace_back();
+      steps.back().index = c.step.index;
+      steps.back().derived = c.step.angular_velocity_derived;
+    }
+    Got& g = steps.back();
+    EXPECT_EQ(c.first_row, g.next_row);
+    g.next_row += c.rows;
+    const double* p[5] = {c.time_s, c.angle_rad, c.angular_velocity_rad_s, c.torque_Nm, c.normal_force_N};
+    for (int k = 0; k < 5; ++k)
+      if (p[k]) g.ch[k].insert(g.ch[k].end(), p[k], p[k] + c.rows);
+  }
+};
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+// A TRIOS text export: step 1 without a velocity column (derived), step 2 with one.
+std::string File(std::size_t rows1, std::size_t rows2) {
+  std::string f = "Filename\tstream\n[step]\nRamp - 1\nTorque\tDisplacement\tStep time\tAxial force\nuN.m\trad\ts\tN\n";
+  for (std::size_t i = 0; i < rows1; ++i) {
+    const double t = 0.005 * static_cast<double>(i) * (1 + 0.01 * static_cast<double>(i % 7));
+    f += std::to_string(1000 + (i * 37) % 911) + "\t" + (i == 5000 ? "" : std::to_string(0.2 * t + 1e-6 * static_cast<double>(i % 13))) +
+         "\t" + std::to_string(t) + "\t20.05\n";
+  }
+  f += "\n[step]\nHold - 2\nTorque\tDisplacement\tVelocity\tStep time\nmN.m\tdeg\trad/s\ts\n";
+  for (std::size_t i = 0; i < rows2; ++i)
+    f += std::to_string(i % 101) + ".5\t" + std::to_string(i) + "\t0.1\t" + std::to_string(i) + "\n";
+  return f;
+}
+
+void ExpectSameAsWhole(const std::string& bytes, const std::string& step) {
+  ReadOptions whole_opt;
+  whole_opt.step = step;
+  const Dataset whole = ReadBuffer(bytes, "stream.txt", whole_opt);
+  Collected got;
+  ReadOptions o = whole_opt;
+  o.sink = &got;
+  const Dataset streamed = ReadBuffer(bytes, "stream.txt", o);
+  EXPECT_EQ(streamed.warnings, whole.warnings);
+  std::size_t k = 0;
+  ASSERT_EQ(streamed.steps.size(), whole.steps.size());
+  for (std::size_t s = 0; s < whole.steps.size(); ++s) {
+    const Step& w = whole.steps[s];
+    EXPECT_EQ(streamed.steps[s].rows, w.rows);
+    EXPECT_EQ(streamed.steps[s].streamed, w.has_data);
+    EXPECT_FALSE(streamed.steps[s].has_data);
+    if (!w.has_data) continue;
+    ASSERT_LT(k, got.steps.size());
+    const auto& g = got.steps[k++];
+    EXPECT_EQ(g.index, w.index);
+    EXPECT_EQ(g.derived, w.angular_velocity_derived);
+    EXPECT_EQ(g.next_row, w.rows);
+    const std::vector<double>* want[5] = {&w.time_s, &w.angle_rad, &w.angular_velocity_rad_s, &w.torque_Nm, &w.normal_force_N};
+    for (int c = 0; c < 5; ++c) EXPECT_TRUE(SameBits(g.ch[c], *want[c])) << "step " << w.index << " channel " << c;
+  }
+  EXPECT_EQ(k, got.steps.size());
+}
+
+TEST(Stream, ChunksHoldTheValuesOfTheWholeReadAcrossChunkBorders) {
+  constexpr std::size_t n = 3 * StepBuilder::kChunkRows + 3;
+  const std::string bytes = File(n, 2 * StepBuilder::kChunkRows - 1);
+  ExpectSameAsWhole(bytes, "");
+  ExpectSameAsWhole(bytes, "2");
+  ExpectSameAsWhole(bytes, "Ramp - 1");
+  // Border cases of the held-back rows: a step of exactly one chunk, one row more, a short one.
+  for (std::size_t rows : {StepBuilder::kChunkRows, StepBuilder::kChunkRows + 1, StepBuilder::kChunkRows + 2,
+                           std::size_t{3}, std::size_t{1}})
+    ExpectSameAsWhole(File(rows, 5), "");
+}
+
+// convert streams its rows to the output as they are read, yet a bad cell after many blocks of
+// output (~500 KB) must still leave stdout empty and no -o file, with the located message.
+TEST(Stream, ConvertBadCellLateInTheFileLeavesNoOutput) {
+  std::string f = "time (s),torque (N.m)\n";
+  constexpr int kRows = 5 * static_cast<int>(StepBuilder::kChunkRows);
+  for (int i = 0; i < kRows; ++i) f += std::to_string(i) + ".125," + std::to_string(i % 97) + ".0625e-3\n";
+  f += "1,abc\n";
+  const std::string path = testing::WriteTemp("late_bad.csv", f);
+  const std::string where = path + ":" + std::to_string(kRows + 2) + ":2: expected a number in column \"torque\"";
+  const auto r = testing::RunTwistfit("convert " + testing::Quote(path));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_NE(r.err.find(where), std::string::npos) << r.err;
+  const std::string out = ::testing::TempDir() + "/late_bad_out.csv";
+  const auto o = testing::RunTwistfit("convert " + testing::Quote(path) + " -o " + testing::Quote(out));
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // Without the bad row: every row, in order.
+  const std::string good = testing::WriteTemp("late_good.csv", f.substr(0, f.size() - 6));
+  const auto g = testing::RunTwistfit("convert " + testing::Quote(good));
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  EXPECT_EQ(std::count(g.out.begin(), g.out.end(), '\n'), kRows + 1);
+  // The last row, 20479 (20479 mod 97 = 12): "20479.125,12.0625e-3".
+  const std::string last = "1,20479.125,,,0.0120625,\n";
+  ASSERT_EQ(kRows, 20480);
+  EXPECT_EQ(g.out.substr(g.out.size() - last.size()), last);
+}
+
+}  // namespace
+}  // namespace twistfit::io
