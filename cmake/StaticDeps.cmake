@@ -2,7 +2,10 @@
 # of their shared libraries. `twistfit --version` spent most of its 11-18 ms in the kernel and
 # the dynamic loader (28 shared libraries, 3061 relocations, 368 page faults); with the archives
 # it loads 6 (libc, libm, ld.so, libmetis, libunwind, liblzma: Debian ships no libmetis.a, and
-# its libunwind.a is not position-independent) and takes about 0.4x the CPU time.
+# its libunwind.a clashes with libgcc_eh) and takes about 0.4x the CPU time. The tool itself is
+# then linked as a fixed-address executable (-no-pie, apps/twistfit/CMakeLists.txt): a PIE of
+# this size carries ~25000 relative relocations that the loader applies, dirtying their pages,
+# at every start.
 #
 # Included from the top-level CMakeLists.txt after find_package. It rewrites the imported
 # targets' locations (GSL, glog, gflags, SuiteSparse, CXSparse, SQLite) and Ceres's link
@@ -82,5 +85,14 @@ get_target_property(_ceres_libs Ceres::ceres INTERFACE_LINK_LIBRARIES)
 list(FILTER _ceres_libs EXCLUDE REGEX "/lib(lapack|blas|f77blas|atlas)\\.so$")
 list(APPEND _ceres_libs ${_blas})
 set_property(TARGET Ceres::ceres PROPERTY INTERFACE_LINK_LIBRARIES "${_ceres_libs}")
+# OpenSSL's libcrypto (SHA-256 of the batch layer): 4.7 MB of shared library and ~3000 symbol
+# relocations at every start, for one hash function. Its archive when Debian ships it (libssl-dev).
+find_library(TWISTFIT_A_crypto NAMES libcrypto.a)
+set(_crypto "")
+if(TARGET OpenSSL::Crypto AND TWISTFIT_A_crypto)
+  _twistfit_use_archive(OpenSSL::Crypto ${TWISTFIT_A_crypto})
+  set_property(TARGET OpenSSL::Crypto PROPERTY INTERFACE_LINK_LIBRARIES Threads::Threads ${CMAKE_DL_LIBS})
+  set(_crypto ", OpenSSL's libcrypto")
+endif()
 set(TWISTFIT_STATIC_DEPS_ACTIVE ON)
-message(STATUS "twistfit: linking the static archives of GSL, glog, gflags, SuiteSparse, ATLAS, SQLite")
+message(STATUS "twistfit: linking the static archives of GSL, glog, gflags, SuiteSparse, ATLAS, SQLite${_crypto}")

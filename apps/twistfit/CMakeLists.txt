@@ -30,7 +30,9 @@ if(TARGET twistfit::batch)
 endif()
 target_compile_definitions(twistfit PRIVATE TWISTFIT_VERSION="${PROJECT_VERSION}")
 # Start-up (issue 14, cmake/StaticDeps.cmake): with the dependencies' static archives, the C++
-# runtime is linked in too, leaving the dynamic loader a handful of C libraries to map.
+# runtime is linked in too, leaving the dynamic loader a handful of C libraries to map; and the
+# executable is not position-independent, so the loader has no relative relocations to apply
+# (25374 of them in the PIE: 305 page faults of `twistfit --version` against 170 without).
 if(TWISTFIT_STATIC_DEPS_ACTIVE)
-  target_link_options(twistfit PRIVATE -static-libstdc++ -static-libgcc)
+  target_link_options(twistfit PRIVATE -static-libstdc++ -static-libgcc -no-pie)
 endif()
