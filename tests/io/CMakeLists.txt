@@ -1,6 +1,6 @@
 twistfit_add_test(test_io SOURCES
   test_io_samples.cc test_io_formats.cc test_io_bad_input.cc test_io_cli.cc test_io_units.cc
-  test_io_fuzz_corpus.cc test_io_encoding.cc test_io_stream.cc
+  test_io_fuzz_corpus.cc test_io_encoding.cc test_io_stream.cc test_io_scan.cc
   LIBS twistfit::io)
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/fuzz)
 # The CLI tests run the built binary.

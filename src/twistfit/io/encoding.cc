@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "twistfit/common/error.h"
 
 namespace twistfit::io {
@@ -161,41 +165,45 @@ bool LineSource::AtEnd() const {
   return true;
 }
 
-std::size_t LineSource::FindFrom(char c, std::size_t* cached, std::size_t* scanned_to) {
-  // Searches at most a window ahead, so that an LF-only file is not scanned (and faulted in)
-  // to its end for a '\r' it does not contain. npos: none in [pos_, *scanned_to), which reaches
-  // past the longest allowed line (or the end of the text).
-  constexpr std::size_t kWindow = 4 * kMaxLineBytes;
-  const std::size_t n = text_.size();
-  if (*cached != std::string_view::npos && *cached >= pos_) return *cached;
-  if (*cached == std::string_view::npos && *scanned_to >= std::min(n, pos_ + kMaxLineBytes + 2)) return *cached;
-  const std::size_t from = *cached == std::string_view::npos ? std::max(pos_, *scanned_to) : pos_;
-  const std::size_t to = std::min(n, pos_ + kWindow);
-  const void* p = from < to ? std::memchr(text_.data() + from, c, to - from) : nullptr;
-  *cached = p ? static_cast<std::size_t>(static_cast<const char*>(p) - text_.data()) : std::string_view::npos;
-  *scanned_to = to;
-  return *cached;
+namespace {
+// The first '\n' or '\r' in [p, e), or e: 16 bytes per step with SSE2 (every x86-64), so that
+// a line costs one pass over its bytes and no library call (memchr per line and a separate
+// look-ahead for '\r' were a fifth of inspect).
+const char* FindLineEnd(const char* p, const char* e) {
+#if defined(__SSE2__)
+  const __m128i nl = _mm_set1_epi8('\n'), cr = _mm_set1_epi8('\r');
+  for (; e - p >= 16; p += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    const int m = _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, nl), _mm_cmpeq_epi8(v, cr)));
+    if (m != 0) return p + __builtin_ctz(static_cast<unsigned>(m));
+  }
+#endif
+  for (; p != e; ++p)
+    if (*p == '\n' || *p == '\r') return p;
+  return e;
 }
+}  // namespace
 
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const char* base = text_.data();
   const std::size_t n = text_.size();
-  constexpr std::size_t npos = std::string_view::npos;
-  const std::size_t nl = FindFrom('\n', &next_nl_, &nl_scanned_);
-  std::size_t end = nl == npos ? std::min(n, nl_scanned_) : nl;
-  std::size_t next = nl == npos ? end : nl + 1;
-  const std::size_t cr = FindFrom('\r', &next_cr_, &cr_scanned_);
-  if (cr != npos && cr < end) {
-    if (cr + 1 == end && nl != npos) {
+  // Looked for one byte past the longest allowed line: not found there means a line too long
+  // (or the last line of the text, without a terminator).
+  const std::size_t limit = std::min(n, pos_ + kMaxLineBytes + 1);
+  std::size_t end = static_cast<std::size_t>(FindLineEnd(base + pos_, base + limit) - base);
+  std::size_t next = end;
+  if (end < limit) {
+    if (base[end] == '\n') {
+      seen_lf_ = 1;
+      next = end + 1;
+    } else if (end + 1 < n && base[end + 1] == '\n') {
       seen_crlf_ = 1;  // CRLF
+      next = end + 2;
     } else {
       seen_cr_ = 1;  // a lone CR ends this line
-      next = cr + 1;
+      next = end + 1;
     }
-    end = cr;
-  } else if (nl != npos) {
-    seen_lf_ = 1;
   }
   ++line_no_;
   if (end - pos_ > kMaxLineBytes) {

@@ -62,7 +62,6 @@ class LineSource {
   bool AtEnd() const;
 
  private:
-  std::size_t FindFrom(char c, std::size_t* cached, std::size_t* scanned_to);
   std::string_view text_;   // UTF-8 or cp1252 text (after the BOM / after transcoding)
   std::string owned_;       // UTF-16 transcoded to UTF-8
   std::string scratch_;     // one cp1252 line transcoded
@@ -70,9 +69,6 @@ class LineSource {
   bool release_ = false;
   std::size_t released_ = 0;  // bytes of text_ already handed back
   std::size_t pos_ = 0;
-  // Next '\n' / '\r' at or after pos_ (npos: none before *_scanned_), see FindFrom.
-  std::size_t next_nl_ = std::string_view::npos, nl_scanned_ = 0;
-  std::size_t next_cr_ = std::string_view::npos, cr_scanned_ = 0;
   std::uint64_t line_no_ = 0;
   int seen_lf_ = 0, seen_crlf_ = 0, seen_cr_ = 0;
   std::string path_;

@@ -2,6 +2,10 @@
 
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "twistfit/common/error.h"
 
 namespace twistfit::io {
@@ -19,11 +23,25 @@ std::vector<std::string> TrimmedCopies(const std::vector<std::string_view>& fiel
 }
 
 void SplitSimple(std::string_view line, char delim, std::vector<std::string_view>* out) {
-  // A byte loop beats memchr here: data fields are a few bytes long.
+  // 16 bytes per step (SSE2, every x86-64): one compare finds every delimiter of the block, each
+  // ends a field. A data line of six short fields is three blocks (a byte loop took ~7
+  // instructions per byte).
   out->clear();
   const char* p = line.data();
   const char* const e = p + line.size();
   const char* start = p;
+#if defined(__SSE2__)
+  const __m128i d = _mm_set1_epi8(delim);
+  for (; e - p >= 16; p += 16) {
+    auto m = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), d)));
+    while (m != 0) {
+      const char* hit = p + __builtin_ctz(m);
+      out->emplace_back(start, static_cast<std::size_t>(hit - start));
+      start = hit + 1;
+      m &= m - 1;
+    }
+  }
+#endif
   for (; p != e; ++p) {
     if (*p == delim) {
       out->emplace_back(start, static_cast<std::size_t>(p - start));
