@@ -50,25 +50,30 @@ NumberStatus OutOfRange(const char* b, const char* e, double* out) {
 bool FastDecimal(const char* p, const char* e, double* out) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  auto digit = [](char c) { return static_cast<unsigned>(c - '0') < 10; };
   const bool neg = p != e && *p == '-';
   p += neg;
   std::uint64_t m = 0;
-  int digits = 0, frac = 0;
-  for (; p != e && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits) m = m * 10 + static_cast<unsigned>(*p - '0');
+  const char* const d0 = p;
+  while (p != e && digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+  long digits = p - d0, frac = 0;
   if (p != e && *p == '.') {
-    for (++p; p != e && static_cast<unsigned>(*p - '0') < 10; ++p, ++digits, ++frac)
-      m = m * 10 + static_cast<unsigned>(*p - '0');
+    const char* const f0 = ++p;
+    while (p != e && digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+    frac = p - f0;
+    digits += frac;
   }
   if (digits == 0 || digits > 19) return false;
-  int k = -frac;
+  long k = -frac;
   if (p != e) {
-    if (*p != 'e' && *p != 'E') return false;
+    if ((*p | 0x20) != 'e') return false;
     ++p;
     const bool eneg = p != e && *p == '-';
     p += (p != e && (*p == '-' || *p == '+'));
-    int x = 0, xd = 0;
-    for (; p != e && static_cast<unsigned>(*p - '0') < 10; ++p, ++xd) x = x * 10 + (*p - '0');
-    if (p != e || xd == 0 || xd > 4) return false;
+    const char* const x0 = p;
+    long x = 0;
+    while (p != e && digit(*p)) x = x * 10 + (*p++ - '0');
+    if (p != e || p == x0 || p - x0 > 4) return false;
     k += eneg ? -x : x;
   }
   if (m > (std::uint64_t{1} << 53)) return false;
@@ -94,6 +99,9 @@ bool IsMissingToken(std::string_view t) {
 }
 
 NumberStatus ParseNumber(std::string_view cell, char decimal, double* out) {
+  // Most cells are plain decimals: tried first, as they stand (no spaces, no '+', decimal '.';
+  // anything else takes the full route below, which gives the same value for them).
+  if (decimal != ',' && FastDecimal(cell.data(), cell.data() + cell.size(), out)) return NumberStatus::kOk;
   std::string_view s = cell;
   if (!s.empty() && (s.front() == ' ' || s.back() == ' ' || s.front() == '\t' || s.back() == '\t'))
     s = Trim(s);
