@@ -4,16 +4,33 @@ include(GoogleTest)
 # TWISTFIT_ALLOW_MISSING_SHARED=1 makes them skip instead, except under CI).
 set(TWISTFIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The project's shared folder")
 
+# One precompiled header for every test target (gtest, nlohmann/json and the standard headers the
+# tests use most): parsing them was ~3 s of CPU in each of ~47 test translation units, twice in
+# scripts/test.sh (release and sanitizer builds). Built once on this anchor target with the same
+# flags as the tests (-O1, the same definitions), reused by each test through REUSE_FROM.
+add_library(twistfit_test_pch OBJECT pch_anchor.cc)
+target_link_libraries(twistfit_test_pch PRIVATE GTest::gtest nlohmann_json::nlohmann_json twistfit_warnings twistfit_flags)
+target_compile_options(twistfit_test_pch PRIVATE -O1)
+target_compile_definitions(twistfit_test_pch PRIVATE
+  TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
+  TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TWISTFIT_BINARY="$<TARGET_FILE:twistfit>")
+target_precompile_headers(twistfit_test_pch PRIVATE
+  <gtest/gtest.h> <nlohmann/json.hpp>
+  <algorithm> <cmath> <cstdio> <cstdlib> <filesystem> <fstream> <map> <numbers> <random>
+  <sstream> <string> <vector>)
+
 # twistfit_add_test(NAME SOURCES... LIBS lib...)
 function(twistfit_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings twistfit_flags)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   # Test code itself is compiled at -O1 (after the build type's -O3, so it wins): gtest's macro
   # expansions are where the build spends its time, not where the tests do (the libraries under
   # test keep the build's flags). Measured: test_slip_cli.cc 8.6 s -> 6.7 s of CPU.
   target_compile_options(${name} PRIVATE -O1)
+  target_precompile_headers(${name} REUSE_FROM twistfit_test_pch)
   target_compile_definitions(${name} PRIVATE
     TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
     TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
