@@ -792,9 +792,12 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
                              " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "
                              "the slip torque there and biases mu; use --evaluator fast (the exact curve)");
-      if (out.status == "ok") out.status = "outside_validity";
+      if (out.status == "ok" || out.status == "not_identifiable") out.status = "outside_validity";
     }
   }
+  // A forced evaluator off the exact curve is the root cause of what the honest-interval rules
+  // see (a lubkin fit's G 95 % low leaves it undetermined): outside_validity wins over their
+  // not_identifiable.
   // The seed's route forced (--evaluator lubkin) is judged against the exact curve: at the
   // solution, by the sigma/10 rule of the series choice above, and by the exact curve's own fit,
   // whose SSE must not be lower by more than the 95 % profile threshold t^2 s^2 (lubkin's Newton
@@ -822,7 +825,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
                              "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
                              FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
-    if ((off > 0 || gain > threshold) && out.status == "ok") out.status = "outside_validity";
+    if ((off > 0 || gain > threshold) && (out.status == "ok" || out.status == "not_identifiable")) out.status = "outside_validity";
   }
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
