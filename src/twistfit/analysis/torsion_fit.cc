@@ -13,6 +13,7 @@
 #include "twistfit/analysis/derived.h"
 #include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/analysis/torsion_intervals.h"
+#include "twistfit/analysis/torsion_judge.h"
 #include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
@@ -23,38 +24,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr const char* kBase[4] = {"mu", "G", "eta", "a"};
-// Below this largest dimensionless twist (x = 1: beta = mu P/(G a^2)) the data have not reached
-// slip (full slip from about x = 3): mu comes from the stick region's curvature.
-constexpr double kSlipReachedX = 1;
-
-// Lack of fit and parameters at bounds (lack_of_fit.h): an `ok` that the numbers do not
-// support becomes poor_fit / at_bound, with the reason in the warnings.
-void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
-  const fit::FitResult& c = out.core;
-  if (c.residuals.size() == static_cast<std::size_t>(c.n) && c.n > 0) {
-    std::vector<BranchSeries> series;
-    double sst = 0;
-    for (const auto& b : branches) {
-      series.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
-      double mean = 0;
-      for (const double y : b.torque) mean += y;
-      mean /= static_cast<double>(b.torque.size());
-      for (const double y : b.torque) sst += (y - mean) * (y - mean);
-    }
-    out.lack_of_fit = CheckLackOfFit(series, c.residuals, c.sse, c.dof, c.p, sst,
-                                     c.residual_diagnostics.lag1_autocorrelation);
-    for (const auto& w : out.lack_of_fit.warnings) out.warnings.push_back(w);
-    if (out.status == "ok" && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = "poor_fit";
-  }
-  // A parameter at a bound is an answer the data did not give (the bound did), except eta at
-  // its default lower bound: eta = 0 is a physical limit and its one-sided interval is honest.
-  for (const auto& p : c.parameters) {
-    if (p.status != fit::ParameterStatus::kAtBound) continue;
-    const std::string base = p.name.substr(0, p.name.find('_'));
-    if (base == "eta" && p.bound == fit::BoundSide::kLower && p.value <= DefaultBounds("eta").lower * (1 + 1e-9)) continue;
-    if (out.status == "ok") out.status = "at_bound";
-  }
-}
 
 struct Starts {
   double mu, G, eta, a;
@@ -113,13 +82,6 @@ Starts DataStarts(const TestSeries& b, double a_ref, const std::optional<HertzTi
 }
 
 double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
-
-struct Attempt {
-  fit::FitResult res;
-  Layout layout;
-  int restarts = 0;         // restarts tried after the data start
-  long restarted_from = -1;  // the restart that won (index into kRestarts), -1 = the first start
-};
 
 // Deterministic restarts over the identifiable combinations (torsion_fit.h): the slip torque
 // (mu a), the initial stiffness (G a^3) and the time constant eta/G, each moved by a factor
@@ -181,149 +143,6 @@ bool Better(const Attempt& a, const Attempt& b) {
   if (a.res.parameters.size() != a.layout.names.size()) return false;
   if (rank(a.res) != rank(b.res)) return rank(a.res) < rank(b.res);
   return a.res.sse < b.res.sse * (1 - 1e-9);
-}
-
-// Calls fn(x) with the dimensionless twist |x| of every fitted point at the fitted parameters
-// (on a Masing branch x/2, the argument of the loading curve).
-template <class Fn>
-void ForEachTwist(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz, Fn fn) {
-  if (at.res.parameters.size() != at.layout.names.size()) return;
-  for (std::size_t t = 0; t < series.size(); ++t) {
-    const auto& b = series[t];
-    auto val = [&](int k) {
-      const int i = at.layout.index[k][t];
-      return i >= 0 ? at.res.parameters[i].value : 0.0;
-    };
-    model::Params p{val(0), val(1), val(2), val(3)};
-    for (std::size_t i = 0; i < b.dbeta.size(); ++i) {
-      if (hertz) p.a = HertzRadius(*hertz, b.P[i], p.G);
-      fn(std::fabs(model::DimensionlessTwist(p, b.P[i], b.dbeta[i])) / b.fac[i]);
-    }
-  }
-}
-
-// Points whose dimensionless twist at the fitted parameters lies beyond the two-term series'
-// validity (x > 33/128, master_curve.h).
-// With limit < 0: the largest |x| over the points instead of a count.
-double PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz,
-                          double limit = model::kSeriesValidMaxX) {
-  double count = 0;
-  ForEachTwist(at, series, hertz, [&](double x) { count = limit < 0 ? std::max(count, x) : count + (x > limit); });
-  return count;
-}
-
-// G shows in the initial stiffness, i.e. in the points of the stick region that have left the
-// turning point: 0 < x < kSlipReachedX. Fewer than kMinStickPoints there (a ramp of 10 points to
-// x 4.75 has one; a Coulomb step, rigid-plastic, none) and G rests on the curve's shape beyond
-// stick: its interval covered the truth in 20 % of such fits (issue 8 §5), so G is not determined.
-constexpr std::size_t kMinStickPoints = 3;
-// Wald and profile intervals rest on asymptotics: with fewer points in motion than this per
-// estimated parameter they did not cover (a ramp of 10 points, p 3-4: G's interval held the
-// truth in 20 % of the fits that passed every other check; 20 points (19 in motion, p 4): 97 %).
-constexpr std::size_t kMinPointsPerParameter = 4;
-std::size_t StickPoints(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz) {
-  std::size_t n = 0;
-  ForEachTwist(at, series, hertz, [&](double x) { n += x > 0 && x < kSlipReachedX; });
-  return n;
-}
-
-// The parameters whose reported interval cannot be stood behind (issue 8 §4/§5), with the reason:
-// mu or G (shared or per test) with an interval spanning more than ten decades, or reaching 0,
-// or ending at a bound the fit did not sit on (the data do not bound it: a Coulomb step is
-// rigid-plastic, G -> inf); and any free mu, G or eta whose Wald interval was found far from
-// linearity or is not to be trusted (`profile_needed`) and whose profile interval failed (it did
-// not close on one side, or a refit failed): Wald under-covers there, and nothing better exists
-// (eta's Wald interval reaching 0 excepted: its lower side is eta -> 0, which the interval holds).
-std::vector<TorsionFitResult::NotDetermined> UndeterminedIntervals(const fit::FitResult& c,
-                                                                   const std::function<bool(const std::string&)>& profile_needed) {
-  std::vector<TorsionFitResult::NotDetermined> out;
-  for (const auto& p : c.parameters) {
-    const std::string base = p.name.substr(0, p.name.find('_'));
-    if (p.status != fit::ParameterStatus::kFree || (base != "mu" && base != "G" && base != "eta")) continue;
-    std::string why;
-    if (base != "eta" && p.ci && (!(p.ci->lower > 0) || p.ci->upper > 1e10 * p.ci->lower))
-      why = "its interval [" + FormatHuman(p.ci->lower) + ", " + FormatHuman(p.ci->upper) +
-            "] spans more than ten decades or reaches 0: the data do not bound it";
-    else if (base != "eta" && p.ci && p.ci->one_sided)
-      why = "its profile interval ends at the bound " + FormatHuman(p.ci->upper) + ": the data do not bound it";
-    else if (profile_needed(p.name) && p.ci_method != fit::IntervalKind::kProfile &&
-             !(base == "eta" && p.ci && !(p.ci->lower > 0)))  // eta's Wald reaches 0: the side that fails
-      why = "its Wald interval is far from linearity and its profile interval could not be had (see the warnings): "
-            "no interval with honest coverage";
-    if (!why.empty()) out.push_back({p.name, why, true});
-  }
-  return out;
-}
-
-// Data that end before slip (`near_stick`) give mu only from the stick region's curvature: an
-// interval of mu wider than a factor kMaxStickMuFactor (upper/lower) is then no measurement, and
-// even its profile interval missed the truth by more than two half-widths (x_max 0.01, issue 8
-// §5): mu is not determined there.
-constexpr double kMaxStickMuFactor = 2;
-void JudgeStickMu(const fit::FitResult& c, TorsionFitResult& out) {
-  for (const auto& p : c.parameters) {
-    if (p.name.substr(0, p.name.find('_')) != "mu" || p.status != fit::ParameterStatus::kFree || !p.ci) continue;
-    if (out.FindNotDetermined(p.name) || !(p.ci->lower > 0) || p.ci->upper <= kMaxStickMuFactor * p.ci->lower) continue;
-    out.not_determined.push_back({p.name,
-                                  "the data end before slip and its interval [" + FormatHuman(p.ci->lower) + ", " +
-                                      FormatHuman(p.ci->upper) + "] spans more than a factor " +
-                                      FormatDouble(kMaxStickMuFactor) + ": mu is not measured from the stick region's curvature alone",
-                                  true});
-  }
-}
-
-// Far from linearity (near stick, few points, a parameter near a bound) Wald intervals
-// under-cover: a cheap check of their quadratic approximation (torsion_intervals.h) switches to
-// profile intervals, unless the user chose the method (--ci). Data that end before slip
-// (`near_stick`) get profile intervals without the check: mu enters only through the stick
-// region's curvature, and Wald's ends can rise enough while the profile stays open beyond them
-// (x_max 0.01: Wald covered mu in 53 % of the fits). `refit(true)` repeats the chosen fit with
-// profile intervals. The parameters left without an honest interval go to out.not_determined.
-void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& branches, bool near_stick,
-                    const std::function<Attempt(bool)>& refit, Attempt& chosen, TorsionFitResult& out) {
-  out.interval_method = fit::ToString(o.engine.interval_method);
-  // Which parameters needed a profile: those whose Wald ends rise too little, and mu near stick.
-  const auto judge = [&](bool checked) {
-    const auto needed = [&](const std::string& name) {
-      return checked && (out.wald_check.off(name) || (near_stick && name.substr(0, name.find('_')) == "mu"));
-    };
-    for (auto& nd : UndeterminedIntervals(chosen.res, needed)) out.not_determined.push_back(std::move(nd));
-  };
-  if (!o.intervals_auto || o.engine.interval_method != fit::IntervalMethod::kWald || !chosen.res.usable()) {
-    if (chosen.res.usable()) judge(false);
-    return;
-  }
-  const Evaluation eval{&branches, &chosen.layout, o.hertz, out.evaluator};
-  std::vector<double> r(static_cast<std::size_t>(chosen.res.n));
-  out.wald_check = CheckWald(chosen.res, [&](const std::vector<double>& th) {
-    if (!eval.Eval(th.data(), r.data(), nullptr, r.size())) return std::numeric_limits<double>::quiet_NaN();
-    double s = 0;
-    for (const double v : r) s += v * v;
-    return s;
-  });
-  if (!out.wald_check.off() && !near_stick) {
-    judge(false);
-    return;
-  }
-  Attempt pr = refit(true);
-  const std::string why =
-      out.wald_check.off() ? "; Wald intervals far from linearity (at the Wald end of " + out.wald_check.parameter +
-                                 " the SSE rises by " + FormatDouble(std::round(out.wald_check.min_rise * 100) / 100) +
-                                 " of the interval threshold, < " + FormatDouble(kMinWaldRise) + ")"
-                           : std::string("; the data end before slip (mu from the stick region's curvature)");
-  int profiled = 0;  // a profile that fails keeps that parameter's Wald interval (least_squares.h)
-  for (const auto& p : pr.res.parameters) profiled += p.ci_method == fit::IntervalKind::kProfile;
-  if (pr.res.usable() && pr.res.sse <= chosen.res.sse * (1 + 1e-6) && profiled > 0) {
-    chosen = std::move(pr);
-    out.interval_method = "profile";
-    out.model_reason += why + ": profile intervals";
-  } else {
-    out.model_reason += why + ": the profile refit did not reproduce the fit, Wald intervals kept";
-    out.warnings.push_back("the Wald intervals are far from linearity here (" + out.wald_check.parameter +
-                           ") and the profile refit failed: the intervals may under-cover");
-  }
-  judge(true);
-  if (near_stick) JudgeStickMu(chosen.res, out);
 }
 
 // The torque zero offset (--torque-offset, torsion_fit.h): which tests carry it as a parameter.
@@ -756,35 +575,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       q->note = (q->note.empty() ? "" : q->note + "; ") + "test 1's parameters at the mean P of all tests: each test's own in derived.per_test";
   }
 
-  JudgeFit(branches, out);
-  // Too few points for intervals that rest on asymptotics (kMinPointsPerParameter).
-  std::size_t moving = 0;
-  ForEachTwist(chosen, branches, o.hertz, [&](double x) { moving += x > 0; });
-  if (out.core.p > 0 && moving < kMinPointsPerParameter * static_cast<std::size_t>(out.core.p) && out.status == "ok") {
-    out.status = "not_identifiable";
-    out.warnings.push_back(std::to_string(moving) + " points in motion for " + std::to_string(out.core.p) +
-                           " parameters (fewer than " + std::to_string(kMinPointsPerParameter) +
-                           " per parameter): the intervals do not have honest coverage here; record more points");
-  }
-  if (const std::size_t stick = StickPoints(chosen, branches, o.hertz); stick < kMinStickPoints)
-    for (const auto& p : out.core.parameters)
-      if (p.name.substr(0, p.name.find('_')) == "G" && p.status == fit::ParameterStatus::kFree && !out.FindNotDetermined(p.name))
-        out.not_determined.push_back(
-            {p.name, std::to_string(stick) + " of the fitted points lie in the stick region (0 < x < 1 at the fit), where the initial stiffness shows; at least " +
-                         std::to_string(kMinStickPoints) + " are needed for an interval of G (record more points at the start of the twist)",
-             true});
-  // An interval that cannot be stood behind (UndeterminedIntervals): not ok, and the parameter
-  // is reported as not determined (its value stays, without an interval).
-  for (const auto& nd : out.not_determined) {
-    if (!nd.has_value) continue;  // a dropped term: the model choice's, said in the model reason
-    out.warnings.push_back(nd.name + " is not determined: " + nd.reason);
-    if (out.status == "ok") out.status = "not_identifiable";
-  }
-  // Data that end before slip: mu is the curvature of the stick region, not a plateau.
-  if (const double xmax = PointsBeyondSeries(chosen, branches, o.hertz, -1); xmax < kSlipReachedX && out.status == "ok")
-    out.warnings.push_back("the data end at dimensionless twist x = " + FormatDouble(std::round(xmax * 1e4) / 1e4) +
-                           " (full slip from about x = 3): mu is extrapolated from the curvature of the stick region, "
-                           "not read from a slip plateau; twist further to measure it");
+  JudgeResult(chosen, branches, o.hertz, out);
   if (check.untrusted && out.status == "ok") out.status = "inconsistent_data";
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
     const auto beyond = static_cast<std::size_t>(PointsBeyondSeries(chosen, branches, o.hertz));

@@ -38,6 +38,14 @@ struct Layout {
 // a = (3 P R/(4 E*))^(1/3), E* given or E* = 2 G/(1 - nu) (torsion_fit.h).
 double HertzRadius(const HertzTie& h, double P, double G);
 
+// One solve of the problem: the engine's result with the layout it was made with.
+struct Attempt {
+  fit::FitResult res;
+  Layout layout;
+  int restarts = 0;         // restarts tried after the data start
+  long restarted_from = -1;  // the restart that won (index into kRestarts), -1 = the first start
+};
+
 struct Evaluation {
   const std::vector<TestSeries>* series = nullptr;
   const Layout* layout = nullptr;
