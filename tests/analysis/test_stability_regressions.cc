@@ -323,6 +323,21 @@ TEST(StabilityRegression, ViscousJumpWithRestFindsTheTruth) {
   }
 }
 
+// The failed-profile rule must not fire on a numerical refit failure near the estimate: on a
+// clean slow ramp (0.05 rad/s, viscous moment 1.4 % of the plateau, --model viscoelastic, the
+// coverage study's scene) eta runs to 0 in G's profile refits, which fail next to the estimate;
+// with every failed profile counted as "not determined" 15 of 40 such fits came out not ok.
+// Protects ProfileWentFar (torsion_judge.cc).
+TEST(StabilityRegression, SlowRampWithEtaNearZeroStaysOk) {
+  TorsionFitOptions o = CliDefaults();
+  o.model = analysis::ModelChoice::kViscoelastic;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const TorsionTest t = RampScene(Base(seed, 0.02), 4.75, 0.05, 300);
+    const auto r = ExpectHonest(t, "slow ramp seed " + std::to_string(seed), false, o);
+    EXPECT_EQ(r.status, "ok") << "slow ramp seed " << seed << ": " << (r.warnings.empty() ? "" : r.warnings.back());
+  }
+}
+
 // §6: a dropped eta is not a measured 0: it is reported as not determined (no value), and so is
 // eta/G; the clean unloading seeds of DroppedEtaDoesNotBiasG keep eta. Protects the
 // not_determined list (torsion_fit.h) that the JSON, the table and the plot read.
