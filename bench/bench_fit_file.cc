@@ -47,7 +47,7 @@ void BM_ReadFit(benchmark::State& state) {
     const auto ds = twistfit::io::ReadFile(File());
     const auto tests = analysis::TestsFromDataset(ds, "", std::nullopt);
     const auto r = analysis::FitTorsion(tests, o);
-    status = r.status;
+    status = analysis::ToString(r.status);
     benchmark::DoNotOptimize(r.core.parameters.data());
   }
   if (status != "ok") state.SkipWithError(("fit status " + status).c_str());

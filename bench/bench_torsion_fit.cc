@@ -57,7 +57,7 @@ analysis::TorsionFitOptions Options(analysis::ModelChoice m, fit::IntervalMethod
 void RunFit(benchmark::State& state, const analysis::TorsionTest& test, const analysis::TorsionFitOptions& o) {
   const std::vector<analysis::TorsionTest> tests{test};
   analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);  // warm-up (fast tables, GSL)
-  if (r.status != "ok") state.SkipWithError(("fit status " + r.status + ": " + r.core.message).c_str());
+  if (r.status != "ok") state.SkipWithError(("fit status " + std::string(analysis::ToString(r.status)) + ": " + r.core.message).c_str());
   for (auto _ : state) {
     r = analysis::FitTorsion(tests, o);
     benchmark::DoNotOptimize(r);

@@ -138,7 +138,7 @@ analysis::TorsionFitResult RunMethod(const Method& m, const analysis::TorsionTes
 void Record(const analysis::TorsionFitResult& r, double cpu_s, One* out) {
   out->ran = true;
   out->cpu_s = cpu_s;
-  out->status = r.status;
+  out->status = analysis::ToString(r.status);
   if (!r.warnings.empty()) out->first_warning = r.warnings.front();
   const double truth[3] = {ts::kTruth.mu, ts::kTruth.G, ts::kTruth.eta};
   const char* names[3] = {"mu", "G", "eta"};

@@ -99,7 +99,7 @@ void WriteGroupPlot(batch::Store& store, const std::string& group, const batch::
       if (row.group != group || !row.has_result) return;
       const batch::SampleResult r = batch::ParseSummaryText(row.summary);
       const batch::Estimate& e = r.estimates[0];
-      if (r.status != "ok" || !e.value) return;
+      if (r.status != batch::kStatusOk || !e.value) return;
       ++with_mu;
       m << with_mu << ' ' << FormatDouble(*e.value) << ' ' << FormatDouble(e.lo.value_or(*e.value)) << ' '
         << FormatDouble(e.hi.value_or(*e.value)) << ' ' << DataString(row.sample) << '\n';

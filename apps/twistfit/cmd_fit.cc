@@ -184,7 +184,7 @@ int RunFit(const FitCliOptions& c) {
   const std::vector<analysis::TorsionTest> tests = ReadTests(c.files, c.read, c.delimiter, c.decimal, c.step, c.P);
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
   const analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);
-  if (r.status == "invalid") throw UsageError(r.core.message);
+  if (r.status == analysis::TorsionStatus::kInvalid) throw UsageError(r.core.message);
   const std::string json = analysis::ReportJson(r, c.files, tests, o, TWISTFIT_VERSION).dump(2) + "\n";
   const std::string table = FitReportTable(r, tests, o);
   WriteTableAndJson(table, json, c.json);

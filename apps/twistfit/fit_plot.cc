@@ -240,9 +240,9 @@ std::string FitPlotScript(const FitPlot& p, const std::string& output) {
 
 FitPlot MakeFitPlot(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests) {
   FitPlot p;
-  p.ok = r.status == "ok";
+  p.ok = r.usable();
   p.title = "twistfit fit: " + r.model_name + " model (" + std::string(model::EvaluatorName(r.evaluator)) + " master curve), status " +
-            r.status;
+            analysis::ToString(r.status);
   p.sigma_mNm = r.core.sigma * 1e3;
   bool all_timed = true;
   for (const auto& t : tests) all_timed &= t.time_s.size() == t.torque_Nm.size() && !t.time_s.empty();

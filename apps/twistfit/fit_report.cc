@@ -75,7 +75,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   std::string out;
   const auto& c = r.core;
   out += "twistfit fit: " + std::to_string(tests.size()) + " test(s), " + std::to_string(c.n) + " points on the loading branch";
-  out += "\n  status: " + r.status + "\n";
+  out += "\n  status: " + std::string(analysis::ToString(r.status)) + "\n";
   out += "  model:  " + r.model_name + " (" + std::string(model::EvaluatorName(r.evaluator)) + " master curve)\n";
   out += "  why:    " + r.model_reason + "\n\n";
   const int level = static_cast<int>(std::lround(c.confidence_level * 100));

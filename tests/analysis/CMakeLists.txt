@@ -9,3 +9,4 @@ twistfit_add_test(test_rspace_waveform SOURCES test_rspace_waveform.cc LIBS twis
 twistfit_add_test(test_fit_methods_regressions SOURCES test_fit_methods_regressions.cc LIBS twistfit::analysis)
 twistfit_add_test(test_hertz_fit SOURCES test_hertz_fit.cc LIBS twistfit::analysis)
 twistfit_add_test(test_parameters SOURCES test_parameters.cc LIBS twistfit::analysis)
+twistfit_add_test(test_statuses SOURCES test_statuses.cc LIBS twistfit::analysis)

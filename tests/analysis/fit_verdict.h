@@ -45,7 +45,7 @@ struct Verdict {
 inline Verdict Judge(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests,
                      const model::Params& truth) {
   Verdict v;
-  v.status = r.status;
+  v.status = analysis::ToString(r.status);
   v.warned = !r.warnings.empty();
   std::size_t total = 0, used = 0;
   for (const auto& t : tests) total += t.beta_rad.size();

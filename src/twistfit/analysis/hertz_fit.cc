@@ -190,7 +190,7 @@ void JudgeConfounded(const TorsionFitOptions& o, const std::vector<TestSeries>& 
        "(--a 5.6mm --a-sd 0.3mm, e.g. from the contact print) or E* from an independent compression test "
        "(--hertz R=..,Estar=5MPa); a test reaching full slip does not (its plateau gives mu a only)";
   out.warnings.push_back(w);
-  if (out.status == "ok" || out.status == "at_bound") out.status = "not_identifiable";
+  if (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kAtBound) out.status = TorsionStatus::kNotIdentifiable;
 }
 
 }  // namespace

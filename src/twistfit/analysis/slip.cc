@@ -438,14 +438,14 @@ void Extrapolate(const TorsionTest& t, const Prepared& p, double P, SlipRepeat& 
     const DerivedQuantity& T = f.torque_max;
     if (!(T.value > 0) || !std::isfinite(T.value)) return;
     SlipRepeat::Extrapolated x;
-    x.fit_status = f.status;
+    x.fit_status = ToString(f.status);
     const double sdT = T.standard_error.value_or(0);
     x.torque_max = WithInterval(T.value, sdT, 1e300, level);
     const double mu = model::MuFromSlipTorque(T.value, P, r.a.value);
     const double rel = std::hypot(sdT / T.value, r.P.sd / r.P.value * (r.a_source == "hertz" ? 4.0 / 3 : 1.0));
     x.mu = WithInterval(mu, mu * std::hypot(rel, r.a.sd / r.a.value), 1e300, level);
     x.note = "extrapolated: the plateau the loading curve heads for, from a fit of the loading curve with the exact model "
-             "(fit status " + f.status + "); not a measured sliding torque";
+             "(fit status " + std::string(ToString(f.status)) + "); not a measured sliding torque";
     r.extrapolated = x;
   } catch (const std::exception& e) {
     r.warnings.push_back(std::string("no extrapolated estimate: ") + e.what());

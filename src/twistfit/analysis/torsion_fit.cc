@@ -6,7 +6,9 @@
 #include <numeric>
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <span>
+#include <stdexcept>
 
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
@@ -30,6 +32,17 @@ constexpr double kSlipReachedX = 1;
 
 // Lack of fit and parameters at bounds (lack_of_fit.h): an `ok` that the numbers do not
 // support becomes poor_fit / at_bound, with the reason in the warnings.
+// The engine's status as the fit's (an invalid problem: nothing was solved).
+TorsionStatus StatusOf(fit::FitStatus s) {
+  switch (s) {
+    case fit::FitStatus::kOk: return TorsionStatus::kOk;
+    case fit::FitStatus::kNotConverged: return TorsionStatus::kNotConverged;
+    case fit::FitStatus::kNotIdentifiable: return TorsionStatus::kNotIdentifiable;
+    case fit::FitStatus::kEvaluationFailed: return TorsionStatus::kEvaluationFailed;
+    default: return TorsionStatus::kInvalid;
+  }
+}
+
 void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
   const fit::FitResult& c = out.core;
   if (c.residuals.size() == static_cast<std::size_t>(c.n) && c.n > 0) {
@@ -45,7 +58,7 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
     out.lack_of_fit = CheckLackOfFit(series, c.residuals, c.sse, c.dof, c.p, sst,
                                      c.residual_diagnostics.lag1_autocorrelation);
     for (const auto& w : out.lack_of_fit.warnings) out.warnings.push_back(w);
-    if (out.status == "ok" && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = "poor_fit";
+    if (out.status == TorsionStatus::kOk && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = TorsionStatus::kPoorFit;
   }
   // A parameter at a bound is an answer the data did not give (the bound did), except eta at
   // its default lower bound: eta = 0 is a physical limit and its one-sided interval is honest.
@@ -53,7 +66,7 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
     if (p.status != fit::ParameterStatus::kAtBound) continue;
     const std::string base = p.name.substr(0, p.name.find('_'));
     if (base == "eta" && p.bound == fit::BoundSide::kLower && p.value <= DefaultBounds("eta").lower * (1 + 1e-9)) continue;
-    if (out.status == "ok") out.status = "at_bound";
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kAtBound;
   }
 }
 
@@ -287,6 +300,16 @@ OffsetPlan OffsetDetermined(const std::vector<TestSeries>& branches, TorsionFitO
 }  // namespace
 
 // The tables' names are string literals, so their views end in NUL.
+const char* ToString(TorsionStatus s) { return NameOf<TorsionStatus>(kTorsionStatuses, s).data(); }
+
+bool operator==(TorsionStatus s, std::string_view name) {
+  const auto v = ValueOf<TorsionStatus>(kTorsionStatuses, name);
+  if (!v) throw std::logic_error("\"" + std::string(name) + "\" is not a fit status (kTorsionStatuses)");
+  return *v == s;
+}
+
+std::ostream& operator<<(std::ostream& os, TorsionStatus s) { return os << ToString(s); }
+
 const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, m).data(); }
 
 const char* ToString(BranchMode m) { return NameOf<BranchMode>(kBranchModes, m).data(); }
@@ -596,12 +619,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                         std::to_string(chosen.restarts) + " deterministic restarts: " +
                         (chosen.restarted_from >= 0 ? "restart " + std::to_string(chosen.restarted_from + 1) + " reached a lower SSE"
                                                     : std::string("none reached a lower SSE"));
-  out.status = fit::ToString(out.core.status);
-  if (out.core.status == fit::FitStatus::kInvalidProblem) out.status = "invalid";
+  out.status = StatusOf(out.core.status);
   for (const auto& w : out.core.warnings) out.warnings.push_back(w);
   // Nothing was solved: no parameters to derive anything from.
   if (out.core.parameters.size() != chosen.layout.names.size()) {
-    if (out.status == "ok") out.status = "invalid";
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInvalid;
     return out;
   }
 
@@ -645,18 +667,18 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
 
   JudgeFit(branches, out);
   // Data that end before slip: mu is the curvature of the stick region, not a plateau.
-  if (const double xmax = PointsBeyondSeries(chosen, branches, o.hertz, -1); xmax < kSlipReachedX && out.status == "ok")
+  if (const double xmax = PointsBeyondSeries(chosen, branches, o.hertz, -1); xmax < kSlipReachedX && out.status == TorsionStatus::kOk)
     out.warnings.push_back("the data end at dimensionless twist x = " + FormatDouble(std::round(xmax * 1e4) / 1e4) +
                            " (full slip from about x = 3): mu is extrapolated from the curvature of the stick region, "
                            "not read from a slip plateau; twist further to measure it");
-  if (check.untrusted && out.status == "ok") out.status = "inconsistent_data";
+  if (check.untrusted && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInconsistentData;
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
     const auto beyond = static_cast<std::size_t>(PointsBeyondSeries(chosen, branches, o.hertz));
     if (beyond > 0) {
       out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
                              " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "
                              "the slip torque there and biases mu; use --evaluator fast (the exact curve)");
-      if (out.status == "ok") out.status = "outside_validity";
+      if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kOutsideValidity;
     }
   }
   // The seed's route forced (--evaluator lubkin) is judged against the exact curve: at the
@@ -686,14 +708,14 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
                              "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
                              FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
-    if ((off > 0 || gain > threshold) && out.status == "ok") out.status = "outside_validity";
+    if ((off > 0 || gain > threshold) && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kOutsideValidity;
   }
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
   if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&
       out.core.status != fit::FitStatus::kEvaluationFailed) {
     out.a_reference = a_ref;
-    if (out.core.status == fit::FitStatus::kOk) out.status = "not_identifiable";
+    if (out.core.status == fit::FitStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
     out.warnings.push_back(
         "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
         "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "

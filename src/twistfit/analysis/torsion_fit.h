@@ -49,8 +49,10 @@
 // Thread-safety: FitTorsion is a pure function of (tests, options).
 #pragma once
 
+#include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -77,6 +79,36 @@ struct TorsionTest {
   // channel): the fit checks the stated load against it (checks.h).
   std::vector<double> P_channel_N;
 };
+
+// The fit's verdict (../shared/docs/cli.md; README "What ok means"): JSON `status`, the table's
+// status line, a batch row's status. Only kOk is a result to use unattended (exit 0).
+enum class TorsionStatus {
+  kOk,
+  kPoorFit,           // the model does not describe the data beyond their noise (lack_of_fit.h)
+  kAtBound,           // a parameter ended at a bound
+  kNotIdentifiable,   // a free a with nothing to pin it, a null direction, an interval not stood behind
+  kNotConverged,      // the solver gave up or ran off to an asymptote
+  kInconsistentData,  // the data contradict themselves or the options (checks.h)
+  kOutsideValidity,   // an evaluator forced beyond its validity
+  kEvaluationFailed,  // the model could not be evaluated at the start
+  kInvalid,           // nothing was solved (the engine's invalid problem): bad usage, exit 2
+};
+inline constexpr Named<TorsionStatus> kTorsionStatuses[] = {
+    {TorsionStatus::kOk, "ok"},
+    {TorsionStatus::kPoorFit, "poor_fit"},
+    {TorsionStatus::kAtBound, "at_bound"},
+    {TorsionStatus::kNotIdentifiable, "not_identifiable"},
+    {TorsionStatus::kNotConverged, "not_converged"},
+    {TorsionStatus::kInconsistentData, "inconsistent_data"},
+    {TorsionStatus::kOutsideValidity, "outside_validity"},
+    {TorsionStatus::kEvaluationFailed, "evaluation_failed"},
+    {TorsionStatus::kInvalid, "invalid"},
+};
+const char* ToString(TorsionStatus s);  // NameOf(kTorsionStatuses, s)
+// A status against a spelling (tests, studies): the spelling must be one of kTorsionStatuses, else
+// std::logic_error, so that a misspelt status cannot compare unequal silently.
+bool operator==(TorsionStatus s, std::string_view name);
+std::ostream& operator<<(std::ostream& os, TorsionStatus s);  // its spelling (gtest messages)
 
 enum class ModelChoice { kAuto, kElastic, kViscoelastic };
 // --model's names (common/names.h: ValueOf / ParseName / JoinNames on the table).
@@ -162,7 +194,7 @@ struct DerivedQuantity {
 };
 
 struct TorsionFitResult {
-  std::string status;  // "ok", "not_converged", "not_identifiable", "invalid", ...
+  TorsionStatus status = TorsionStatus::kInvalid;
   std::vector<std::string> warnings;
   std::string model_name;  // "elastic" | "viscoelastic"
   model::Evaluator evaluator = model::Evaluator::kFast;
@@ -202,7 +234,7 @@ struct TorsionFitResult {
   WaldCheck wald_check;   // the Wald intervals' linearity check (torsion_intervals.h)
   std::string interval_method = "wald";  // what the parameters' intervals are: wald, profile, bootstrap
   // Exit 0 (../shared/docs/cli.md): only `ok` is a result to use unattended.
-  bool usable() const { return status == "ok"; }
+  bool usable() const { return status == TorsionStatus::kOk; }
 };
 
 // Fits. Throws UsageError for contradictory options (e.g. --a and --hertz together) and for

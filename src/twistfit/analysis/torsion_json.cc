@@ -46,7 +46,7 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   j["n"] = c.n;
   j["dof"] = c.dof;
   j["model"] = {{"name", r.model_name}, {"evaluator", model::EvaluatorName(r.evaluator)}, {"reason", r.model_reason}};
-  j["status"] = r.status;
+  j["status"] = ToString(r.status);
   j["level"] = c.confidence_level;
   const std::string key = CiKey(c.confidence_level);
   j["warnings"] = r.warnings;

@@ -149,6 +149,9 @@ class Fit final : public SampleCommand {
   SampleResult Run(std::string_view bytes, const std::string& path, const OptionSet& options) const override;
 };
 
+// The batch's "usable" is the fit's ok (result.h).
+static_assert(NameOf<analysis::TorsionStatus>(analysis::kTorsionStatuses, analysis::TorsionStatus::kOk) == kStatusOk);
+
 SampleResult Fit::Run(std::string_view bytes, const std::string& path, const OptionSet& options) const {
   SampleResult r;
   const FitJob job = Parse(options);
@@ -156,12 +159,12 @@ SampleResult Fit::Run(std::string_view bytes, const std::string& path, const Opt
   if (!tests) return r;
   detail::Guarded(r, Clock::now(), [&](SampleResult& out) {
     const analysis::TorsionFitResult fit = analysis::FitTorsion(*tests, job.fit);
-    if (fit.status == "invalid") {  // what `fit` reports as bad usage (exit 2)
+    if (fit.status == analysis::TorsionStatus::kInvalid) {  // what `fit` reports as bad usage (exit 2)
       out.status = "invalid_input", out.message = fit.core.message;
       return;
     }
     const Json report = analysis::ToJson(fit, {path});
-    out.status = fit.status;
+    out.status = analysis::ToString(fit.status);
     SummaryFromReport(report, out);
     out.report = report.dump();
     out.curve = Decimate(fit.fitted_beta, fit.fitted_torque, fit.fitted);

@@ -31,8 +31,12 @@ struct Curve {
 };
 inline constexpr std::size_t kMaxCurvePoints = 200;
 
+// The one spelling of a usable result, shared by every command's status table (fit:
+// analysis::kTorsionStatuses; slip's "ok"): what the batch compares a row's status with.
+inline constexpr std::string_view kStatusOk = "ok";
+
 struct SampleResult {
-  // "ok", or the command's status ("not_converged", "poor_fit", ...), or one of the batch's
+  // kStatusOk, or the command's status ("not_converged", "poor_fit", ...), or one of the batch's
   // own: "unreadable" (the file cannot be read or parsed), "invalid_input" (the data do not make a
   // test: no torque column, too few points, options that contradict the data), "error".
   std::string status = "error";

@@ -89,7 +89,7 @@ void Work(Shared& sh) {
       const auto stored = sh.store.AttachIfStored(s.index, key);
       t.store_s = Since(c);
       if (stored) {
-        Finish(sh, *stored != "ok", true, t);
+        Finish(sh, *stored != kStatusOk, true, t);
         continue;
       }
     }
@@ -108,7 +108,7 @@ void Work(Shared& sh) {
     c = Clock::now();
     sh.store.Put(s.index, key, hash, s.file, std::string(sh.command.name()), options, r);
     t.store_s += Since(c);
-    Finish(sh, r.status != "ok", false, t);
+    Finish(sh, r.status != kStatusOk, false, t);
   }
 }
 

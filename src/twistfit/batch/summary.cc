@@ -89,7 +89,7 @@ SummaryCounts WriteSummaries(Store& store, const std::string& out_dir) {
     if (fresh) counts.groups.push_back(row.group);
     ++counts.samples;
     counts.not_run += r.status == "not_run";
-    if (r.status != "ok") {
+    if (r.status != kStatusOk) {
       ++counts.failed, ++it->second.failed;
       return;
     }
@@ -104,7 +104,7 @@ SummaryCounts WriteSummaries(Store& store, const std::string& out_dir) {
     store.ForEachSample([&](const SampleRow& row) {
       if (!row.has_result) return;
       const SampleResult r = ParseSummaryText(row.summary);
-      if (r.status != "ok") return;
+      if (r.status != kStatusOk) return;
       for (std::size_t k = 0; k < kQuantities.size(); ++k)
         if (r.estimates[k].value) groups[row.group].acc[k].AddSecondPass(*r.estimates[k].value, r.estimates[k].se);
     });
