@@ -6,7 +6,9 @@
 #include <numeric>
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <span>
+#include <stdexcept>
 
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
@@ -25,6 +27,17 @@ namespace twistfit::analysis {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// The engine's status as the fit's (an invalid problem: nothing was solved).
+TorsionStatus StatusOf(fit::FitStatus s) {
+  switch (s) {
+    case fit::FitStatus::kOk: return TorsionStatus::kOk;
+    case fit::FitStatus::kNotConverged: return TorsionStatus::kNotConverged;
+    case fit::FitStatus::kNotIdentifiable: return TorsionStatus::kNotIdentifiable;
+    case fit::FitStatus::kEvaluationFailed: return TorsionStatus::kEvaluationFailed;
+    default: return TorsionStatus::kInvalid;
+  }
+}
+
 
 struct Starts {
   double mu, G, eta, a;
@@ -198,6 +211,16 @@ OffsetPlan OffsetDetermined(const std::vector<TestSeries>& branches, TorsionFitO
 }  // namespace
 
 // The tables' names are string literals, so their views end in NUL.
+const char* ToString(TorsionStatus s) { return NameOf<TorsionStatus>(kTorsionStatuses, s).data(); }
+
+bool operator==(TorsionStatus s, std::string_view name) {
+  const auto v = ValueOf<TorsionStatus>(kTorsionStatuses, name);
+  if (!v) throw std::logic_error("\"" + std::string(name) + "\" is not a fit status (kTorsionStatuses)");
+  return *v == s;
+}
+
+std::ostream& operator<<(std::ostream& os, TorsionStatus s) { return os << ToString(s); }
+
 const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, m).data(); }
 
 const char* ToString(BranchMode m) { return NameOf<BranchMode>(kBranchModes, m).data(); }
@@ -516,12 +539,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                         std::to_string(chosen.restarts) + " deterministic restarts: " +
                         (chosen.restarted_from >= 0 ? "restart " + std::to_string(chosen.restarted_from + 1) + " reached a lower SSE"
                                                     : std::string("none reached a lower SSE"));
-  out.status = fit::ToString(out.core.status);
-  if (out.core.status == fit::FitStatus::kInvalidProblem) out.status = "invalid";
+  out.status = StatusOf(out.core.status);
   for (const auto& w : out.core.warnings) out.warnings.push_back(w);
   // Nothing was solved: no parameters to derive anything from.
   if (out.core.parameters.size() != chosen.layout.names.size()) {
-    if (out.status == "ok") out.status = "invalid";
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInvalid;
     return out;
   }
 
@@ -571,14 +593,14 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
 
   JudgeResult(chosen, branches, o.hertz, out);
-  if (check.untrusted && out.status == "ok") out.status = "inconsistent_data";
+  if (check.untrusted && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInconsistentData;
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
     const auto beyond = static_cast<std::size_t>(PointsBeyondSeries(chosen, branches, o.hertz));
     if (beyond > 0) {
       out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
                              " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "
                              "the slip torque there and biases mu; use --evaluator fast (the exact curve)");
-      if (out.status == "ok" || out.status == "not_identifiable") out.status = "outside_validity";
+      if (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable) out.status = TorsionStatus::kOutsideValidity;
     }
   }
   // A forced evaluator off the exact curve is the root cause of what the honest-interval rules
@@ -611,14 +633,15 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
                              "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
                              FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
-    if ((off > 0 || gain > threshold) && (out.status == "ok" || out.status == "not_identifiable")) out.status = "outside_validity";
+    if ((off > 0 || gain > threshold) && (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable))
+      out.status = TorsionStatus::kOutsideValidity;
   }
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
   if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&
       out.core.status != fit::FitStatus::kEvaluationFailed) {
     out.a_reference = a_ref;
-    if (out.core.status == fit::FitStatus::kOk) out.status = "not_identifiable";
+    if (out.core.status == fit::FitStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
     out.warnings.push_back(
         "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
         "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "
