@@ -166,9 +166,16 @@ inline __attribute__((always_inline)) void SpanLoop(const double* x, MasterPoint
   for (std::size_t i = 0; i < n; ++i) out[i] = WithSymmetry(x[i], kAtInfinity, eval);
 }
 void SpanPortable(const double* x, MasterPoint* out, std::size_t n) { SpanLoop<false>(x, out, n); }
+#if defined(__x86_64__) || defined(__i386__)
+#define TWISTFIT_FAST_AVX2 1
 __attribute__((target("avx2"))) void SpanAvx2(const double* x, MasterPoint* out, std::size_t n) {
   SpanLoop<true>(x, out, n);
 }
+bool HaveAvx2() {
+  __builtin_cpu_init();  // (needed only before main, e.g. from a static initialiser; harmless after)
+  return __builtin_cpu_supports("avx2");
+}
+#endif
 
 }  // namespace
 
@@ -177,10 +184,12 @@ MasterPoint FastMaster(double x) {
 }
 
 void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
-  // Once per process (thread-safe static): the CPU's AVX2, as the running kernel reports it.
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) SpanAvx2(x, out, n);
-  else SpanPortable(x, out, n);
+#ifdef TWISTFIT_FAST_AVX2
+  // Once per process (thread-safe static): whether the CPU has AVX2 (cpuid, via libgcc).
+  static const bool avx2 = HaveAvx2();
+  if (avx2) return SpanAvx2(x, out, n);
+#endif
+  SpanPortable(x, out, n);
 }
 
 }  // namespace twistfit::model::internal
