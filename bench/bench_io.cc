@@ -2,14 +2,20 @@
 // target is >= 200 MB/s). The benchmark writes its own synthetic file to /tmp once: raw-waveform
 // style stress-relaxation steps with the AR-G2 column set (Torque uN.m, Displacement rad,
 // Step time s, Temperature with the 32768 sentinel, Axial force N, Gap mm).
-// Environment: TWISTFIT_BENCH_IO_MB (file size, default 100).
+// Environment: TWISTFIT_BENCH_IO_MB (file size, default 100). BM_FormatDoubleTo / BM_StdToChars:
+// the output side, per number (items per second; their ratio survives a loaded machine).
 #include <benchmark/benchmark.h>
 
+#include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "twistfit/common/format.h"
 #include "twistfit/io/reader.h"
 
 namespace {
@@ -81,6 +87,37 @@ void BM_TriosTextInspect(benchmark::State& state) {
   o.metadata_only = true;
   Run(state, o);
 }
+
+// Output formatting per number (common/format.h): FormatDoubleTo (Dragonbox digits) against
+// std::to_chars (libstdc++ 12), the same characters, on model-like doubles (17 significant
+// digits, every decade from 1e-8 to 1e8) and on reader-like short decimals (file value / 1e6).
+std::vector<double> FormatInputs(bool short_decimals) {
+  std::vector<double> v(1 << 16);
+  std::uint64_t x = 88172645463325252ull;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    const double u = static_cast<double>(x >> 11) * 0x1p-53;
+    v[i] = short_decimals ? std::round(u * 1e6) / 1e6 * 1e-3 : u * std::pow(10.0, static_cast<double>(i % 17) - 8.0);
+  }
+  return v;
+}
+template <bool kStd>
+void BM_Format(benchmark::State& state) {
+  const std::vector<double> v = FormatInputs(state.range(0) != 0);
+  char buf[64];
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    for (const double d : v) {
+      char* end = kStd ? std::to_chars(buf, buf + sizeof buf, d).ptr : twistfit::FormatDoubleTo(buf, d);
+      bytes += static_cast<std::size_t>(end - buf);
+      benchmark::DoNotOptimize(buf);
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * v.size()));
+  benchmark::DoNotOptimize(bytes);
+}
+BENCHMARK(BM_Format<false>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);
+BENCHMARK(BM_Format<true>)->Name("BM_StdToChars")->Arg(0)->Arg(1);
 
 BENCHMARK(BM_TriosTextAllSteps)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TriosTextOneStep)->Unit(benchmark::kMillisecond)->MinTime(2.0);

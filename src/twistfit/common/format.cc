@@ -40,56 +40,50 @@ int DigitCount(std::uint64_t d) {
   return guess + (d >= kPow10[guess]);
 }
 
-// Exactly 8 digits of v < 10^8 at p (four pairs, 32-bit arithmetic).
-void Write8(char* p, std::uint32_t v) {
-  const std::uint32_t hi = v / 10000, lo = v % 10000;
-  std::memcpy(p, kPairs + (hi / 100) * 2, 2);
-  std::memcpy(p + 2, kPairs + (hi % 100) * 2, 2);
-  std::memcpy(p + 4, kPairs + (lo / 100) * 2, 2);
-  std::memcpy(p + 6, kPairs + (lo % 100) * 2, 2);
+// Two numbers below 10^4 -> their 8 ASCII digits (hi first) in one 64-bit word, all four
+// pairs and all eight digits at once in 16-bit and 8-bit lanes (P. Khuong's method, as
+// described by D. Lemire, "Converting integers to fix-digit representations quickly", 2021):
+// x/100 = (x * 10486) >> 20 and y/10 = (y * 103) >> 10 are exact in these ranges.
+std::uint64_t EightDigits(std::uint64_t hi, std::uint64_t lo) {
+  const std::uint64_t merged = hi | (lo << 32);
+  const std::uint64_t top = ((merged * 10486) >> 20) & ((std::uint64_t{0x7F} << 32) | 0x7F);
+  const std::uint64_t bot = merged - 100 * top;
+  const std::uint64_t hundreds = (bot << 16) + top;
+  std::uint64_t tens = (hundreds * 103) >> 10;
+  tens &= 0x000F000F000F000Full;
+  tens += (hundreds - 10 * tens) << 8;
+  return tens + 0x3030303030303030ull;
 }
 
-// The n decimal digits of d (n = DigitCount(d) <= 17 here) at out[0..n): the top ones by pairs,
-// the rest in blocks of 8.
-void WriteDigits(char* out, std::uint64_t d, int n) {
-  char* p = out + n;
-  while (n > 8) {
-    const std::uint64_t q = d / 100000000;
-    p -= 8;
-    Write8(p, static_cast<std::uint32_t>(d - q * 100000000));
-    d = q;
-    n -= 8;
-  }
-  auto v = static_cast<std::uint32_t>(d);
-  while (v >= 100) {
-    p -= 2;
-    std::memcpy(p, kPairs + (v % 100) * 2, 2);
-    v /= 100;
-  }
-  if (v >= 10) {
-    p -= 2;
-    std::memcpy(p, kPairs + v * 2, 2);
-  } else {
-    *--p = static_cast<char>('0' + v);
-  }
+// d < 10^17 as 17 digits with leading zeros at out[0..17).
+void Digits17(char* out, std::uint64_t d) {
+  const std::uint64_t top = d / 10000000000000000ull, rest = d % 10000000000000000ull;
+  const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
+  out[0] = static_cast<char>('0' + top);
+  const std::uint64_t a = EightDigits(hi / 10000, hi % 10000), b = EightDigits(lo / 10000, lo % 10000);
+  std::memcpy(out + 1, &a, 8);
+  std::memcpy(out + 9, &b, 8);
 }
 
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
 // shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, n digits, no trailing zero.
+// Copies are of fixed width (17 or 16 bytes, past the end of what counts): kFormatDoubleChars
+// leaves room for them.
 char* Layout(char* out, std::uint64_t digits, int q) {
   const int n = DigitCount(digits);
   const int e = n + q - 1;  // exponent of the scientific form
   const int ae = e < 0 ? -e : e;
   const int sci_len = n + (n > 1) + 2 + (ae >= 100 ? 3 : 2);
   const int fixed_len = q >= 0 ? n + q : (e >= 0 ? n + 1 : n + 1 - e);
+  char tmp[40];
+  Digits17(tmp, digits);
+  std::memset(tmp + 17, 0, 16);  // read by the fixed-width copies, never part of the text
+  const char* dig = tmp + 17 - n;  // the n significant digits
   if (sci_len < fixed_len) {
-    char tmp[20];
-    WriteDigits(tmp, digits, n);
-    *out++ = tmp[0];
-    if (n > 1) {
-      *out++ = '.';
-      out = std::copy(tmp + 1, tmp + n, out);
-    }
+    out[0] = dig[0];
+    out[1] = '.';
+    std::memcpy(out + 2, dig + 1, 16);
+    out += n > 1 ? n + 1 : 1;
     *out++ = 'e';
     *out++ = e < 0 ? '-' : '+';
     if (ae >= 100) {
@@ -100,26 +94,23 @@ char* Layout(char* out, std::uint64_t digits, int q) {
     }
     return out + 2;
   }
-  if (q >= 0) {  // digits then zeros (only small q get here: else %e is shorter)
-    WriteDigits(out, digits, n);
-    out += n;
-    std::memset(out, '0', static_cast<std::size_t>(q));
-    return out + q;
+  if (q >= 0) {  // digits then zeros (q <= 5 here: else %e is shorter)
+    std::memcpy(out, dig, 17);
+    std::memset(out + n, '0', 8);
+    return out + n + q;
   }
-  if (e >= 0) {  // the point inside the digits
-    char tmp[20];
-    WriteDigits(tmp, digits, n);
-    std::memcpy(out, tmp, 20);  // (the caller's kFormatDoubleChars bytes cover 20 + 1)
-    std::memcpy(out + e + 2, tmp + e + 1, 20 - static_cast<std::size_t>(e) - 1);
+  if (e >= 0) {  // the point inside the digits (e <= 15)
+    std::memcpy(out, dig, 16);
     out[e + 1] = '.';
+    std::memcpy(out + e + 2, dig + e + 1, 16);
     return out + n + 1;
   }
-  // 0.000ddd
+  // 0.000ddd (at most 3 zeros here: else %e is shorter)
   const int zeros = -e - 1;
   out[0] = '0';
   out[1] = '.';
-  std::memset(out + 2, '0', static_cast<std::size_t>(zeros));
-  WriteDigits(out + 2 + zeros, digits, n);
+  std::memset(out + 2, '0', 4);
+  std::memcpy(out + 2 + zeros, dig, 17);
   return out + 2 + zeros + n;
 }
 

@@ -16,8 +16,10 @@
 
 namespace twistfit {
 
-// The longest shortest-round-trip double is 24 characters ("-2.2250738585072014e-308").
-inline constexpr std::size_t kFormatDoubleChars = 32;
+// The longest shortest-round-trip double is 24 characters ("-2.2250738585072014e-308");
+// FormatDoubleTo copies digits in fixed 16- and 17-byte blocks, which may reach 34 bytes past
+// `out` (bytes past the returned end are scratch).
+inline constexpr std::size_t kFormatDoubleChars = 48;
 
 char* FormatDoubleTo(char* out, double v);
 std::string FormatDouble(double v);
