@@ -55,34 +55,30 @@ std::uint64_t EightDigits(std::uint64_t hi, std::uint64_t lo) {
   return tens + 0x3030303030303030ull;
 }
 
-// d < 10^17 as 17 digits with leading zeros at out[0..17).
-void Digits17(char* out, std::uint64_t d) {
-  const std::uint64_t top = d / 10000000000000000ull, rest = d % 10000000000000000ull;
-  const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
-  out[0] = static_cast<char>('0' + top);
-  const std::uint64_t a = EightDigits(hi / 10000, hi % 10000), b = EightDigits(lo / 10000, lo % 10000);
-  std::memcpy(out + 1, &a, 8);
-  std::memcpy(out + 9, &b, 8);
-}
+void Store8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
 
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
 // shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, n digits, no trailing zero.
-// Copies are of fixed width (17 or 16 bytes, past the end of what counts): kFormatDoubleChars
-// leaves room for them.
+// The digits are scaled to exactly 17 (digits x 10^(17-n): the significant ones first, then
+// zeros) and kept in registers, the first one and two words of eight, which are stored where
+// the layout wants them: no reload of text just written (a store-to-load stall), and words may
+// run past the returned end (kFormatDoubleChars leaves room: those bytes are scratch).
 char* Layout(char* out, std::uint64_t digits, int q) {
   const int n = DigitCount(digits);
   const int e = n + q - 1;  // exponent of the scientific form
   const int ae = e < 0 ? -e : e;
   const int sci_len = n + (n > 1) + 2 + (ae >= 100 ? 3 : 2);
   const int fixed_len = q >= 0 ? n + q : (e >= 0 ? n + 1 : n + 1 - e);
-  char tmp[40];
-  Digits17(tmp, digits);
-  std::memset(tmp + 17, 0, 16);  // read by the fixed-width copies, never part of the text
-  const char* dig = tmp + 17 - n;  // the n significant digits
+  const std::uint64_t d17 = digits * kPow10[17 - n];
+  const auto c0 = static_cast<char>('0' + d17 / 10000000000000000ull);
+  const std::uint64_t rest = d17 % 10000000000000000ull;
+  const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
+  const std::uint64_t a = EightDigits(hi / 10000, hi % 10000), b = EightDigits(lo / 10000, lo % 10000);
   if (sci_len < fixed_len) {
-    out[0] = dig[0];
+    out[0] = c0;
     out[1] = '.';
-    std::memcpy(out + 2, dig + 1, 16);
+    Store8(out + 2, a);
+    Store8(out + 10, b);
     out += n > 1 ? n + 1 : 1;
     *out++ = 'e';
     *out++ = e < 0 ? '-' : '+';
@@ -94,24 +90,32 @@ char* Layout(char* out, std::uint64_t digits, int q) {
     }
     return out + 2;
   }
-  if (q >= 0) {  // digits then zeros (q <= 5 here: else %e is shorter)
-    std::memcpy(out, dig, 17);
-    std::memset(out + n, '0', 8);
+  if (q >= 0) {  // the digits and their zeros (n + q <= 16: only values below 2^53 get here)
+    out[0] = c0;
+    Store8(out + 1, a);
+    Store8(out + 9, b);
     return out + n + q;
   }
-  if (e >= 0) {  // the point inside the digits (e <= 15)
-    std::memcpy(out, dig, 16);
+  if (e >= 0) {  // the point after digit e + 1 (e <= 15): the digits, then the fraction again, shifted
+    out[0] = c0;
+    Store8(out + 1, a);
+    Store8(out + 9, b);
     out[e + 1] = '.';
-    std::memcpy(out + e + 2, dig + e + 1, 16);
+    const int j = 8 * e;  // bit offset of the fraction's first digit in (a, b)
+    const std::uint64_t w0 = j == 0 ? a : j < 64 ? (a >> j) | (b << (64 - j)) : b >> (j - 64);
+    const std::uint64_t w1 = j == 0 ? b : j < 64 ? b >> j : 0;
+    Store8(out + e + 2, w0);
+    Store8(out + e + 10, w1);
     return out + n + 1;
   }
   // 0.000ddd (at most 3 zeros here: else %e is shorter)
   const int zeros = -e - 1;
-  out[0] = '0';
-  out[1] = '.';
-  std::memset(out + 2, '0', 4);
-  std::memcpy(out + 2 + zeros, dig, 17);
-  return out + 2 + zeros + n;
+  std::memcpy(out, "0.0000", 6);
+  out += 2 + zeros;
+  out[0] = c0;
+  Store8(out + 1, a);
+  Store8(out + 9, b);
+  return out + n;
 }
 
 }  // namespace
