@@ -85,6 +85,12 @@ TEST(Number, SameBitsAsFromCharsOnRandomDecimalCells) {
     ++compared;
   }
   EXPECT_GT(compared, 250000);
+  // Exponents too long for the fast path (whose digits must not overflow it) go the full route.
+  double v = 0;
+  EXPECT_EQ(ParseNumber("1e99999999999999999999", '.', &v), NumberStatus::kNonFinite);
+  EXPECT_EQ(ParseNumber("1e-99999999999999999999", '.', &v), NumberStatus::kUnderflow);
+  EXPECT_EQ(ParseNumber("1e00000000000000000001", '.', &v), NumberStatus::kOk);
+  EXPECT_EQ(v, 10.0);
 }
 
 struct UnitCase {

@@ -72,7 +72,8 @@ bool FastDecimal(const char* p, const char* e, double* out) {
     p += (p != e && (*p == '-' || *p == '+'));
     const char* const x0 = p;
     long x = 0;
-    while (p != e && digit(*p)) x = x * 10 + (*p++ - '0');
+    for (; p != e && digit(*p); ++p)
+      if (p - x0 < 5) x = x * 10 + (*p - '0');  // (longer exponents are refused below: no overflow)
     if (p != e || p == x0 || p - x0 > 4) return false;
     k += eneg ? -x : x;
   }
