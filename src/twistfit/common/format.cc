@@ -40,56 +40,46 @@ int DigitCount(std::uint64_t d) {
   return guess + (d >= kPow10[guess]);
 }
 
-// Exactly 8 digits of v < 10^8 at p (four pairs, 32-bit arithmetic).
-void Write8(char* p, std::uint32_t v) {
-  const std::uint32_t hi = v / 10000, lo = v % 10000;
-  std::memcpy(p, kPairs + (hi / 100) * 2, 2);
-  std::memcpy(p + 2, kPairs + (hi % 100) * 2, 2);
-  std::memcpy(p + 4, kPairs + (lo / 100) * 2, 2);
-  std::memcpy(p + 6, kPairs + (lo % 100) * 2, 2);
+// Two numbers below 10^4 -> their 8 ASCII digits (hi first) in one 64-bit word, all four
+// pairs and all eight digits at once in 16-bit and 8-bit lanes (P. Khuong's method, as
+// described by D. Lemire, "Converting integers to fix-digit representations quickly", 2021):
+// x/100 = (x * 10486) >> 20 and y/10 = (y * 103) >> 10 are exact in these ranges.
+std::uint64_t EightDigits(std::uint64_t hi, std::uint64_t lo) {
+  const std::uint64_t merged = hi | (lo << 32);
+  const std::uint64_t top = ((merged * 10486) >> 20) & ((std::uint64_t{0x7F} << 32) | 0x7F);
+  const std::uint64_t bot = merged - 100 * top;
+  const std::uint64_t hundreds = (bot << 16) + top;
+  std::uint64_t tens = (hundreds * 103) >> 10;
+  tens &= 0x000F000F000F000Full;
+  tens += (hundreds - 10 * tens) << 8;
+  return tens + 0x3030303030303030ull;
 }
 
-// The n decimal digits of d (n = DigitCount(d) <= 17 here) at out[0..n): the top ones by pairs,
-// the rest in blocks of 8.
-void WriteDigits(char* out, std::uint64_t d, int n) {
-  char* p = out + n;
-  while (n > 8) {
-    const std::uint64_t q = d / 100000000;
-    p -= 8;
-    Write8(p, static_cast<std::uint32_t>(d - q * 100000000));
-    d = q;
-    n -= 8;
-  }
-  auto v = static_cast<std::uint32_t>(d);
-  while (v >= 100) {
-    p -= 2;
-    std::memcpy(p, kPairs + (v % 100) * 2, 2);
-    v /= 100;
-  }
-  if (v >= 10) {
-    p -= 2;
-    std::memcpy(p, kPairs + v * 2, 2);
-  } else {
-    *--p = static_cast<char>('0' + v);
-  }
-}
+void Store8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
 
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
 // shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, n digits, no trailing zero.
+// The digits are scaled to exactly 17 (digits x 10^(17-n): the significant ones first, then
+// zeros) and kept in registers, the first one and two words of eight, which are stored where
+// the layout wants them: no reload of text just written (a store-to-load stall), and words may
+// run past the returned end (kFormatDoubleChars leaves room: those bytes are scratch).
 char* Layout(char* out, std::uint64_t digits, int q) {
   const int n = DigitCount(digits);
   const int e = n + q - 1;  // exponent of the scientific form
   const int ae = e < 0 ? -e : e;
   const int sci_len = n + (n > 1) + 2 + (ae >= 100 ? 3 : 2);
   const int fixed_len = q >= 0 ? n + q : (e >= 0 ? n + 1 : n + 1 - e);
+  const std::uint64_t d17 = digits * kPow10[17 - n];
+  const auto c0 = static_cast<char>('0' + d17 / 10000000000000000ull);
+  const std::uint64_t rest = d17 % 10000000000000000ull;
+  const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
+  const std::uint64_t a = EightDigits(hi / 10000, hi % 10000), b = EightDigits(lo / 10000, lo % 10000);
   if (sci_len < fixed_len) {
-    char tmp[20];
-    WriteDigits(tmp, digits, n);
-    *out++ = tmp[0];
-    if (n > 1) {
-      *out++ = '.';
-      out = std::copy(tmp + 1, tmp + n, out);
-    }
+    out[0] = c0;
+    out[1] = '.';
+    Store8(out + 2, a);
+    Store8(out + 10, b);
+    out += n > 1 ? n + 1 : 1;
     *out++ = 'e';
     *out++ = e < 0 ? '-' : '+';
     if (ae >= 100) {
@@ -100,27 +90,32 @@ char* Layout(char* out, std::uint64_t digits, int q) {
     }
     return out + 2;
   }
-  if (q >= 0) {  // digits then zeros (only small q get here: else %e is shorter)
-    WriteDigits(out, digits, n);
-    out += n;
-    std::memset(out, '0', static_cast<std::size_t>(q));
-    return out + q;
+  if (q >= 0) {  // the digits and their zeros (n + q <= 16: only values below 2^53 get here)
+    out[0] = c0;
+    Store8(out + 1, a);
+    Store8(out + 9, b);
+    return out + n + q;
   }
-  if (e >= 0) {  // the point inside the digits
-    char tmp[20];
-    WriteDigits(tmp, digits, n);
-    std::memcpy(out, tmp, 20);  // (the caller's kFormatDoubleChars bytes cover 20 + 1)
-    std::memcpy(out + e + 2, tmp + e + 1, 20 - static_cast<std::size_t>(e) - 1);
+  if (e >= 0) {  // the point after digit e + 1 (e <= 15): the digits, then the fraction again, shifted
+    out[0] = c0;
+    Store8(out + 1, a);
+    Store8(out + 9, b);
     out[e + 1] = '.';
+    const int j = 8 * e;  // bit offset of the fraction's first digit in (a, b)
+    const std::uint64_t w0 = j == 0 ? a : j < 64 ? (a >> j) | (b << (64 - j)) : b >> (j - 64);
+    const std::uint64_t w1 = j == 0 ? b : j < 64 ? b >> j : 0;
+    Store8(out + e + 2, w0);
+    Store8(out + e + 10, w1);
     return out + n + 1;
   }
-  // 0.000ddd
+  // 0.000ddd (at most 3 zeros here: else %e is shorter)
   const int zeros = -e - 1;
-  out[0] = '0';
-  out[1] = '.';
-  std::memset(out + 2, '0', static_cast<std::size_t>(zeros));
-  WriteDigits(out + 2 + zeros, digits, n);
-  return out + 2 + zeros + n;
+  std::memcpy(out, "0.0000", 6);
+  out += 2 + zeros;
+  out[0] = c0;
+  Store8(out + 1, a);
+  Store8(out + 9, b);
+  return out + n;
 }
 
 }  // namespace
