@@ -183,7 +183,7 @@ FitRecord FitOne(const std::vector<TorsionTest>& tests, const Method& m, const C
   } catch (const std::exception&) {
     return rec;
   }
-  for (const auto& b : r.branches) rec.all_virgin = rec.all_virgin && b.kind == "virgin";
+  for (const auto& b : r.branches) rec.all_virgin = rec.all_virgin && b.kind == twistfit::analysis::BranchKind::kVirgin;
   rec.ok = r.status == "ok";
   rec.corrected = r.core.residual_diagnostics.correction == "effective_sample_size";
   rec.rho = r.core.residual_diagnostics.lag1_autocorrelation;

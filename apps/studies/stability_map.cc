@@ -100,7 +100,7 @@ Record FitOne(const st::Cell& cell, unsigned seed) {
   }
   rec.v = ts::Judge(r, tests, ts::kTruth);
   rec.warnings = r.warnings;
-  for (const auto& b : r.branches) rec.branches += (rec.branches.empty() ? "" : "+") + b.kind;
+  for (const auto& b : r.branches) rec.branches += (rec.branches.empty() ? "" : "+") + std::string(twistfit::analysis::ToString(b.kind));
   const bool wrong_physics = cell.kind == st::CellKind::kWrongPhysics;
   rec.silent = rec.v.silent_wrong(wrong_physics);
   rec.ok_wrong = rec.v.ok_but_wrong(wrong_physics);

@@ -97,7 +97,7 @@ std::vector<std::string> Caption(const analysis::TorsionFitResult& r, const std:
     for (const auto& b : series[t].branches) n += b.beta.size();
     data.push_back((series.size() > 1 ? std::to_string(t + 1) + ": " : "") + series[t].label + " (" + std::to_string(n) +
                    (n < series[t].all_torque.size() ? " of " + std::to_string(series[t].all_torque.size()) : "") +
-                   " points fitted" + (t < r.branches.size() ? ", " + r.branches[t].kind + " branch" : "") + ")");
+                   " points fitted" + (t < r.branches.size() ? ", " + std::string(analysis::ToString(r.branches[t].kind)) + " branch" : "") + ")");
   }
   std::vector<std::string> lines = Wrap("data: ", data, 150);
   std::vector<std::string> params;

@@ -32,5 +32,13 @@ TEST(Statuses, ComparingWithAnUnknownSpellingThrows) {
   EXPECT_FALSE(r.usable());  // a result nothing was solved for is not ok
 }
 
+TEST(BranchKinds, SpellingsAndCheckedComparison) {
+  EXPECT_STREQ(ToString(BranchKind::kVirgin), "virgin");
+  EXPECT_STREQ(ToString(BranchKind::kMasing), "masing");
+  EXPECT_TRUE(BranchKind::kMasing == "masing");
+  EXPECT_FALSE(BranchKind::kMasing == "virgin");
+  EXPECT_THROW((void)(BranchKind::kVirgin == "loading"), std::logic_error);  // a BranchMode, not a kind
+}
+
 }  // namespace
 }  // namespace twistfit::analysis

@@ -119,7 +119,7 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   for (std::size_t j = 0; j <= turns.size(); ++j) {
     const std::size_t last = j < turns.size() ? turns[j] : used - 1;
     TorsionFitResult::Branch b;
-    b.kind = (j == 0 && !s.starts_at_turn) ? "virgin" : "masing";
+    b.kind = (j == 0 && !s.starts_at_turn) ? BranchKind::kVirgin : BranchKind::kMasing;
     b.first = s.row[first];
     b.last = s.row[last];
     b.points = last - first + 1;

@@ -8,7 +8,6 @@
 #include <limits>
 #include <ostream>
 #include <span>
-#include <stdexcept>
 
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
@@ -302,13 +301,15 @@ OffsetPlan OffsetDetermined(const std::vector<TestSeries>& branches, TorsionFitO
 // The tables' names are string literals, so their views end in NUL.
 const char* ToString(TorsionStatus s) { return NameOf<TorsionStatus>(kTorsionStatuses, s).data(); }
 
-bool operator==(TorsionStatus s, std::string_view name) {
-  const auto v = ValueOf<TorsionStatus>(kTorsionStatuses, name);
-  if (!v) throw std::logic_error("\"" + std::string(name) + "\" is not a fit status (kTorsionStatuses)");
-  return *v == s;
-}
+bool operator==(TorsionStatus s, std::string_view name) { return SpeltAs<TorsionStatus>(kTorsionStatuses, s, name); }
 
 std::ostream& operator<<(std::ostream& os, TorsionStatus s) { return os << ToString(s); }
+
+const char* ToString(BranchKind k) { return NameOf<BranchKind>(kBranchKinds, k).data(); }
+
+bool operator==(BranchKind k, std::string_view name) { return SpeltAs<BranchKind>(kBranchKinds, k, name); }
+
+std::ostream& operator<<(std::ostream& os, BranchKind k) { return os << ToString(k); }
 
 const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, m).data(); }
 

@@ -110,6 +110,14 @@ const char* ToString(TorsionStatus s);  // NameOf(kTorsionStatuses, s)
 bool operator==(TorsionStatus s, std::string_view name);
 std::ostream& operator<<(std::ostream& os, TorsionStatus s);  // its spelling (gtest messages)
 
+// The kind of a fitted branch (branches.h): the virgin loading from rest, or a Masing branch
+// from a turning point (JSON `branches[].kind`, `tests[].branch`).
+enum class BranchKind { kVirgin, kMasing };
+inline constexpr Named<BranchKind> kBranchKinds[] = {{BranchKind::kVirgin, "virgin"}, {BranchKind::kMasing, "masing"}};
+const char* ToString(BranchKind k);
+bool operator==(BranchKind k, std::string_view name);  // as for TorsionStatus
+std::ostream& operator<<(std::ostream& os, BranchKind k);
+
 enum class ModelChoice { kAuto, kElastic, kViscoelastic };
 // --model's names (common/names.h: ValueOf / ParseName / JoinNames on the table).
 inline constexpr Named<ModelChoice> kModelChoices[] = {
@@ -218,7 +226,7 @@ struct TorsionFitResult {
   };
   std::vector<TestDerived> derived_per_test;  // empty unless a parameter is per test
   struct Branch {
-    std::string kind;  // "virgin" | "masing"
+    BranchKind kind = BranchKind::kVirgin;
     std::size_t first = 0, last = 0;  // indices in the test's arrays (inclusive)
     double beta0 = 0, torque0 = 0;    // where the branch starts: twist, and M* of a free turning point
     std::size_t points = 0;           // points fitted on this branch

@@ -121,7 +121,7 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   j["intervals"] = iv;
   Json br = Json::array();
   for (const auto& b : r.branches)
-    br.push_back({{"kind", b.kind}, {"first_row", b.first}, {"last_row", b.last}, {"beta0_rad", b.beta0},
+    br.push_back({{"kind", ToString(b.kind)}, {"first_row", b.first}, {"last_row", b.last}, {"beta0_rad", b.beta0},
                   {"torque0_Nm", b.torque0}});
   j["branches"] = br;
   return j;

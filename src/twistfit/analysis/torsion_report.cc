@@ -114,7 +114,7 @@ Json TestsJson(const std::vector<TorsionTest>& tests, const TorsionFitResult& r)
     bool any = false;
     for (const auto& b : r.branches) {
       if (static_cast<std::size_t>(b.test) != t) continue;
-      kind += (any ? "+" : "") + b.kind;
+      kind += (any ? "+" : "") + std::string(ToString(b.kind));
       if (!any) first = b.first;
       last = b.last;
       any = true;

@@ -9,12 +9,15 @@
 // exact, fast, lubkin or series, found \"x\"". So a parser, a printer and the messages cannot
 // disagree; a registry's header declares only its table (and a printer if it likes), no parser
 // of its own.
+// SpeltAs(table, v, "name") is v == ValueOf(table, "name") for a name in the table, else
+// std::logic_error (a misspelt comparison fails loudly).
 // SplitList("a,b,,c") = {"a", "b", "", "c"}: every item, empty ones included (the caller says
 // what an empty item means); SplitList("") = {""}. Views into `text`.
 #pragma once
 
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -61,6 +64,15 @@ E ParseName(std::span<const Named<E>> table, std::string_view text, std::string_
   if (const auto v = ValueOf<E>(table, text)) return *v;
   throw UsageError("--" + std::string(option) + ": expected " + JoinNames<E>(table, ", ", " or ") + ", found \"" +
                    std::string(text) + "\"");
+}
+
+// v == the value spelt `name`, for an enum's operator== against a spelling (tests, studies): a
+// spelling not in the table is std::logic_error, so a typo cannot compare unequal silently.
+template <class E>
+bool SpeltAs(std::span<const Named<E>> table, E value, std::string_view name) {
+  const auto v = ValueOf<E>(table, name);
+  if (!v) throw std::logic_error("\"" + std::string(name) + "\" is not one of " + JoinNames<E>(table, ", "));
+  return *v == value;
 }
 
 std::vector<std::string_view> SplitList(std::string_view text, char sep = ',');
