@@ -185,7 +185,7 @@ FitRecord FitOne(const std::vector<TorsionTest>& tests, const Method& m, const C
   }
   for (const auto& b : r.branches) rec.all_virgin = rec.all_virgin && b.kind == twistfit::analysis::BranchKind::kVirgin;
   rec.ok = r.status == "ok";
-  rec.corrected = r.core.residual_diagnostics.correction == "effective_sample_size";
+  rec.corrected = r.core.residual_diagnostics.correction == twistfit::fit::Correction::kEffectiveSampleSize;
   rec.rho = r.core.residual_diagnostics.lag1_autocorrelation;
   rec.sigma = r.core.sigma;
   const char* names[3] = {"mu", "G", "eta"};

@@ -134,8 +134,9 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   out += "   BIC " + Num(c.bic) + "   n " + std::to_string(c.n) + "   dof " + std::to_string(c.dof) + "\n";
   const auto& d = c.residual_diagnostics;
   out += "  residuals: Durbin-Watson " + Num(d.durbin_watson) + ", lag-1 autocorrelation " + Num(d.lag1_autocorrelation);
-  out += d.correction == "none" ? ", intervals uncorrected\n"
-                                : ", intervals corrected (" + d.correction + ", n_eff " + Num(d.effective_n) + ")\n";
+  out += d.correction == fit::Correction::kNone
+             ? ", intervals uncorrected\n"
+             : ", intervals corrected (" + std::string(fit::ToString(d.correction)) + ", n_eff " + Num(d.effective_n) + ")\n";
   out += BootstrapLine(r, o);
   if (!r.warnings.empty()) {
     out += "\n  warnings:\n";

@@ -42,3 +42,18 @@ TEST(BranchKinds, SpellingsAndCheckedComparison) {
 
 }  // namespace
 }  // namespace twistfit::analysis
+
+namespace twistfit::fit {
+namespace {
+
+// The AR(1) corrections (fit/least_squares.h): the JSON `residuals.correction` spellings.
+TEST(Corrections, SpellingsAndCheckedComparison) {
+  EXPECT_STREQ(ToString(Correction::kNone), "none");
+  EXPECT_STREQ(ToString(Correction::kEffectiveSampleSize), "effective_sample_size");
+  EXPECT_STREQ(ToString(Correction::kBlockBootstrap), "block_bootstrap");
+  EXPECT_TRUE(Correction::kNone == "none");
+  EXPECT_THROW((void)(Correction::kNone == "ar1"), std::logic_error);
+}
+
+}  // namespace
+}  // namespace twistfit::fit

@@ -386,7 +386,7 @@ double Coverage(int reps, int n, double rho, AutocorrelationCorrection corr, Int
     opt.bootstrap_samples = 200;
     opt.seed = seed + static_cast<std::uint64_t>(rep);
     const FitResult r = Fit(Line(d.x, d.y), opt);
-    if (correction != nullptr && rep == 0) *correction = r.residual_diagnostics.correction;
+    if (correction != nullptr && rep == 0) *correction = ToString(r.residual_diagnostics.correction);
     const auto& ci = r.parameter("b").ci;
     if (ci && ci->lower <= 2 && 2 <= ci->upper) ++hits;
   }

@@ -10,7 +10,7 @@ WaldCheck CheckWald(const fit::FitResult& r, const std::function<double(const st
   if (r.covariance.size() != np * np || r.t_quantile <= 0 || r.s2 <= 0) return w;
   // Under the AR(1) correction the intervals are inflated by n/n_eff (conservative: coverage
   // study) and reach far out; their ends are not a test of the i.i.d. quadratic approximation.
-  if (r.residual_diagnostics.correction != "none") return w;
+  if (r.residual_diagnostics.correction != fit::Correction::kNone) return w;
   std::vector<double> theta(np);
   for (std::size_t j = 0; j < np; ++j) {
     const auto s = r.parameters[j].status;

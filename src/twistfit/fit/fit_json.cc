@@ -56,7 +56,7 @@ J ToJsonImpl(const FitResult& r) {
   res["lag1_autocorrelation"] = Number(d.lag1_autocorrelation);
   res["autocorrelated"] = d.autocorrelated;
   res["effective_n"] = Number(d.effective_n);
-  res["correction"] = d.correction;
+  res["correction"] = ToString(d.correction);
   res["covariance_inflation"] = Number(d.covariance_inflation);
   if (d.block_length > 0) res["block_length"] = d.block_length;
   j["residuals"] = res;

@@ -227,8 +227,8 @@ void BootstrapIntervals(const Core& core, const Solution& sol, const IntervalCon
     res.warnings.push_back(std::to_string(failed) + " of " + std::to_string(opt.bootstrap_samples) +
                            " bootstrap refits failed and were left out");
   if (good >= 20) {
-    if (block) rd.correction = "block_bootstrap";
-    else if (rd.correction == "effective_sample_size") rd.correction = "none";
+    if (block) rd.correction = Correction::kBlockBootstrap;
+    else if (rd.correction == Correction::kEffectiveSampleSize) rd.correction = Correction::kNone;
     for (int j : sol.estimated) {
       ParameterResult& pr = res.parameters[j];
       const std::vector<double>& d = draws[j];

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <ostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -67,6 +68,13 @@ const char* ToString(IntervalKind k) {
 const char* ToString(IntervalMethod m) {
   return NameOf<IntervalMethod>(kIntervalMethods, m).data();  // the table's literals end in NUL
 }
+// The table's names are string literals: their views end in NUL.
+const char* ToString(Correction c) { return NameOf<Correction>(kCorrections, c).data(); }
+
+bool operator==(Correction c, std::string_view name) { return SpeltAs<Correction>(kCorrections, c, name); }
+
+std::ostream& operator<<(std::ostream& os, Correction c) { return os << ToString(c); }
+
 const char* ToString(BoundSide b) {
   switch (b) {
     case BoundSide::kNone: return "none";
@@ -392,7 +400,7 @@ void SetStatus(const SolveOutcome& best, const std::string& asymptote, FitResult
   if (res.dof <= 0)
     res.warnings.push_back("no degrees of freedom (n = " + std::to_string(res.n) + ", p = " +
                            std::to_string(res.p) + "): no standard errors or intervals");
-  else if (rd.correction == "effective_sample_size" && res.interval_dof < 1)
+  else if (rd.correction == Correction::kEffectiveSampleSize && res.interval_dof < 1)
     res.warnings.push_back("effective sample size " + Num(rd.effective_n) +
                            " leaves no degrees of freedom: no intervals");
 }

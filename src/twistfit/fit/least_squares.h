@@ -102,9 +102,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "twistfit/common/names.h"
@@ -285,13 +287,26 @@ struct Identifiability {
   std::vector<NullDirection> null_directions;
 };
 
+// What the intervals used against autocorrelated residuals (ResidualDiagnostics::correction).
+enum class Correction {
+  kNone,
+  kEffectiveSampleSize,  // the AR(1) correction: n_eff and the covariance factor c (see top)
+  kBlockBootstrap,       // moving-block bootstrap intervals
+};
+inline constexpr Named<Correction> kCorrections[] = {{Correction::kNone, "none"},
+                                                     {Correction::kEffectiveSampleSize, "effective_sample_size"},
+                                                     {Correction::kBlockBootstrap, "block_bootstrap"}};
+const char* ToString(Correction c);  // NameOf(kCorrections, c)
+// Against a spelling (tests): through the table, std::logic_error for one not in it (SpeltAs).
+bool operator==(Correction c, std::string_view name);
+std::ostream& operator<<(std::ostream& os, Correction c);
+
 struct ResidualDiagnostics {
   double durbin_watson = 0;
   double lag1_autocorrelation = 0;
   bool autocorrelated = false;  // rho significantly > 0 (see top)
   double effective_n = 0;       // n, or n (1 - rho)/(1 + rho) when the correction is applied
-  // "none" | "effective_sample_size" | "block_bootstrap": what the intervals used.
-  std::string correction = "none";
+  Correction correction = Correction::kNone;  // what the intervals used
   double covariance_inflation = 1;  // c
   int block_length = 0;             // when the block bootstrap ran
 };

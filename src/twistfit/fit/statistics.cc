@@ -151,7 +151,7 @@ void DiagnoseResiduals(const Problem& pb, const std::vector<double>& r, const Fi
   rd.effective_n = a.effective_n;
   rd.covariance_inflation = a.c;
   if (a.applied) {
-    rd.correction = "effective_sample_size";
+    rd.correction = Correction::kEffectiveSampleSize;
   } else if (rd.autocorrelated) {
     res.warnings.push_back("residuals are autocorrelated (lag-1 " + Num(rho) +
                            ") but no correction was requested: intervals are too narrow");
