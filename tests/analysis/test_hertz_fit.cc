@@ -38,14 +38,15 @@ bool Contains(const std::vector<std::string>& ws, const std::string& s) {
 }
 
 // A ramp whose radius follows Hertz with E* = 2 G/(1 - nu) at the truth's G (consistent data).
-TorsionFitResult ConfoundedFit(ModelChoice model, std::optional<double> fix_G = std::nullopt) {
+// `G` (optional): what the options say about G (held, bounded).
+TorsionFitResult ConfoundedFit(ModelChoice model, const ParameterSetting& G = {}) {
   const HertzTie h{0.0175, 0.3, 0};
   model::Params p = kTruth;
   p.a = std::cbrt(3 * kP * h.R * (1 - h.nu) / (8 * p.G));
   TorsionFitOptions o;
   o.hertz = h;
   o.model = model;
-  o.G.fixed = fix_G;
+  o.G = G;
   o.torque_offset = TorsionFitOptions::Offset::kNone;
   return FitTorsion({Ramp(p, 0.2, 0.3, 300, 0.005 * kPlateau, 8)}, o);
 }
@@ -97,22 +98,18 @@ TEST(HertzFit, ABoundOnTheFamilyIsNotIdentifiableNotAtBound) {
   // G's lower bound above the data start (13 kPa here): the start is pulled onto the bound and the
   // bound, not the data, holds the point on the family (the engine sees G at its bound, not a
   // null direction, and JudgeFit says at_bound): still not identifiable, and said so.
-  const HertzTie h{0.0175, 0.3, 0};
-  model::Params p = kTruth;
-  p.a = std::cbrt(3 * kP * h.R * (1 - h.nu) / (8 * p.G));
-  TorsionFitOptions o;
-  o.hertz = h;
-  o.model = ModelChoice::kViscoelastic;
-  o.G.lower = 1e5;
-  o.torque_offset = TorsionFitOptions::Offset::kNone;
-  const auto r = FitTorsion({Ramp(p, 0.2, 0.3, 300, 0.005 * kPlateau, 8)}, o);
+  ParameterSetting G;
+  G.lower = 1e5;
+  const auto r = ConfoundedFit(ModelChoice::kViscoelastic, G);
   EXPECT_EQ(r.status, "not_identifiable");
   EXPECT_TRUE(Contains(r.warnings, "G sits at its bound"));
   EXPECT_FALSE(r.core.parameter("mu").ci.has_value());
 }
 
 TEST(HertzFit, HoldingGResolvesTheConfounding) {
-  const auto r = ConfoundedFit(ModelChoice::kViscoelastic, kTruth.G);
+  ParameterSetting G;
+  G.fixed = kTruth.G;
+  const auto r = ConfoundedFit(ModelChoice::kViscoelastic, G);
   EXPECT_FALSE(Contains(r.warnings, "confounded"));
   EXPECT_TRUE(r.ranges.empty());
   ASSERT_TRUE(r.core.parameter("mu").ci.has_value());

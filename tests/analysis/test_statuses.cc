@@ -5,23 +5,43 @@
 // than a silent `false` (a typo "okay" in a test or study would otherwise never match).
 #include <gtest/gtest.h>
 
+#include <initializer_list>
+#include <span>
 #include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/fit/least_squares.h"
+
+namespace twistfit {
+namespace {
+
+// Every enumerator of `table` has the spelling `expected` gives it, in the table's order.
+template <class E>
+void ExpectSpellings(std::span<const Named<E>> table, std::initializer_list<std::pair<E, std::string_view>> expected) {
+  ASSERT_EQ(table.size(), expected.size());
+  std::size_t k = 0;
+  for (const auto& [value, name] : expected) {
+    EXPECT_EQ(table[k].value, value) << name;
+    EXPECT_EQ(NameOf<E>(table, value), name);
+    ++k;
+  }
+}
+
+}  // namespace
+}  // namespace twistfit
 
 namespace twistfit::analysis {
 namespace {
 
 TEST(Statuses, SpellingsAreTheDocumentedOnes) {
-  EXPECT_STREQ(ToString(TorsionStatus::kOk), "ok");
-  EXPECT_STREQ(ToString(TorsionStatus::kPoorFit), "poor_fit");
-  EXPECT_STREQ(ToString(TorsionStatus::kAtBound), "at_bound");
-  EXPECT_STREQ(ToString(TorsionStatus::kNotIdentifiable), "not_identifiable");
-  EXPECT_STREQ(ToString(TorsionStatus::kNotConverged), "not_converged");
-  EXPECT_STREQ(ToString(TorsionStatus::kInconsistentData), "inconsistent_data");
-  EXPECT_STREQ(ToString(TorsionStatus::kOutsideValidity), "outside_validity");
-  for (const auto& n : kTorsionStatuses) EXPECT_EQ(ValueOf<TorsionStatus>(kTorsionStatuses, n.name), n.value);
-  EXPECT_EQ(std::size(kTorsionStatuses), static_cast<std::size_t>(TorsionStatus::kInvalid) + 1);
+  using S = TorsionStatus;
+  ExpectSpellings<S>(kTorsionStatuses, {{S::kOk, "ok"}, {S::kPoorFit, "poor_fit"}, {S::kAtBound, "at_bound"},
+                                        {S::kNotIdentifiable, "not_identifiable"}, {S::kNotConverged, "not_converged"},
+                                        {S::kInconsistentData, "inconsistent_data"}, {S::kOutsideValidity, "outside_validity"},
+                                        {S::kEvaluationFailed, "evaluation_failed"}, {S::kInvalid, "invalid"}});
+  EXPECT_STREQ(ToString(S::kPoorFit), "poor_fit");
 }
 
 TEST(Statuses, ComparingWithAnUnknownSpellingThrows) {
@@ -33,8 +53,7 @@ TEST(Statuses, ComparingWithAnUnknownSpellingThrows) {
 }
 
 TEST(BranchKinds, SpellingsAndCheckedComparison) {
-  EXPECT_STREQ(ToString(BranchKind::kVirgin), "virgin");
-  EXPECT_STREQ(ToString(BranchKind::kMasing), "masing");
+  ExpectSpellings<BranchKind>(kBranchKinds, {{BranchKind::kVirgin, "virgin"}, {BranchKind::kMasing, "masing"}});
   EXPECT_TRUE(BranchKind::kMasing == "masing");
   EXPECT_FALSE(BranchKind::kMasing == "virgin");
   EXPECT_THROW((void)(BranchKind::kVirgin == "loading"), std::logic_error);  // a BranchMode, not a kind
@@ -48,8 +67,9 @@ namespace {
 
 // The AR(1) corrections (fit/least_squares.h): the JSON `residuals.correction` spellings.
 TEST(Corrections, SpellingsAndCheckedComparison) {
-  EXPECT_STREQ(ToString(Correction::kNone), "none");
-  EXPECT_STREQ(ToString(Correction::kEffectiveSampleSize), "effective_sample_size");
+  ExpectSpellings<Correction>(kCorrections, {{Correction::kNone, "none"},
+                                             {Correction::kEffectiveSampleSize, "effective_sample_size"},
+                                             {Correction::kBlockBootstrap, "block_bootstrap"}});
   EXPECT_STREQ(ToString(Correction::kBlockBootstrap), "block_bootstrap");
   EXPECT_TRUE(Correction::kNone == "none");
   EXPECT_THROW((void)(Correction::kNone == "ar1"), std::logic_error);
