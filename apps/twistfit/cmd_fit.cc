@@ -161,8 +161,8 @@ analysis::TorsionFitOptions BuildOptions(const FitCliOptions& c) {
       shared.emplace_back(item);
       analysis::ParameterDimension(shared.back());
     }
-    for (const char* n : {"mu", "G", "eta", "a"})
-      if (std::find(shared.begin(), shared.end(), n) == shared.end()) o.per_test.push_back(n);
+    for (const analysis::ParameterInfo& p : analysis::kParameters)
+      if (std::find(shared.begin(), shared.end(), p.name) == shared.end()) o.per_test.emplace_back(p.name);
   }
   return o;
 }
@@ -184,7 +184,7 @@ int RunFit(const FitCliOptions& c) {
   const std::vector<analysis::TorsionTest> tests = ReadTests(c.files, c.read, c.delimiter, c.decimal, c.step, c.P);
   if (isatty(STDERR_FILENO)) std::fprintf(stderr, "twistfit fit: fitting %zu test(s)...\n", tests.size());
   const analysis::TorsionFitResult r = analysis::FitTorsion(tests, o);
-  if (r.status == "invalid") throw UsageError(r.core.message);
+  if (r.status == analysis::TorsionStatus::kInvalid) throw UsageError(r.core.message);
   const std::string json = analysis::ReportJson(r, c.files, tests, o, TWISTFIT_VERSION).dump(2) + "\n";
   const std::string table = FitReportTable(r, tests, o);
   WriteTableAndJson(table, json, c.json);

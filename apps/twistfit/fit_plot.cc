@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "fit_report.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/common/format.h"
 
 namespace twistfit::cli {
@@ -36,12 +37,11 @@ std::string Colour(std::size_t k, bool faded) {
 }
 
 // The display unit of a parameter: (factor from SI, unit).
+// The base parameters' report units come from the parameter table (parameters.h).
 std::pair<double, std::string> DisplayUnit(const std::string& name) {
-  const std::string base = name.substr(0, name.find('_'));
-  if (base == "G") return {1e-6, " MPa"};
-  if (base == "eta") return {1, " Pa.s"};
-  if (base == "a") return {1e3, " mm"};
-  if (base == "torque0") return {1e3, " mN.m"};
+  if (const analysis::ParameterInfo* p = analysis::BaseParameterOf(name))
+    return {p->report_factor, p->report_unit.empty() ? "" : " " + std::string(p->report_unit)};
+  if (name.substr(0, name.find('_')) == "torque0") return {1e3, " mN.m"};
   return {1, ""};
 }
 
@@ -242,9 +242,9 @@ std::string FitPlotScript(const FitPlot& p, const std::string& output) {
 
 FitPlot MakeFitPlot(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests) {
   FitPlot p;
-  p.ok = r.status == "ok";
+  p.ok = r.usable();
   p.title = "twistfit fit: " + r.model_name + " model (" + std::string(model::EvaluatorName(r.evaluator)) + " master curve), status " +
-            r.status;
+            analysis::ToString(r.status);
   p.sigma_mNm = r.core.sigma * 1e3;
   bool all_timed = true;
   for (const auto& t : tests) all_timed &= t.time_s.size() == t.torque_Nm.size() && !t.time_s.empty();

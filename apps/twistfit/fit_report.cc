@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_report.h"
 
 namespace twistfit::cli {
@@ -11,12 +12,10 @@ namespace {
 
 std::string Num(double v) { return HumanNumber(v, 6); }
 
+// The SI unit of a parameter (parameters.h); "-" for mu and the nuisance parameters.
 std::string Unit(const std::string& name) {
-  const std::string base = name.substr(0, name.find('_'));
-  if (base == "G") return "Pa";
-  if (base == "eta") return "Pa.s";
-  if (base == "a") return "m";
-  return "-";
+  const analysis::ParameterInfo* p = analysis::BaseParameterOf(name);
+  return p && !p->unit.empty() ? std::string(p->unit) : "-";
 }
 
 void Row(std::string& out, const std::string& name, const std::string& value, const std::string& interval,
@@ -76,7 +75,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   std::string out;
   const auto& c = r.core;
   out += "twistfit fit: " + std::to_string(tests.size()) + " test(s), " + std::to_string(c.n) + " points on the loading branch";
-  out += "\n  status: " + r.status + "\n";
+  out += "\n  status: " + std::string(analysis::ToString(r.status)) + "\n";
   out += "  model:  " + r.model_name + " (" + std::string(model::EvaluatorName(r.evaluator)) + " master curve)\n";
   out += "  why:    " + r.model_reason + "\n\n";
   const int level = static_cast<int>(std::lround(c.confidence_level * 100));
@@ -84,7 +83,7 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
   const bool not_id = r.a_reference.has_value();
   for (const auto& p : c.parameters) {
     const std::string base = p.name.substr(0, p.name.find('_'));
-    const bool nid = not_id && (base == "mu" || base == "G" || base == "eta" || base == "a");
+    const bool nid = not_id && analysis::FindParameter(base) != nullptr;
     std::string interval = "-";
     if (nid) {
       interval = "not identifiable";
@@ -92,6 +91,9 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
         if (rg.name == base) interval = "range [" + Num(rg.lo) + ", " + Num(rg.hi) + "]";
     } else if (p.ci) {
       interval = "[" + Num(p.ci->lower) + ", " + Num(p.ci->upper) + "]" + (p.ci->one_sided ? " 1-sided" : "");
+    } else {
+      for (const auto& rg : r.ranges)  // Hertz with E* from G: the range along the null direction
+        if (rg.name == p.name) interval = "range [" + Num(rg.lo) + ", " + Num(rg.hi) + "]";
     }
     if (const auto* nd = r.FindNotDetermined(p.name)) {  // no interval (a dropped term: no value)
       Row(out, p.name, nd->has_value ? Num(p.value) : "-", "not determined", "-", Unit(p.name), "not determined");
@@ -101,6 +103,10 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
     if (p.ci_method != fit::IntervalKind::kNone && !nid) status += ", " + std::string(fit::ToString(p.ci_method));
     if (nid && base == "a") status = "held at a_ref";
     Row(out, p.name, Num(p.value), interval, nid ? "-" : RelativeSe(p.standard_error, p.value), Unit(p.name), status);
+  }
+  if (const auto& a = r.hertz_a) {  // a from Hertz with E* given
+    const std::string interval = a->ci ? "[" + Num(a->ci->lower) + ", " + Num(a->ci->upper) + "]" : "-";
+    Row(out, "a", Num(a->value), interval, RelativeSe(a->standard_error, a->value), "m", "derived (Hertz)");
   }
   out += "\n";
   Row(out, "derived", "value", std::to_string(level) + "% interval", "rel. se", "unit", "");

@@ -6,12 +6,16 @@
 #include <numeric>
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <span>
+#include <stdexcept>
 
 #include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/checks.h"
 #include "twistfit/analysis/derived.h"
+#include "twistfit/analysis/hertz_fit.h"
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_intervals.h"
 #include "twistfit/analysis/torsion_judge.h"
 #include "twistfit/analysis/torsion_problem.h"
@@ -23,7 +27,17 @@ namespace twistfit::analysis {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr const char* kBase[4] = {"mu", "G", "eta", "a"};
+// The engine's status as the fit's (an invalid problem: nothing was solved).
+TorsionStatus StatusOf(fit::FitStatus s) {
+  switch (s) {
+    case fit::FitStatus::kOk: return TorsionStatus::kOk;
+    case fit::FitStatus::kNotConverged: return TorsionStatus::kNotConverged;
+    case fit::FitStatus::kNotIdentifiable: return TorsionStatus::kNotIdentifiable;
+    case fit::FitStatus::kEvaluationFailed: return TorsionStatus::kEvaluationFailed;
+    default: return TorsionStatus::kInvalid;
+  }
+}
+
 
 struct Starts {
   double mu, G, eta, a;
@@ -197,16 +211,19 @@ OffsetPlan OffsetDetermined(const std::vector<TestSeries>& branches, TorsionFitO
 }  // namespace
 
 // The tables' names are string literals, so their views end in NUL.
+const char* ToString(TorsionStatus s) { return NameOf<TorsionStatus>(kTorsionStatuses, s).data(); }
+
+bool operator==(TorsionStatus s, std::string_view name) {
+  const auto v = ValueOf<TorsionStatus>(kTorsionStatuses, name);
+  if (!v) throw std::logic_error("\"" + std::string(name) + "\" is not a fit status (kTorsionStatuses)");
+  return *v == s;
+}
+
+std::ostream& operator<<(std::ostream& os, TorsionStatus s) { return os << ToString(s); }
+
 const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, m).data(); }
 
 const char* ToString(BranchMode m) { return NameOf<BranchMode>(kBranchModes, m).data(); }
-
-Bounds DefaultBounds(const std::string& name) {
-  if (name == "mu") return {1e-3, 5};
-  if (name == "G") return {1e2, 1e11};
-  if (name == "eta") return {1e-6, 1e9};
-  return {1e-5, 0.2};  // a
-}
 
 TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& o) {
   if (tests.empty()) throw UsageError("no test to fit");
@@ -223,13 +240,13 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     CheckLoad(clean, branches.back().row, check);
   }
   {  // a user's start must lie within the bounds that apply (given or physical defaults)
-    const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
-    for (int k = 0; k < 4; ++k) {
-      if (!given[k]->start) continue;
-      const Bounds d = DefaultBounds(kBase[k]);
-      const double lo = given[k]->lower.value_or(d.lower), hi = given[k]->upper.value_or(d.upper);
-      if (!(*given[k]->start >= lo && *given[k]->start <= hi))
-        throw UsageError(std::string("parameter '") + kBase[k] + "': start " + FormatDouble(*given[k]->start) +
+    for (const ParameterInfo& info : kParameters) {
+      const ParameterSetting& given = SettingOf(o, info.id);
+      if (!given.start) continue;
+      const Bounds d = info.bounds;
+      const double lo = given.lower.value_or(d.lower), hi = given.upper.value_or(d.upper);
+      if (!(*given.start >= lo && *given.start <= hi))
+        throw UsageError("parameter '" + std::string(info.name) + "': start " + FormatDouble(*given.start) +
                          " is outside its bounds [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]");
     }
   }
@@ -238,19 +255,20 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   // but it is said: everything else is fitted given it.
   std::vector<std::string> held_notes;
   {
-    const ParameterSetting* given[4] = {&o.mu, &o.G, &o.eta, &o.a};
-    const char* unit[4] = {"", " Pa", " Pa.s", " m"};
-    for (int k = 0; k < 4; ++k) {
-      if (!given[k]->fixed) continue;
-      const Bounds d = DefaultBounds(kBase[k]);
-      if (*given[k]->fixed < d.lower || *given[k]->fixed > d.upper)
-        held_notes.push_back(std::string(kBase[k]) + " is held at " + FormatHuman(*given[k]->fixed) + unit[k] +
+    for (const ParameterInfo& info : kParameters) {
+      const ParameterSetting& given = SettingOf(o, info.id);
+      const std::string unit = info.unit.empty() ? "" : " " + std::string(info.unit);
+      if (!given.fixed) continue;
+      const Bounds d = info.bounds;
+      if (*given.fixed < d.lower || *given.fixed > d.upper)
+        held_notes.push_back(std::string(info.name) + " is held at " + FormatHuman(*given.fixed) + unit +
                              ", outside its physical range [" + FormatHuman(d.lower) + ", " + FormatHuman(d.upper) + "]" +
-                             unit[k] + ": the other parameters are fitted given that value");
+                             unit + ": the other parameters are fitted given that value");
     }
   }
 
-  const ParameterSetting* set[4] = {&o.mu, &o.G, &o.eta, &o.a};
+  const ParameterSetting* set[kParameters.size()];
+  for (std::size_t k = 0; k < kParameters.size(); ++k) set[k] = &SettingOf(o, kParameters[k].id);
   const bool a_identifiable = a_given || o.hertz.has_value() || o.a.fixed;
   const double a_ref = o.a_prior_mean ? *o.a_prior_mean
                        : o.a.fixed   ? *o.a.fixed
@@ -289,7 +307,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     const Starts st = DataStarts(branches[0], a_ref, o.hertz);
     const double start_of[4] = {st.mu, st.G, st.eta, st.a};
     for (int k = 0; k < 4; ++k) {
-      const std::string base = kBase[k];
+      const std::string base(kParameters[k].name);
       const bool per = std::find(o.per_test.begin(), o.per_test.end(), base) != o.per_test.end();
       for (std::size_t t = 0; t < tests.size(); ++t) L.index[k][t] = -1;
       if (k == 3 && o.hertz) continue;
@@ -521,12 +539,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                         std::to_string(chosen.restarts) + " deterministic restarts: " +
                         (chosen.restarted_from >= 0 ? "restart " + std::to_string(chosen.restarted_from + 1) + " reached a lower SSE"
                                                     : std::string("none reached a lower SSE"));
-  out.status = fit::ToString(out.core.status);
-  if (out.core.status == fit::FitStatus::kInvalidProblem) out.status = "invalid";
+  out.status = StatusOf(out.core.status);
   for (const auto& w : out.core.warnings) out.warnings.push_back(w);
   // Nothing was solved: no parameters to derive anything from.
   if (out.core.parameters.size() != chosen.layout.names.size()) {
-    if (out.status == "ok") out.status = "invalid";
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInvalid;
     return out;
   }
 
@@ -576,14 +593,14 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
 
   JudgeResult(chosen, branches, o.hertz, out);
-  if (check.untrusted && out.status == "ok") out.status = "inconsistent_data";
+  if (check.untrusted && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInconsistentData;
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
     const auto beyond = static_cast<std::size_t>(PointsBeyondSeries(chosen, branches, o.hertz));
     if (beyond > 0) {
       out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
                              " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "
                              "the slip torque there and biases mu; use --evaluator fast (the exact curve)");
-      if (out.status == "ok" || out.status == "not_identifiable") out.status = "outside_validity";
+      if (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable) out.status = TorsionStatus::kOutsideValidity;
     }
   }
   // A forced evaluator off the exact curve is the root cause of what the honest-interval rules
@@ -616,18 +633,20 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
                              "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
                              FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
-    if ((off > 0 || gain > threshold) && (out.status == "ok" || out.status == "not_identifiable")) out.status = "outside_validity";
+    if ((off > 0 || gain > threshold) && (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable))
+      out.status = TorsionStatus::kOutsideValidity;
   }
 
   // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
   if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&
       out.core.status != fit::FitStatus::kEvaluationFailed) {
     out.a_reference = a_ref;
-    if (out.core.status == fit::FitStatus::kOk) out.status = "not_identifiable";
+    if (out.core.status == fit::FitStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
     out.warnings.push_back(
         "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
         "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "
-        "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz (--hertz R=35mm,nu=0.3). The fit was "
+        "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz with E* from an independent compression "
+        "test (--hertz R=35mm,Estar=5MPa; nu= instead leaves mu and G confounded). The fit was "
         "made at a = " + FormatHuman(a_ref) + " m.");
     if (o.a_min && o.a_max) {
       const double lo = *o.a_min, hi = *o.a_max;
@@ -640,6 +659,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       out.ranges.push_back({"a", lo, hi});
     }
   }
+  JudgeHertz(o, branches, chosen.layout, out);
   return out;
 }
 

@@ -59,8 +59,10 @@
 // Thread-safety: FitTorsion is a pure function of (tests, options).
 #pragma once
 
+#include <iosfwd>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +89,36 @@ struct TorsionTest {
   // channel): the fit checks the stated load against it (checks.h).
   std::vector<double> P_channel_N;
 };
+
+// The fit's verdict (../shared/docs/cli.md; README "What ok means"): JSON `status`, the table's
+// status line, a batch row's status. Only kOk is a result to use unattended (exit 0).
+enum class TorsionStatus {
+  kOk,
+  kPoorFit,           // the model does not describe the data beyond their noise (lack_of_fit.h)
+  kAtBound,           // a parameter ended at a bound
+  kNotIdentifiable,   // a free a with nothing to pin it, a null direction, an interval not stood behind
+  kNotConverged,      // the solver gave up or ran off to an asymptote
+  kInconsistentData,  // the data contradict themselves or the options (checks.h)
+  kOutsideValidity,   // an evaluator forced beyond its validity
+  kEvaluationFailed,  // the model could not be evaluated at the start
+  kInvalid,           // nothing was solved (the engine's invalid problem): bad usage, exit 2
+};
+inline constexpr Named<TorsionStatus> kTorsionStatuses[] = {
+    {TorsionStatus::kOk, "ok"},
+    {TorsionStatus::kPoorFit, "poor_fit"},
+    {TorsionStatus::kAtBound, "at_bound"},
+    {TorsionStatus::kNotIdentifiable, "not_identifiable"},
+    {TorsionStatus::kNotConverged, "not_converged"},
+    {TorsionStatus::kInconsistentData, "inconsistent_data"},
+    {TorsionStatus::kOutsideValidity, "outside_validity"},
+    {TorsionStatus::kEvaluationFailed, "evaluation_failed"},
+    {TorsionStatus::kInvalid, "invalid"},
+};
+const char* ToString(TorsionStatus s);  // NameOf(kTorsionStatuses, s)
+// A status against a spelling (tests, studies): the spelling must be one of kTorsionStatuses, else
+// std::logic_error, so that a misspelt status cannot compare unequal silently.
+bool operator==(TorsionStatus s, std::string_view name);
+std::ostream& operator<<(std::ostream& os, TorsionStatus s);  // its spelling (gtest messages)
 
 enum class ModelChoice { kAuto, kElastic, kViscoelastic };
 // --model's names (common/names.h: ValueOf / ParseName / JoinNames on the table).
@@ -157,7 +189,8 @@ struct TorsionFitOptions {
 };
 
 // Physical default bounds (SI): mu [1e-3, 5], G [1e2, 1e11] Pa, eta [0, 1e9] Pa.s
-// (eta > 0 strictly on a log scale: [1e-6, 1e9]), a [1e-5, 0.2] m.
+// (eta > 0 strictly on a log scale: [1e-6, 1e9]), a [1e-5, 0.2] m: the parameter table
+// (parameters.h, kParameters), where DefaultBounds is defined; a name not in it gets a's bounds.
 struct Bounds {
   double lower, upper;
 };
@@ -171,19 +204,22 @@ struct DerivedQuantity {
 };
 
 struct TorsionFitResult {
-  std::string status;  // "ok", "not_converged", "not_identifiable", "invalid", ...
+  TorsionStatus status = TorsionStatus::kInvalid;
   std::vector<std::string> warnings;
   std::string model_name;  // "elastic" | "viscoelastic"
   model::Evaluator evaluator = model::Evaluator::kFast;
   std::string model_reason;
   fit::FitResult core;  // the chosen fit, parameters in the order mu, G, eta, a (+ per test)
-  // Ranges of mu, G, eta over the a bounds when they are not identifiable.
+  // Ranges of mu, G, eta over the a bounds when they are not identifiable, or along the family
+  // (mu l, G l^3, eta l^3) within the bounds under Hertz with E* from G (hertz_fit.h).
   struct Range {
     std::string name;
     double lo, hi;
   };
   std::vector<Range> ranges;
   std::optional<double> a_reference;  // the a the fit was made at when a is not identifiable
+  // a from Hertz with E* given, at the mean normal force, with its interval (hertz_fit.h).
+  std::optional<DerivedQuantity> hertz_a;
   DerivedQuantity torque_max, stiffness0, time_constant;
   // A joint fit with per-test parameters: each test's own quantities (its parameters, its mean P).
   struct TestDerived {
@@ -223,7 +259,7 @@ struct TorsionFitResult {
   }
   std::string interval_method = "wald";  // what the parameters' intervals are: wald, profile, bootstrap
   // Exit 0 (../shared/docs/cli.md): only `ok` is a result to use unattended.
-  bool usable() const { return status == "ok"; }
+  bool usable() const { return status == TorsionStatus::kOk; }
 };
 
 // Fits. Throws UsageError for contradictory options (e.g. --a and --hertz together) and for

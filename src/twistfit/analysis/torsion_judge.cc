@@ -98,7 +98,7 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
     out.lack_of_fit = CheckLackOfFit(series, c.residuals, c.sse, c.dof, c.p, sst,
                                      c.residual_diagnostics.lag1_autocorrelation);
     for (const auto& w : out.lack_of_fit.warnings) out.warnings.push_back(w);
-    if (out.status == "ok" && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = "poor_fit";
+    if (out.status == TorsionStatus::kOk && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = TorsionStatus::kPoorFit;
   }
   // A parameter at a bound is an answer the data did not give (the bound did), except eta at
   // its default lower bound: eta = 0 is a physical limit and its one-sided interval is honest.
@@ -106,7 +106,7 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
     if (p.status != fit::ParameterStatus::kAtBound) continue;
     const std::string base = p.name.substr(0, p.name.find('_'));
     if (base == "eta" && p.bound == fit::BoundSide::kLower && p.value <= DefaultBounds("eta").lower * (1 + 1e-9)) continue;
-    if (out.status == "ok") out.status = "at_bound";
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kAtBound;
   }
 }
 
@@ -192,8 +192,8 @@ void JudgeResult(const Attempt& chosen, const std::vector<TestSeries>& branches,
   // Too few points for intervals that rest on asymptotics (kMinPointsPerParameter).
   std::size_t moving = 0;
   ForEachTwist(chosen, branches, hertz, [&](double x) { moving += x > 0; });
-  if (out.core.p > 0 && moving < kMinPointsPerParameter * static_cast<std::size_t>(out.core.p) && out.status == "ok") {
-    out.status = "not_identifiable";
+  if (out.core.p > 0 && moving < kMinPointsPerParameter * static_cast<std::size_t>(out.core.p) && out.status == TorsionStatus::kOk) {
+    out.status = TorsionStatus::kNotIdentifiable;
     out.warnings.push_back(std::to_string(moving) + " points in motion for " + std::to_string(out.core.p) +
                            " parameters (fewer than " + std::to_string(kMinPointsPerParameter) +
                            " per parameter): the intervals do not have honest coverage here; record more points");
@@ -210,10 +210,10 @@ void JudgeResult(const Attempt& chosen, const std::vector<TestSeries>& branches,
   for (const auto& nd : out.not_determined) {
     if (!nd.has_value) continue;  // a dropped term: the model choice's, said in the model reason
     out.warnings.push_back(nd.name + " is not determined: " + nd.reason);
-    if (out.status == "ok") out.status = "not_identifiable";
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
   }
   // Data that end before slip: mu is the curvature of the stick region, not a plateau.
-  if (const double xmax = PointsBeyondSeries(chosen, branches, hertz, -1); xmax < kSlipReachedX && out.status == "ok")
+  if (const double xmax = PointsBeyondSeries(chosen, branches, hertz, -1); xmax < kSlipReachedX && out.status == TorsionStatus::kOk)
     out.warnings.push_back("the data end at dimensionless twist x = " + FormatDouble(std::round(xmax * 1e4) / 1e4) +
                            " (full slip from about x = 3): mu is extrapolated from the curvature of the stick region, "
                            "not read from a slip plateau; twist further to measure it");
