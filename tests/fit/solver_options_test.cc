@@ -113,7 +113,9 @@ TEST_F(SolverOptions, DoglegFailsHonestlyOnHardNistProblems) {
     EXPECT_EQ(lm.status, FitStatus::kOk) << name << ": " << lm.message;
     double worst = 11;
     for (int j = 0; j < np.p; ++j) worst = std::min(worst, Lre(dl.parameters[j].value, np.certified[j]));
-    if (dl.status == FitStatus::kOk) EXPECT_GE(worst, kMinParamLre) << name << ": dogleg ok but wrong";
+    if (dl.status == FitStatus::kOk) {
+      EXPECT_GE(worst, kMinParamLre) << name << ": dogleg ok but wrong";
+    }
     EXPECT_NE(dl.status, FitStatus::kOk) << name << " (if dogleg now solves it, revisit the default)";
   }
 }

@@ -10,13 +10,6 @@ namespace {
 
 std::string Num(double v) { return FormatDouble(std::round(v * 1000) / 1000); }
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 // chi^2_p quantile at 0.99 by Wilson-Hilferty (within 1 % for p >= 2; the check it serves
 // separates F ~ 1 from F in the thousands, so this accuracy is ample).
 double Chi2Quantile99(int p) {
