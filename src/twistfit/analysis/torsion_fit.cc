@@ -414,12 +414,9 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     bool inside = at.res.usable();
     for (std::size_t j = 0; inside && j < at.res.parameters.size(); ++j) {
       const std::string& name = at.res.parameters[j].name;
-      // Only the four physical parameters have default bounds; the nuisance parameters (torque0,
-      // torque_offset) have none. (Looking "torque_offset" up as "torque" once gave it a's
-      // bounds, so every negative offset forced a second, bounded solve.)
-      const ParameterInfo* info = FindParameter(name.substr(0, name.find('_')));
-      if (info == nullptr) continue;
-      const Bounds d = info->bounds;
+      const std::string base = name.substr(0, name.find('_'));
+      if (base == "torque0") continue;
+      const Bounds d = DefaultBounds(base);
       const double v = at.res.parameters[j].value;
       inside = at.res.parameters[j].status == fit::ParameterStatus::kFixed || (v >= d.lower && v <= d.upper);
     }
