@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 BUILD_DIR=${1:-build}
 shift || true
 
-PACKAGES=(build-essential cmake pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
+PACKAGES=(build-essential cmake ninja-build pkg-config libceres-dev libeigen3-dev libgsl-dev libcli11-dev
           nlohmann-json3-dev libfmt-dev libsqlite3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath
           python3-scipy python3-lmfit python3-matplotlib  # the Python route of scripts/python_route.py (issue 13)
           lammps)  # lammps: the real client of `twistfit dem` (tests/dem/test_dem_lammps.cc)
@@ -26,5 +26,9 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "$@" >&2
+# Ninja keeps both cores busy across targets (the Makefile generator scans and links target by
+# target); an existing build directory keeps the generator it was made with.
+generator=()
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ] && command -v ninja >/dev/null; then generator=(-G Ninja); fi
+cmake -S . -B "$BUILD_DIR" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release "$@" >&2
 cmake --build "$BUILD_DIR" -j"$(nproc)" >&2
