@@ -284,7 +284,7 @@ namespace {
 
 // §4: a Coulomb step (rigid-plastic: the slip torque from the first moving point) came back ok
 // with G "determined" as 1e8-1e9 Pa, interval [0, 2e21]. Protects UndeterminedIntervals and
-// StickPoints (torsion_fit.cc): an interval of G over ten decades, or a profile that does not
+// TwistSummary::stick (torsion_judge.cc): an interval of G over ten decades, or a profile that does not
 // close, or no point in the stick region, is "not determined", never ok.
 TEST(StabilityRegression, CoulombStepIsNotOk) {
   for (unsigned seed : {369268665u, 2338637133u, 1364054387u}) {

@@ -505,7 +505,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   };
   if (!o.evaluator && chosen.res.usable()) {
     // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
-    const bool valid = PointsBeyondSeries(chosen, branches, o.hertz) == 0;  // none beyond
+    const bool valid = SummarizeTwists(chosen, branches, o.hertz).beyond_series == 0;  // none beyond
     double dev = 0;
     if (valid) {
       const auto rf = predictions(chosen, model::Evaluator::kFast);
@@ -527,7 +527,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     }
   }
 
-  const bool near_stick = chosen.res.usable() && PointsBeyondSeries(chosen, branches, o.hertz, -1) < kSlipReachedX;
+  const bool near_stick = chosen.res.usable() && SummarizeTwists(chosen, branches, o.hertz).x_max < kSlipReachedX;
   CheckIntervals(o, branches, near_stick, [&](bool profile) {
     engine.interval_method = profile ? fit::IntervalMethod::kProfile : o.engine.interval_method;
     return run(out.model_name == "viscoelastic", out.evaluator);
@@ -593,10 +593,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       q->note = (q->note.empty() ? "" : q->note + "; ") + "test 1's parameters at the mean P of all tests: each test's own in derived.per_test";
   }
 
-  JudgeResult(chosen, branches, o.hertz, out);
+  const TwistSummary twists = SummarizeTwists(chosen, branches, o.hertz);
+  JudgeResult(twists, branches, out);
   if (check.untrusted && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInconsistentData;
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
-    const auto beyond = static_cast<std::size_t>(PointsBeyondSeries(chosen, branches, o.hertz));
+    const std::size_t beyond = twists.beyond_series;
     if (beyond > 0) {
       out.warnings.push_back(std::to_string(beyond) + " of " + std::to_string(out.core.n) +
                              " points lie beyond the two-term series' validity (x > 33/128): the series saturates at 2/3 of "

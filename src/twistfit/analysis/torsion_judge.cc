@@ -1,6 +1,7 @@
 // Judging a torsion fit (torsion_judge.h): lack of fit, bounds, honest intervals.
 #include "twistfit/analysis/torsion_judge.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -110,24 +111,15 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
   }
 }
 
-// Points whose dimensionless twist at the fitted parameters lies beyond the two-term series'
-// validity (x > 33/128, master_curve.h).
-// With limit < 0: the largest |x| over the points instead of a count.
-double PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz,
-                          double limit) {
-  double count = 0;
-  ForEachTwist(at, series, hertz, [&](double x) { count = limit < 0 ? std::max(count, x) : count + (x > limit); });
-  return count;
-}
-
-// G shows in the initial stiffness, i.e. in the points of the stick region that have left the
-// turning point: 0 < x < kSlipReachedX. Fewer than kMinStickPoints there (a ramp of 10 points to
-// x 4.75 has one; a Coulomb step, rigid-plastic, none) and G rests on the curve's shape beyond
-// stick: its interval covered the truth in 20 % of such fits (issue 8 §5), so G is not determined.
-std::size_t StickPoints(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz) {
-  std::size_t n = 0;
-  ForEachTwist(at, series, hertz, [&](double x) { n += x > 0 && x < kSlipReachedX; });
-  return n;
+TwistSummary SummarizeTwists(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz) {
+  TwistSummary s;
+  ForEachTwist(at, series, hertz, [&](double x) {
+    s.x_max = std::max(s.x_max, x);
+    s.moving += x > 0;
+    s.stick += x > 0 && x < kSlipReachedX;
+    s.beyond_series += x > model::kSeriesValidMaxX;
+  });
+  return s;
 }
 
 // Far from linearity (near stick, few points, a parameter near a bound) Wald intervals
@@ -186,19 +178,21 @@ void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& b
 
 // After JudgeFit: too few points for intervals that rest on asymptotics, G without points in
 // the stick region, and every parameter in out.not_determined (not ok); the near-stick warning.
-void JudgeResult(const Attempt& chosen, const std::vector<TestSeries>& branches, const std::optional<HertzTie>& hertz,
-                 TorsionFitResult& out) {
+void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& branches, TorsionFitResult& out) {
   JudgeFit(branches, out);
   // Too few points for intervals that rest on asymptotics (kMinPointsPerParameter).
-  std::size_t moving = 0;
-  ForEachTwist(chosen, branches, hertz, [&](double x) { moving += x > 0; });
+  const std::size_t moving = twists.moving;
   if (out.core.p > 0 && moving < kMinPointsPerParameter * static_cast<std::size_t>(out.core.p) && out.status == TorsionStatus::kOk) {
     out.status = TorsionStatus::kNotIdentifiable;
     out.warnings.push_back(std::to_string(moving) + " points in motion for " + std::to_string(out.core.p) +
                            " parameters (fewer than " + std::to_string(kMinPointsPerParameter) +
                            " per parameter): the intervals do not have honest coverage here; record more points");
   }
-  if (const std::size_t stick = StickPoints(chosen, branches, hertz); stick < kMinStickPoints)
+  // G shows in the initial stiffness, i.e. in the points of the stick region that have left the
+  // turning point. Fewer than kMinStickPoints there (a ramp of 10 points to x 4.75 has one; a
+  // Coulomb step, rigid-plastic, none) and G rests on the curve's shape beyond stick: its
+  // interval covered the truth in 20 % of such fits (issue 8 §5), so G is not determined.
+  if (const std::size_t stick = twists.stick; stick < kMinStickPoints)
     for (const auto& p : out.core.parameters)
       if (p.name.substr(0, p.name.find('_')) == "G" && p.status == fit::ParameterStatus::kFree && !out.FindNotDetermined(p.name))
         out.not_determined.push_back(
@@ -213,7 +207,7 @@ void JudgeResult(const Attempt& chosen, const std::vector<TestSeries>& branches,
     if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
   }
   // Data that end before slip: mu is the curvature of the stick region, not a plateau.
-  if (const double xmax = PointsBeyondSeries(chosen, branches, hertz, -1); xmax < kSlipReachedX && out.status == TorsionStatus::kOk)
+  if (const double xmax = twists.x_max; xmax < kSlipReachedX && out.status == TorsionStatus::kOk)
     out.warnings.push_back("the data end at dimensionless twist x = " + FormatDouble(std::round(xmax * 1e4) / 1e4) +
                            " (full slip from about x = 3): mu is extrapolated from the curvature of the stick region, "
                            "not read from a slip plateau; twist further to measure it");

@@ -47,13 +47,15 @@ void ForEachTwist(const Attempt& at, const std::vector<TestSeries>& series, cons
   }
 }
 
-// Points whose dimensionless twist at the fitted parameters lies beyond `limit` (default: the
-// two-term series' validity, x > 33/128, master_curve.h); with limit < 0 the largest |x|.
-double PointsBeyondSeries(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz,
-                          double limit = model::kSeriesValidMaxX);
-
-// Points with 0 < x < kSlipReachedX, where the initial stiffness (G) shows.
-std::size_t StickPoints(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz);
+// What the dimensionless twists |x| of the fitted points at the fitted parameters say, from one
+// pass of ForEachTwist (each rule below used to walk the points itself).
+struct TwistSummary {
+  double x_max = 0;               // the largest |x|: below kSlipReachedX the data end before slip
+  std::size_t moving = 0;         // x > 0: the points in motion
+  std::size_t stick = 0;          // 0 < x < kSlipReachedX: the stick region, where G shows
+  std::size_t beyond_series = 0;  // x > 33/128: beyond the two-term series' validity (master_curve.h)
+};
+TwistSummary SummarizeTwists(const Attempt& at, const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz);
 
 // Lack of fit and parameters at bounds: an `ok` the numbers do not support becomes poor_fit /
 // at_bound, with the reason in the warnings.
@@ -64,8 +66,8 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out);
 void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& branches, bool near_stick,
                     const std::function<Attempt(bool)>& refit, Attempt& chosen, TorsionFitResult& out);
 
-// JudgeFit, then the honest-interval rules on the chosen fit (status, warnings).
-void JudgeResult(const Attempt& chosen, const std::vector<TestSeries>& branches, const std::optional<HertzTie>& hertz,
-                 TorsionFitResult& out);
+// JudgeFit, then the honest-interval rules on the chosen fit, whose twists are `twists`
+// (status, warnings).
+void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& branches, TorsionFitResult& out);
 
 }  // namespace twistfit::analysis
