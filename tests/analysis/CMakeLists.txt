@@ -1,12 +1,5 @@
-twistfit_add_test(test_torsion_fit SOURCES test_torsion_fit.cc LIBS twistfit::analysis)
-twistfit_add_test(test_fit_trust SOURCES test_fit_trust.cc LIBS twistfit::analysis)
-twistfit_add_test(test_synthetic SOURCES test_synthetic.cc LIBS twistfit::analysis)
-twistfit_add_test(test_slip SOURCES test_slip.cc LIBS twistfit::analysis)
-twistfit_add_test(test_stability_regressions SOURCES test_stability_regressions.cc LIBS twistfit::analysis)
-twistfit_add_test(test_derived_width_and_choice SOURCES test_derived_width_and_choice.cc LIBS twistfit::analysis)
-twistfit_add_test(test_derived SOURCES test_derived.cc LIBS twistfit::analysis)
-twistfit_add_test(test_rspace_waveform SOURCES test_rspace_waveform.cc LIBS twistfit::analysis)
-twistfit_add_test(test_fit_methods_regressions SOURCES test_fit_methods_regressions.cc LIBS twistfit::analysis)
-twistfit_add_test(test_hertz_fit SOURCES test_hertz_fit.cc LIBS twistfit::analysis)
-twistfit_add_test(test_parameters SOURCES test_parameters.cc LIBS twistfit::analysis)
-twistfit_add_test(test_statuses SOURCES test_statuses.cc LIBS twistfit::analysis)
+# One test program per file, each against twistfit::analysis.
+foreach(t torsion_fit fit_trust synthetic slip stability_regressions derived_width_and_choice derived
+          rspace_waveform fit_methods_regressions hertz_fit parameters statuses)
+  twistfit_add_test(test_${t} SOURCES test_${t}.cc LIBS twistfit::analysis)
+endforeach()
