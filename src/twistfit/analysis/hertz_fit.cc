@@ -15,20 +15,16 @@
 namespace twistfit::analysis {
 namespace {
 
-std::string Human(double v) { return FormatHuman(v); }
-
-std::string BaseOf(const std::string& name) { return name.substr(0, name.find('_')); }
-
 // The exponent of l with which a base parameter moves along the family (mu l, G l^3, eta l^3);
 // 0 for the others (nuisance parameters do not move).
-int FamilyExponent(const std::string& base) { return base == "mu" ? 1 : base == "G" || base == "eta" ? 3 : 0; }
+int FamilyExponent(std::string_view base) { return base == "mu" ? 1 : base == "G" || base == "eta" ? 3 : 0; }
 
 // The range of l > 0 that keeps every moving parameter within its bounds (the user's or the
 // physical defaults), as [lo, hi]; l = 1 is the fit.
 std::pair<double, double> FamilyRange(const TorsionFitOptions& o, const fit::FitResult& c) {
   double lo = 0, hi = std::numeric_limits<double>::infinity();
   for (const auto& p : c.parameters) {
-    const std::string base = BaseOf(p.name);
+    const std::string_view base = BaseName(p.name);
     const int k = FamilyExponent(base);
     if (k == 0 || !(p.value > 0)) continue;
     const ParameterInfo& info = *BaseParameterOf(base);
@@ -81,7 +77,7 @@ std::optional<fit::FitResult> HeldAtG(const TorsionFitOptions& o, const std::vec
   std::vector<std::size_t> free;
   for (std::size_t j = 0; j < p; ++j) {
     auto& q = held.parameters[j];
-    if (BaseOf(q.name) == "G") q.status = fit::ParameterStatus::kFixed;
+    if (BaseName(q.name) == "G") q.status = fit::ParameterStatus::kFixed;
     if (q.status == fit::ParameterStatus::kFree || q.status == fit::ParameterStatus::kPrior) free.push_back(j);
   }
   std::vector<double> th(p), r(n), J(n * p);
@@ -128,8 +124,8 @@ void JudgeConfounded(const TorsionFitOptions& o, const std::vector<TestSeries>& 
   const double P = MeanP(branches);
   double mu = 0, G = 0;
   for (const auto& p : c.parameters) {
-    if (p.name == "mu" || (mu == 0 && BaseOf(p.name) == "mu")) mu = p.value;
-    if (p.name == "G" || (G == 0 && BaseOf(p.name) == "G")) G = p.value;
+    if (p.name == "mu" || (mu == 0 && BaseName(p.name) == "mu")) mu = p.value;
+    if (p.name == "G" || (G == 0 && BaseName(p.name) == "G")) G = p.value;
   }
   const auto [lo, hi] = FamilyRange(o, c);
   // torque_max and time_constant do not move along the family: their intervals from the fit
@@ -149,7 +145,7 @@ void JudgeConfounded(const TorsionFitOptions& o, const std::vector<TestSeries>& 
       "not determined: with E* from G (--hertz nu=) the curve depends on mu and G only through mu G^(-1/3) "
       "and eta/G; the value is one point of the family (mu l, G l^3, eta l^3)";
   for (auto& p : c.parameters) {
-    const int k = FamilyExponent(BaseOf(p.name));
+    const int k = FamilyExponent(BaseName(p.name));
     if (k == 0 || p.status == fit::ParameterStatus::kFixed) continue;
     p.standard_error.reset();
     p.ci.reset();
@@ -162,28 +158,28 @@ void JudgeConfounded(const TorsionFitOptions& o, const std::vector<TestSeries>& 
   out.stiffness0.ci.reset();
   out.stiffness0.note = "fixed by the Hertz tie (2 P R (1 - nu)), not fitted";
 
-  std::string w = "mu and G are confounded: with E* from the pair's G (--hertz nu=" + Human(h.nu) +
+  std::string w = "mu and G are confounded: with E* from the pair's G (--hertz nu=" + FormatHuman(h.nu) +
                   ") a = (3 P R (1 - nu)/(8 G))^(1/3) scales as G^(-1/3), so the torque depends on them only through "
-                  "mu G^(-1/3) = " + Human(mu / std::cbrt(G)) + " Pa^(-1/3) (and eta/G): (mu l, G l^3, eta l^3) gives the "
+                  "mu G^(-1/3) = " + FormatHuman(mu / std::cbrt(G)) + " Pa^(-1/3) (and eta/G): (mu l, G l^3, eta l^3) gives the "
                   "same curve for every l";
   for (const auto& rg : out.ranges)
     if (rg.name == "mu" || rg.name == "G")
-      w += (rg.name == "mu" ? "; within the bounds mu from " : ", G from ") + Human(rg.lo) + " to " + Human(rg.hi) +
+      w += (rg.name == "mu" ? "; within the bounds mu from " : ", G from ") + FormatHuman(rg.lo) + " to " + FormatHuman(rg.hi) +
            (rg.name == "G" ? " Pa" : "");
   if (const double r = Correlation(c, "mu", "G"); std::isfinite(r))
-    w += "; correlation of mu and G " + Human(std::round(r * 1e4) / 1e4);
+    w += "; correlation of mu and G " + FormatHuman(std::round(r * 1e4) / 1e4);
   // The engine sees the family as a near-null direction of the scaled Jacobian unless a bound
   // holds one of its parameters (then the bound, not the data, picks the point on the family).
   if (const auto& nd = c.identifiability.null_directions; !nd.empty()) {
-    w += "; the scaled Jacobian has a near-null direction (relative singular value " + Human(nd[0].singular_value) + ", in";
+    w += "; the scaled Jacobian has a near-null direction (relative singular value " + FormatHuman(nd[0].singular_value) + ", in";
     for (const auto& n : nd[0].names) w += " " + n;
     w += ")";
   }
   for (const auto& p : c.parameters)
-    if (p.status == fit::ParameterStatus::kAtBound && FamilyExponent(BaseOf(p.name)) > 0)
-      w += "; " + p.name + " sits at its bound " + Human(p.value) + ", which stops the solver on the family (the bound, "
+    if (p.status == fit::ParameterStatus::kAtBound && FamilyExponent(BaseName(p.name)) > 0)
+      w += "; " + p.name + " sits at its bound " + FormatHuman(p.value) + ", which stops the solver on the family (the bound, "
            "not the data, picks the point)";
-  w += ". The initial stiffness is not fitted: the tie fixes 16 G a^3/3 = 2 P R (1 - nu) = " + Human(S0) +
+  w += ". The initial stiffness is not fitted: the tie fixes 16 G a^3/3 = 2 P R (1 - nu) = " + FormatHuman(S0) +
        " N.m/rad at the mean P whatever G";
   if (out.lack_of_fit.misfit) w += " (the misfit suggests the data's own stiffness differs: check R and nu)";
   w += ". Only torque_max and time_constant are determined. To separate mu and G give the contact radius "
@@ -207,14 +203,14 @@ DerivedQuantity HertzContactRadius(const HertzTie& h, std::span<const double> P,
   const std::string exact = "R and E* treated as exact (fit takes no R_sd or Estar_sd; for an uncertain radius give "
                             "--a with --a-sd)";
   if (!(se_P > 0) || !(t_quantile > 0)) {
-    q.note = "a = (3 P R/(4 E*))^(1/3) at P " + Human(mean) + " N; P, " + exact + ": no interval";
+    q.note = "a = (3 P R/(4 E*))^(1/3) at P " + FormatHuman(mean) + " N; P, " + exact + ": no interval";
     return q;
   }
   const double se = q.value * se_P / (3 * mean);  // da/dP = a/(3 P)
   q.standard_error = se;
   q.ci = fit::Interval{std::max(0.0, q.value - t_quantile * se), q.value + t_quantile * se, false};
-  q.note = "a = (3 P R/(4 E*))^(1/3) at the mean P " + Human(mean) + " N; interval from P's standard error (" +
-           Human(se_P) + " N over " + std::to_string(n) + " points), " + exact;
+  q.note = "a = (3 P R/(4 E*))^(1/3) at the mean P " + FormatHuman(mean) + " N; interval from P's standard error (" +
+           FormatHuman(se_P) + " N over " + std::to_string(n) + " points), " + exact;
   return q;
 }
 

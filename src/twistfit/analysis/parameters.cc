@@ -22,7 +22,7 @@ const ParameterInfo* FindParameter(std::string_view name) {
 }
 
 const ParameterInfo* BaseParameterOf(std::string_view engine_name) {
-  return FindParameter(engine_name.substr(0, engine_name.find('_')));
+  return FindParameter(BaseName(engine_name));
 }
 
 Bounds DefaultBounds(const std::string& name) {

@@ -14,8 +14,9 @@
 // (`--shared` names the shared ones): then one per test, named NAME_K (K from 1). Under Hertz a is
 // not a parameter (torsion_fit.h). The nuisance parameters torque0 and torque_offset [N.m] are
 // always per test and are not in the table.
-// FindParameter(name) is the exact name ("mu_2" is not a base name); BaseParameterOf("mu_2") the
-// base of an engine name. ParameterDimension / ParameterSettingOf throw UsageError for a name that
+// FindParameter(name) is the exact name ("mu_2" is not a base name); BaseName("mu_2") = "mu" the
+// base of an engine name (the text before the first '_': "torque_offset_2" -> "torque"), and
+// BaseParameterOf("mu_2") its table entry. ParameterDimension / ParameterSettingOf throw UsageError for a name that
 // is not in the table, listing the names.
 #pragma once
 
@@ -51,6 +52,7 @@ constexpr const ParameterInfo& Parameter(BaseParameter p) { return kParameters[s
 // The entry named exactly `name`; nullptr for any other name.
 const ParameterInfo* FindParameter(std::string_view name);
 // The entry of an engine parameter name: "G" or "G_2" -> G; nullptr for torque0, torque_offset_1, ...
+constexpr std::string_view BaseName(std::string_view engine_name) { return engine_name.substr(0, engine_name.find('_')); }
 const ParameterInfo* BaseParameterOf(std::string_view engine_name);
 
 Dimension ParameterDimension(const std::string& name);

@@ -135,7 +135,7 @@ std::string MovedBeyondInterval(const Attempt& big, const Attempt& small) {
   std::string out;
   if (small.res.parameters.size() != small.layout.names.size()) return out;
   for (const auto& p : big.res.parameters) {
-    const std::string base = p.name.substr(0, p.name.find('_'));
+    const std::string_view base = BaseName(p.name);
     if (base != "mu" && base != "G" && base != "a") continue;
     if (!p.ci || p.status != fit::ParameterStatus::kFree) continue;
     const auto it = std::find(small.layout.names.begin(), small.layout.names.end(), p.name);
@@ -414,7 +414,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     bool inside = at.res.usable();
     for (std::size_t j = 0; inside && j < at.res.parameters.size(); ++j) {
       const std::string& name = at.res.parameters[j].name;
-      const std::string base = name.substr(0, name.find('_'));
+      const std::string base(BaseName(name));
       if (base == "torque0") continue;
       const Bounds d = DefaultBounds(base);
       const double v = at.res.parameters[j].value;
@@ -487,7 +487,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                             : static_ramp                    ? "the twist rate is zero at every point (static ramp)"
                                                              : "dropped by the model choice (" + out.model_reason + ")";
     for (const auto& name : chosen.layout.names)
-      if (name.substr(0, name.find('_')) == "eta") out.not_determined.push_back({name, why, false});
+      if (BaseName(name) == "eta") out.not_determined.push_back({name, why, false});
   }
   out.model_reason += offset_plan.note;
   if (o.torque_offset == TorsionFitOptions::Offset::kFixed)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "twistfit/analysis/lack_of_fit.h"
+#include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_intervals.h"
 #include "twistfit/common/format.h"
 
@@ -45,7 +46,7 @@ std::vector<TorsionFitResult::NotDetermined> UndeterminedIntervals(const fit::Fi
                                                                    const std::function<bool(const std::string&)>& profile_needed) {
   std::vector<TorsionFitResult::NotDetermined> out;
   for (const auto& p : c.parameters) {
-    const std::string base = p.name.substr(0, p.name.find('_'));
+    const std::string_view base = BaseName(p.name);
     if (p.status != fit::ParameterStatus::kFree || (base != "mu" && base != "G" && base != "eta")) continue;
     std::string why;
     if (base != "eta" && p.ci && (!(p.ci->lower > 0) || p.ci->upper > 1e10 * p.ci->lower))
@@ -70,7 +71,7 @@ std::vector<TorsionFitResult::NotDetermined> UndeterminedIntervals(const fit::Fi
 constexpr double kMaxStickMuFactor = 2;
 void JudgeStickMu(const fit::FitResult& c, TorsionFitResult& out) {
   for (const auto& p : c.parameters) {
-    if (p.name.substr(0, p.name.find('_')) != "mu" || p.status != fit::ParameterStatus::kFree || !p.ci) continue;
+    if (BaseName(p.name) != "mu" || p.status != fit::ParameterStatus::kFree || !p.ci) continue;
     if (out.FindNotDetermined(p.name) || !(p.ci->lower > 0) || p.ci->upper <= kMaxStickMuFactor * p.ci->lower) continue;
     out.not_determined.push_back({p.name,
                                   "the data end before slip and its interval [" + FormatHuman(p.ci->lower) + ", " +
@@ -105,7 +106,7 @@ void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
   // its default lower bound: eta = 0 is a physical limit and its one-sided interval is honest.
   for (const auto& p : c.parameters) {
     if (p.status != fit::ParameterStatus::kAtBound) continue;
-    const std::string base = p.name.substr(0, p.name.find('_'));
+    const std::string_view base = BaseName(p.name);
     if (base == "eta" && p.bound == fit::BoundSide::kLower && p.value <= DefaultBounds("eta").lower * (1 + 1e-9)) continue;
     if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kAtBound;
   }
@@ -135,7 +136,7 @@ void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& b
   // Which parameters needed a profile: those whose Wald ends rise too little, and mu near stick.
   const auto judge = [&](bool checked) {
     const auto needed = [&](const std::string& name) {
-      return checked && (out.wald_check.off(name) || (near_stick && name.substr(0, name.find('_')) == "mu"));
+      return checked && (out.wald_check.off(name) || (near_stick && BaseName(name) == "mu"));
     };
     for (auto& nd : UndeterminedIntervals(chosen.res, needed)) out.not_determined.push_back(std::move(nd));
   };
@@ -194,7 +195,7 @@ void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& bran
   // interval covered the truth in 20 % of such fits (issue 8 §5), so G is not determined.
   if (const std::size_t stick = twists.stick; stick < kMinStickPoints)
     for (const auto& p : out.core.parameters)
-      if (p.name.substr(0, p.name.find('_')) == "G" && p.status == fit::ParameterStatus::kFree && !out.FindNotDetermined(p.name))
+      if (BaseName(p.name) == "G" && p.status == fit::ParameterStatus::kFree && !out.FindNotDetermined(p.name))
         out.not_determined.push_back(
             {p.name, std::to_string(stick) + " of the fitted points lie in the stick region (0 < x < 1 at the fit), where the initial stiffness shows; at least " +
                          std::to_string(kMinStickPoints) + " are needed for an interval of G (record more points at the start of the twist)",
