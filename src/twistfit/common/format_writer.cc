@@ -59,9 +59,7 @@ BlockWriter::~BlockWriter() {
 void BlockWriter::Put(std::string_view s) {
   if (s.size() > kSlack) {
     Flush();
-    if (file_) file_->Write(s);
-    else if (spool_ >= 0) WriteAll(spool_, s.data(), s.size());
-    else std::fwrite(s.data(), 1, s.size(), stdout);
+    Emit(s);
     return;
   }
   Reserve(s.size());
@@ -69,11 +67,14 @@ void BlockWriter::Put(std::string_view s) {
   end_ += s.size();
 }
 
+void BlockWriter::Emit(std::string_view s) {
+  if (file_) file_->Write(s);
+  else if (spool_ >= 0) WriteAll(spool_, s.data(), s.size());
+  else std::fwrite(s.data(), 1, s.size(), stdout);
+}
+
 void BlockWriter::Flush() {
-  const std::string_view block(buf_.get(), static_cast<std::size_t>(end_ - buf_.get()));
-  if (file_) file_->Write(block);
-  else if (spool_ >= 0) WriteAll(spool_, block.data(), block.size());
-  else std::fwrite(block.data(), 1, block.size(), stdout);
+  Emit(std::string_view(buf_.get(), static_cast<std::size_t>(end_ - buf_.get())));
   end_ = buf_.get();
 }
 

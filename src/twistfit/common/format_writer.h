@@ -50,6 +50,7 @@ class BlockWriter {
     if (static_cast<std::size_t>(limit_ - end_) < n) Flush();
   }
   void Flush();
+  void Emit(std::string_view s);  // to the file, the spool or stdout, unbuffered
   std::unique_ptr<char[]> buf_;
   char* end_;
   char* limit_;
