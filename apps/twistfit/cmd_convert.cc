@@ -92,15 +92,16 @@ int RunConvert(ConvertOptions& o) {
       if (s.streamed && !HasTorque(s)) NoTorque(ds, s);
   PrintWarnings(ds);
   std::size_t written = 0;
-  for (const auto& s : ds.steps) written += s.streamed && HasTorque(s);
+  for (const auto& s : ds.steps) {
+    if (!s.streamed || !HasTorque(s)) continue;
+    std::fprintf(stderr, "%s: step %d \"%s\": %zu rows%s\n", ds.path.c_str(), s.index, s.name.c_str(), s.rows,
+                 s.angular_velocity_derived ? " (angular velocity derived from angle and time)" : "");
+    ++written;
+  }
   if (!written)
     throw InputError({ds.path, 0, 0}, "expected at least one step with a torque column, found none (" +
                                           std::to_string(ds.steps.size()) +
                                           " step(s); see `twistfit inspect`, or name the torque column with --torque-column)");
-  for (const auto& s : ds.steps)
-    if (s.streamed && HasTorque(s))
-      std::fprintf(stderr, "%s: step %d \"%s\": %zu rows%s\n", ds.path.c_str(), s.index, s.name.c_str(), s.rows,
-                   s.angular_velocity_derived ? " (angular velocity derived from angle and time)" : "");
   csv.Commit();
   return 0;
 }
