@@ -7,7 +7,8 @@
 // - exit codes: 0 all ok, 1 some failed, 2 for a bad manifest (with its line) or an unusable --out,
 //   nothing written then;
 // - determinism across --jobs (byte-identical files, plots included) and reuse of the store;
-// - resumption after SIGKILL at two moments of a run: byte-identical to an uninterrupted run;
+// - resumption after SIGKILL at two moments of a run (held there by FIFO samples, no timing race):
+//   byte-identical to an uninterrupted run, only the missing samples fitted again;
 // - --shard K/N + merge equal to the unsharded run, and merge's refusals;
 // - directory input with the group rules;
 // - `--command slip`: mu per sample from the full-slip torque, the same number `twistfit slip`
@@ -16,11 +17,13 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -279,6 +282,10 @@ int StoredRows(const fs::path& db) {
 }
 
 // Starts a batch and SIGKILLs it once `rows` results are stored; false if it finished first.
+// Runs `args`, waits until the store holds `rows` committed results, then SIGKILLs the run.
+// Called while a sample of the run is a FIFO nobody writes to: the batch blocks in open() there,
+// so it can neither end first nor go past the point (the race of CI stop 18, where a fast machine
+// finished before the kill, is gone); the store's flusher commits what came before within 50 ms.
 bool KillAfter(const std::vector<std::string>& args, const fs::path& out, int rows) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -290,34 +297,59 @@ bool KillAfter(const std::vector<std::string>& args, const fs::path& out, int ro
     execv(argv[0], argv.data());
     _exit(127);
   }
-  for (int i = 0; i < 20000; ++i) {
+  bool reached = false;
+  for (int i = 0; i < 20000 && !reached; ++i) {
     int status = 0;
     if (waitpid(pid, &status, WNOHANG) == pid) return false;
-    if (fs::exists(out / "results.sqlite") && StoredRows(out / "results.sqlite") >= rows) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    reached = fs::exists(out / "results.sqlite") && StoredRows(out / "results.sqlite") >= rows;
+    if (!reached) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
-  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+  return reached && WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
 TEST_F(Batch, ResumesAfterSigkillByteIdentical) {
-  // Slow fits (multi-start) so that the run is caught in the middle.
-  const std::string slow = "--starts 40 --no-plots --jobs 1";
-  const fs::path ref = dir / "o_ref", out = dir / "o_killed";
-  ASSERT_EQ(Batch_("--out '" + ref.string() + "' " + slow).exit_code, 1);
-  const std::vector<std::string> args = {TWISTFIT_BINARY, "batch", (dir / "manifest.csv").string(), "--model", "viscoelastic", "--starts", "40", "--no-plots", "--jobs", "1",
-                                         "--out", out.string()};
-  ASSERT_TRUE(KillAfter(args, out, 2)) << "the run ended before it could be killed";
-  const int first = StoredRows(out / "results.sqlite");
+  // The fixture's 14 samples with two gates, after the 6th and after the 13th: regular files for
+  // the reference run, FIFOs while a run is to be killed there, turned back into files one by one.
+  const fs::path manifest = dir / "manifest_gates.csv", ref = dir / "o_ref", out = dir / "o_killed";
+  const fs::path gate_a = dir / "data/gate_a.txt", gate_b = dir / "data/gate_b.txt";
+  std::istringstream fixture(Slurp(dir / "manifest.csv"));
+  std::string text, line;
+  for (int n = 0; std::getline(fixture, line); ++n) {
+    text += line + "\n";
+    if (n == 6) text += "gate_a,data/gate_a.txt,fuji,5mm,\n";
+    if (n == 13) text += "gate_b,data/gate_b.txt,gala,5mm,\n";
+  }
+  std::ofstream(manifest) << text;
+  const std::string bytes_a = Slurp(dir / "data/fuji/s3.txt"), bytes_b = Slurp(dir / "data/gala/s2.txt");
+  auto make_file = [](const fs::path& p, const std::string& bytes) {
+    fs::remove(p);
+    std::ofstream(p, std::ios::binary) << bytes;
+  };
+  auto make_fifo = [](const fs::path& p) {
+    fs::remove(p);
+    return mkfifo(p.c_str(), 0600) == 0;
+  };
+  make_file(gate_a, bytes_a), make_file(gate_b, bytes_b);
+  const std::string opts = " --model viscoelastic --no-plots --jobs 1 --out ";
+  ASSERT_EQ(RunTwistfit("batch '" + manifest.string() + "'" + opts + "'" + ref.string() + "'").exit_code, 1);
+
+  const std::vector<std::string> args = {TWISTFIT_BINARY, "batch",  manifest.string(), "--model", "viscoelastic",
+                                         "--no-plots",    "--jobs", "1",               "--out",   out.string()};
+  ASSERT_TRUE(make_fifo(gate_a) && make_fifo(gate_b)) << std::strerror(errno);
+  ASSERT_TRUE(KillAfter(args, out, 6)) << "the first 6 results were not all stored before gate a";
+  EXPECT_EQ(StoredRows(out / "results.sqlite"), 6) << "nothing past gate a";
   EXPECT_FALSE(fs::exists(out / "summary.csv"));
-  ASSERT_TRUE(KillAfter(args, out, first + 3)) << "the second run ended before it could be killed";
-  EXPECT_GT(StoredRows(out / "results.sqlite"), first);
-  EXPECT_LT(StoredRows(out / "results.sqlite"), 14);
-  const RunResult done = Batch_("--out '" + out.string() + "' " + slow + " --timing");
+  make_file(gate_a, bytes_a);
+  ASSERT_TRUE(KillAfter(args, out, 14)) << "the resumed run did not store gate a and the next 7 before gate b";
+  EXPECT_EQ(StoredRows(out / "results.sqlite"), 14) << "nothing past gate b";
+  EXPECT_FALSE(fs::exists(out / "summary.csv"));
+  make_file(gate_b, bytes_b);
+  const RunResult done = RunTwistfit("batch '" + manifest.string() + "'" + opts + "'" + out.string() + "' --timing");
   EXPECT_EQ(done.exit_code, 1) << done.err;
-  EXPECT_EQ(done.err.find("(0 run"), std::string::npos) << "the rerun completes what was missing: " << done.err;
+  EXPECT_NE(done.err.find("16 samples (2 run, 14 reused)"), std::string::npos) << "only gate b and the last sample are fitted: " << done.err;
   ExpectSameOutputs(ref, out, false);
 }
 
