@@ -5,6 +5,9 @@
 //    determined combination mu G^(-1/3) (checked against the truth's) and the stiffness the tie
 //    imposes (2 P R (1 - nu), the closed form from a^3 = 3 P R (1 - nu)/(8 G)), the family range
 //    contains the truth, and the advice no longer recommends nu= but a measured a or Estar=.
+//    What the family leaves determined (torque_max, time_constant) keeps the interval of the fit
+//    held at its G: checked against a refit with G fixed (the engine's covariance), so a wrong
+//    inverse or scale in HeldAtG fails (x4 on the covariance tried).
 //    Holding G (--fix) makes the rest determined: no confounding is claimed then.
 //  - E* given (Estar=): the contact radius is reported with its interval. Protected: the value
 //    against a = (3 P R/(4 E*))^(1/3) (Johnson 1985, Eq. 4.22) computed here with std::pow, and the
@@ -91,6 +94,16 @@ TEST(HertzFit, ModulusFromGIsNamedAsConfoundingWithNumbers) {
       EXPECT_LT(r.time_constant.ci->lower, kTruth.eta / kTruth.G);
       EXPECT_GT(r.time_constant.ci->upper, kTruth.eta / kTruth.G);
     }
+    // ... and it is the interval of a refit with G held at the fitted value (the engine's own
+    // covariance with G fixed; the refit has one dof more, so the half-widths agree to ~1/n).
+    ParameterSetting held;
+    held.fixed = r.core.parameter("G").value;
+    const auto h = ConfoundedFit(m, held);
+    ASSERT_TRUE(h.torque_max.ci.has_value());
+    auto half = [](const auto& q) { return (q.ci->upper - q.ci->lower) / 2; };
+    EXPECT_NEAR(half(r.torque_max) / half(h.torque_max), 1, 0.02);
+    if (r.model_name == "viscoelastic" && h.time_constant.ci.has_value())
+      EXPECT_NEAR(half(r.time_constant) / half(h.time_constant), 1, 0.02);
   }
 }
 

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "twistfit/analysis/derived.h"
 #include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_problem.h"
@@ -84,31 +86,23 @@ std::optional<fit::FitResult> HeldAtG(const TorsionFitOptions& o, const std::vec
   for (std::size_t j = 0; j < p; ++j) th[j] = core.parameters[j].value;
   const Evaluation eval{&branches, &layout, o.hertz, ev};
   if (free.empty() || n == 0 || !eval.Eval(th.data(), r.data(), J.data(), n)) return std::nullopt;
-  // A = J_F^T J_F, inverted in place by Gauss-Jordan with partial pivoting (a handful of columns).
+  // (J_F^T J_F)^-1 from the SVD of the column-equilibrated J_F D (as the engine's covariance,
+  // least_squares.h): D V S^-2 V^T D; none when a column or a direction vanishes.
   const std::size_t m = free.size();
-  std::vector<double> A(m * m, 0.0), inv(m * m, 0.0);
-  for (std::size_t a = 0; a < m; ++a)
-    for (std::size_t b = 0; b < m; ++b)
-      for (std::size_t i = 0; i < n; ++i) A[a * m + b] += J[free[a] * n + i] * J[free[b] * n + i];
-  for (std::size_t a = 0; a < m; ++a) inv[a * m + a] = 1;
-  for (std::size_t c = 0; c < m; ++c) {
-    std::size_t piv = c;
-    for (std::size_t a = c + 1; a < m; ++a)
-      if (std::fabs(A[a * m + c]) > std::fabs(A[piv * m + c])) piv = a;
-    if (!(std::fabs(A[piv * m + c]) > 0)) return std::nullopt;
-    for (std::size_t b = 0; b < m; ++b) std::swap(A[c * m + b], A[piv * m + b]), std::swap(inv[c * m + b], inv[piv * m + b]);
-    const double d = A[c * m + c];
-    for (std::size_t b = 0; b < m; ++b) A[c * m + b] /= d, inv[c * m + b] /= d;
-    for (std::size_t a = 0; a < m; ++a) {
-      if (a == c) continue;
-      const double f = A[a * m + c];
-      for (std::size_t b = 0; b < m; ++b) A[a * m + b] -= f * A[c * m + b], inv[a * m + b] -= f * inv[c * m + b];
-    }
-  }
+  Eigen::MatrixXd Jf(n, m);
+  for (std::size_t a = 0; a < m; ++a) Jf.col(Eigen::Index(a)) = Eigen::Map<const Eigen::VectorXd>(J.data() + free[a] * n, Eigen::Index(n));
+  const Eigen::VectorXd norm = Jf.colwise().norm().transpose();
+  if (!(norm.minCoeff() > 0)) return std::nullopt;
+  const Eigen::VectorXd d = norm.cwiseInverse();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jf * d.asDiagonal(), Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  if (!(sv.minCoeff() > sv.maxCoeff() * 1e-12)) return std::nullopt;
+  const Eigen::MatrixXd DV = d.asDiagonal() * svd.matrixV();
+  const Eigen::MatrixXd inv = DV * sv.cwiseAbs2().cwiseInverse().asDiagonal() * DV.transpose();
   const double scale = core.residual_diagnostics.covariance_inflation * core.s2;
   held.covariance.assign(p * p, 0.0);
   for (std::size_t a = 0; a < m; ++a)
-    for (std::size_t b = 0; b < m; ++b) held.covariance[free[a] * p + free[b]] = scale * inv[a * m + b];
+    for (std::size_t b = 0; b < m; ++b) held.covariance[free[a] * p + free[b]] = scale * inv(Eigen::Index(a), Eigen::Index(b));
   held.status = fit::FitStatus::kOk;
   return held;
 }
