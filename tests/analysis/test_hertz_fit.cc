@@ -102,8 +102,9 @@ TEST(HertzFit, ModulusFromGIsNamedAsConfoundingWithNumbers) {
     ASSERT_TRUE(h.torque_max.ci.has_value());
     auto half = [](const auto& q) { return (q.ci->upper - q.ci->lower) / 2; };
     EXPECT_NEAR(half(r.torque_max) / half(h.torque_max), 1, 0.02);
-    if (r.model_name == "viscoelastic" && h.time_constant.ci.has_value())
+    if (r.model_name == "viscoelastic" && h.time_constant.ci.has_value()) {
       EXPECT_NEAR(half(r.time_constant) / half(h.time_constant), 1, 0.02);
+    }
   }
 }
 

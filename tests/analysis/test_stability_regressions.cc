@@ -338,6 +338,24 @@ TEST(StabilityRegression, SlowRampWithEtaNearZeroStaysOk) {
   }
 }
 
+// The other side of the failed-profile rule: a 20-point ramp (the map's "ramp n 20", seed
+// 553133873, 3 points at rest) whose G profile refit fails at G = 3.5e13, seven decades above the
+// estimate, while the Wald interval looks fine: without the rule the fit came back ok with a mu
+// interval that missed the truth (the map's mu coverage 84 -> 83 % in that cell). Protects
+// ProfileWentFar's factor-10 test on ParameterResult::profile_failure (torsion_judge.cc).
+TEST(StabilityRegression, AProfileThatFailsFarAwayIsNotDetermined) {
+  Scene s = Base(553133873u);
+  s.rest_points = 3;
+  const auto r = ExpectHonest(RampScene(s, 4.75, 0.2, 20), "ramp n 20 seed 553133873");
+  EXPECT_EQ(r.status, "not_identifiable");
+  const auto* g = r.FindNotDetermined("G");
+  ASSERT_NE(g, nullptr) << "G not reported as not determined";
+  EXPECT_NE(g->reason.find("profile does not close within a factor 10"), std::string::npos) << g->reason;
+  ASSERT_TRUE(r.core.parameter("G").profile_failure.has_value());
+  ASSERT_TRUE(r.core.parameter("G").profile_failure->stopped_at.has_value());
+  EXPECT_GT(*r.core.parameter("G").profile_failure->stopped_at, 1e3 * r.core.parameter("G").value);
+}
+
 // §6: a dropped eta is not a measured 0: it is reported as not determined (no value), and so is
 // eta/G; the clean unloading seeds of DroppedEtaDoesNotBiasG keep eta. Protects the
 // not_determined list (torsion_fit.h) that the JSON, the table and the plot read.

@@ -15,24 +15,18 @@
 namespace twistfit::analysis {
 namespace {
 
-// A failed profile (fit/intervals.cc's warning "profile interval of 'NAME' failed (REASON)") that
+// A failed profile (ParameterResult::profile_failure, fit/least_squares.h) that
 // says the data do not bound the parameter: the SSE never rose enough, or the refit failed
 // beyond a factor kFarProfileFactor from the estimate (a Coulomb step's G: 3e15; a 10-point
 // oscillation's: 2e10). A refit that fails near the estimate is numerical (a clean slow ramp
 // whose eta runs to 0 in the refit: 45 % of its fits were wrongly not ok with it): the Wald
 // interval stays, with the engine's warning.
 constexpr double kFarProfileFactor = 10;
-bool ProfileWentFar(const fit::FitResult& c, const fit::ParameterResult& p) {
-  const std::string head = "profile interval of '" + p.name + "' failed (";
-  for (const auto& w : c.warnings) {
-    if (w.rfind(head, 0) != 0) continue;
-    if (w.find("does not rise enough", head.size()) != std::string::npos) return true;
-    const std::size_t at = w.find(" = ", head.size());
-    if (at == std::string::npos) return false;
-    const double v = std::strtod(w.c_str() + at + 3, nullptr);
-    return p.value > 0 && v > 0 && std::fabs(std::log(v / p.value)) > std::log(kFarProfileFactor);
-  }
-  return false;
+bool ProfileWentFar(const fit::ParameterResult& p) {
+  if (!p.profile_failure) return false;
+  const std::optional<double>& v = p.profile_failure->stopped_at;
+  if (!v) return true;  // the SSE does not rise enough on a side: unbounded
+  return p.value > 0 && *v > 0 && std::fabs(std::log(*v / p.value)) > std::log(kFarProfileFactor);
 }
 
 // The parameters whose reported interval cannot be stood behind (issue 8 §4/§5), with the reason:
@@ -56,7 +50,7 @@ std::vector<TorsionFitResult::NotDetermined> UndeterminedIntervals(const fit::Fi
       why = "its profile interval ends at the bound " + FormatHuman(p.ci->upper) + ": the data do not bound it";
     else if (profile_needed(p.name) && p.ci_method != fit::IntervalKind::kProfile &&
              !(base == "eta" && p.ci && !(p.ci->lower > 0)) &&  // eta's Wald reaches 0: the side that fails
-             ProfileWentFar(c, p))
+             ProfileWentFar(p))
       why = "its Wald interval is far from linearity and its profile does not close within a factor " +
             FormatDouble(kFarProfileFactor) + " of the estimate (see the warnings): no interval with honest coverage";
     if (!why.empty()) out.push_back({p.name, why, true});

@@ -35,6 +35,12 @@ J ToJsonImpl(const FitResult& r) {
     if (p.bound != BoundSide::kNone) q["bound"] = ToString(p.bound);
     q["start"] = Number(p.start);
     if (p.bootstrap_sd) q["bootstrap_sd"] = Number(*p.bootstrap_sd);
+    if (p.profile_failure) {
+      J f;
+      f["reason"] = p.profile_failure->reason;
+      if (p.profile_failure->stopped_at) f["stopped_at"] = Number(*p.profile_failure->stopped_at);
+      q["profile_failure"] = f;
+    }
     if (!p.note.empty()) q["note"] = p.note;
     params[p.name] = q;
   }

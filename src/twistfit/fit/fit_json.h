@@ -5,7 +5,8 @@
 //   confidence_level, interval_dof, t_quantile, t_quantile_one_sided,
 //   parameters: {NAME: {value, stderr?, ci95? [lo, hi] (named ci95 whatever the level; the level
 //                is "confidence_level"), ci_one_sided?, ci_method, status, bound?, start,
-//                bootstrap_sd?, note?}},   (in Problem order with ToOrderedJson)
+//                bootstrap_sd?, profile_failure? {reason, stopped_at?}, note?}},   (in Problem order
+//                with ToOrderedJson)
 //   residuals: {durbin_watson, lag1_autocorrelation, autocorrelated, effective_n, correction,
 //               covariance_inflation, block_length?},
 //   identifiability: {singular_values, order, condition_number (null when infinite), rank,

@@ -13,6 +13,7 @@ struct ProfileEnd {
   std::optional<double> value;
   bool at_bound = false;
   std::string reason;
+  std::optional<double> stopped_at;  // a failed refit's value (ParameterResult::ProfileFailure)
 };
 
 // `slope[k]` = C_kj / C_jj: the linearised path of the other parameters along the profile
@@ -53,7 +54,8 @@ ProfileEnd ProfileSide(const Core& core, const Solution& sol, int j, int dir, do
   for (int it = 0; it < 60; ++it) {
     const double hv = h(delta, &ok);
     if (!ok) {
-      end.reason = "refit failed at " + ps.name + " = " + Num(t0 + dir * delta);
+      end.stopped_at = t0 + dir * delta;
+      end.reason = "refit failed at " + ps.name + " = " + Num(*end.stopped_at);
       return end;
     }
     if (hv >= root_target) {
@@ -87,7 +89,8 @@ ProfileEnd ProfileSide(const Core& core, const Solution& sol, int j, int dir, do
     if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
     const double fx = h(x, &ok) - root_target;
     if (!ok) {
-      end.reason = "refit failed at " + ps.name + " = " + Num(t0 + dir * x);
+      end.stopped_at = t0 + dir * x;
+      end.reason = "refit failed at " + ps.name + " = " + Num(*end.stopped_at);
       return end;
     }
     if (std::abs(fx) <= 1e-6 * root_target || (hi - lo) <= 1e-10 * (std::abs(t0) + hi)) break;
@@ -139,7 +142,6 @@ void ProfileIntervals(const Core& core, const Solution& sol, const IntervalConte
     std::string warn;
     Interval iv{sol.theta[j], sol.theta[j], atb};
     bool good = true;
-    std::string why;
     for (int dir : {-1, +1}) {
       if ((dir < 0 && sol.side[j] == BoundSide::kLower) || (dir > 0 && sol.side[j] == BoundSide::kUpper))
         continue;
@@ -147,7 +149,7 @@ void ProfileIntervals(const Core& core, const Solution& sol, const IntervalConte
           ProfileSide(core, sol, j, dir, target, std::max(step, 1e-300), slope, &warn);
       if (!e.value) {
         good = false;
-        why = e.reason;
+        pr.profile_failure = ParameterResult::ProfileFailure{e.reason, e.stopped_at};
         break;
       }
       (dir < 0 ? iv.lower : iv.upper) = *e.value;
@@ -158,7 +160,7 @@ void ProfileIntervals(const Core& core, const Solution& sol, const IntervalConte
       pr.ci = iv;
       pr.ci_method = IntervalKind::kProfile;
     } else {
-      res.warnings.push_back("profile interval of '" + pr.name + "' failed (" + why + ")" +
+      res.warnings.push_back("profile interval of '" + pr.name + "' failed (" + pr.profile_failure->reason + ")" +
                              (pr.ci ? ": the Wald interval is reported" : ""));
     }
   }

@@ -270,6 +270,14 @@ struct ParameterResult {
   std::optional<Interval> ci;             // at FitResult::confidence_level
   IntervalKind ci_method = IntervalKind::kNone;
   std::optional<double> bootstrap_sd;     // when the bootstrap ran
+  // A profile interval that was asked for and failed (the Wald interval, if any, stays):
+  // `reason` as in the warning; `stopped_at` the value where a refit failed, none when the SSE
+  // did not rise enough on a side (the profile is unbounded there).
+  struct ProfileFailure {
+    std::string reason;
+    std::optional<double> stopped_at;
+  };
+  std::optional<ProfileFailure> profile_failure;
   std::string note;  // why there is no interval / what is special; "" otherwise
 };
 
