@@ -27,12 +27,7 @@ std::string DoubleQuoted(const std::string& s) {
   return out + "\"";
 }
 
-std::string G(double v, int digits) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-std::string G4(double v) { return G(v, 4); }
+std::string G4(double v) { return FormatSignificant(v, 4); }
 
 // A sample name as a gnuplot data-file string (double quotes; a quote inside becomes ').
 std::string DataString(const std::string& s) {
@@ -48,8 +43,8 @@ std::string MuLine(const batch::GroupStatistics& mu) {
   int digits = 4;
   if (mu.ci_lo && *mu.ci_hi > *mu.ci_lo && *mu.mean != 0)
     digits = std::clamp(int(std::ceil(std::log10(std::abs(*mu.mean) / (0.5 * (*mu.ci_hi - *mu.ci_lo))))) + 2, 4, 12);
-  std::string s = "mean mu " + G(*mu.mean, digits);
-  if (mu.ci_lo) s += " [" + G(*mu.ci_lo, digits) + ", " + G(*mu.ci_hi, digits) + "] (95% interval of the mean)";
+  std::string s = "mean mu " + FormatSignificant(*mu.mean, digits);
+  if (mu.ci_lo) s += " [" + FormatSignificant(*mu.ci_lo, digits) + ", " + FormatSignificant(*mu.ci_hi, digits) + "] (95% interval of the mean)";
   if (mu.sd) s += ", sd " + G4(*mu.sd);
   if (mu.tau) s += ", tau " + G4(*mu.tau) + " (between-fruit sd)";
   return s;

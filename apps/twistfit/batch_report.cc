@@ -25,21 +25,15 @@ std::string PlotName(const std::string& group) {
   return s.empty() || s[0] == '.' ? "all" + s : s;
 }
 
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 void PrintTable(const batch::SummaryCounts& c) {
   std::printf("%-16s %5s %7s  %-28s %10s %10s\n", "group", "ok", "failed", "mu mean [95% interval]", "sd", "tau");
   for (std::size_t i = 0; i < c.groups.size(); ++i) {
     const batch::GroupStatistics& mu = c.stats[i][0];
-    std::string mean = mu.mean ? Short(*mu.mean) : "-";
-    if (mu.ci_lo) mean += " [" + Short(*mu.ci_lo) + ", " + Short(*mu.ci_hi) + "]";
+    std::string mean = mu.mean ? FormatSignificant(*mu.mean, 4) : "-";
+    if (mu.ci_lo) mean += " [" + FormatSignificant(*mu.ci_lo, 4) + ", " + FormatSignificant(*mu.ci_hi, 4) + "]";
     std::printf("%-16s %5zu %7zu  %-28s %10s %10s\n", c.groups[i].empty() ? "(none)" : c.groups[i].c_str(), mu.n,
                 c.group_failed[i],
-                mean.c_str(), mu.sd ? Short(*mu.sd).c_str() : "-", mu.tau ? Short(*mu.tau).c_str() : "-");
+                mean.c_str(), mu.sd ? FormatSignificant(*mu.sd, 4).c_str() : "-", mu.tau ? FormatSignificant(*mu.tau, 4).c_str() : "-");
   }
 }
 

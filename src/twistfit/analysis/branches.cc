@@ -11,12 +11,6 @@
 namespace twistfit::analysis {
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 // The angle's own scatter: the twist against the point index, each point about the line
 // through its neighbours (lack_of_fit.h); 0 for a smooth record.
 double AngleScatter(const std::vector<double>& beta) {
@@ -84,8 +78,8 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   if (finite < 5)
     throw UsageError(t.source + ": " + std::to_string(finite) + " points with twist, torque and normal force; at least 5 are needed");
   if (s.row.size() < 5)
-    throw UsageError(t.source + ": --window " + (window->by_time ? "(time) " : "(twist) ") + Num(window->lo) + ":" +
-                     Num(window->hi) + " keeps " + std::to_string(s.row.size()) +
+    throw UsageError(t.source + ": --window " + (window->by_time ? "(time) " : "(twist) ") + FormatSignificant(window->lo, 4) + ":" +
+                     FormatSignificant(window->hi, 4) + " keeps " + std::to_string(s.row.size()) +
                      " points; at least 5 are needed (see twistfit inspect for the ranges)");
   s.beta0 = s.beta[0];
   std::vector<std::size_t> turns = TurningPoints(s.beta, AngleScatter(s.beta));
@@ -94,7 +88,7 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   const bool truncated = used < s.beta.size();
   if (used < 5) {
     throw UsageError(t.source + ": the twist reverses after " + std::to_string(used) + " points (row " +
-                     std::to_string(s.row[turns[0]] + 1) + ", at " + Num(s.beta[turns[0]]) +
+                     std::to_string(s.row[turns[0]] + 1) + ", at " + FormatSignificant(s.beta[turns[0]], 4) +
                      " rad), so the first monotone run has fewer than 5 points; fit the whole history (without --branch), "
                      "or choose the part to fit with --window");
   }
@@ -136,13 +130,13 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
     for (std::size_t i = 0; i < n1; ++i) range = std::max(range, std::fabs(s.torque[i] - s.torque[0]));
     const bool opposite = (s.torque[n1 - 1] - s.torque[0]) * s.torque[0] < 0;
     if (range > 0 && std::fabs(s.torque[0]) >= 0.05 * range && opposite && s.omega[0] * s.torque[0] <= 0)
-      s.notes.push_back(t.source + ": the first torque (" + Num(s.torque[0]) + " N.m, " + Num(100 * std::fabs(s.torque[0]) / range) +
+      s.notes.push_back(t.source + ": the first torque (" + FormatSignificant(s.torque[0], 4) + " N.m, " + FormatSignificant(100 * std::fabs(s.torque[0]) / range, 4) +
                         " % of the branch's range) heads for the opposite sign: fitted as a loading from rest (a zero "
                         "offset or noise looks the same); if the record starts at a turning point, say --branch unloading");
   }
   if (static_cast<double>(used) < 0.8 * static_cast<double>(n))
     s.notes.push_back(t.source + ": " + std::to_string(used) + " of " + std::to_string(n) + " points used (" +
-                      Num(100.0 * static_cast<double>(used) / static_cast<double>(n)) + " %)" +
+                      FormatSignificant(100.0 * static_cast<double>(used) / static_cast<double>(n), 4) + " %)" +
                       (finite < n ? "; " + std::to_string(n - finite) + " have a missing channel" : "") +
                       (window ? "; --window selects the rest out" : "") +
                       (truncated ? "; --branch " + std::string(ToString(mode)) + " keeps the first monotone run only" : ""));

@@ -4,20 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "twistfit/common/format.h"
+
 namespace twistfit::analysis {
 namespace {
 
-std::string Pct(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g %%", 100 * v);
-  return buf;
-}
-
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
+std::string Pct(double v) { return FormatSignificant(100 * v, 3) + " %"; }
 
 void Permute(TorsionTest& t, const std::vector<std::size_t>& order) {
   for (auto* v : {&t.time_s, &t.beta_rad, &t.torque_Nm, &t.omega_rad_s, &t.P_N, &t.P_channel_N}) {
@@ -96,20 +88,20 @@ void CheckLoad(const TorsionTest& t, const std::vector<std::size_t>& rows, DataC
     const auto c = stats(t.P_channel_N), o = stats(t.P_N);
     if (c.med > 0 && std::fabs(o.med - c.med) > 0.05 * c.med) {
       out.untrusted = true;
-      out.warnings.push_back(t.source + ": --P " + Num(o.med) + " N and the normal-force channel (median " + Num(c.med) +
+      out.warnings.push_back(t.source + ": --P " + FormatSignificant(o.med, 4) + " N and the normal-force channel (median " + FormatSignificant(c.med, 4) +
                              " N) differ by " + Pct(std::fabs(o.med - c.med) / c.med) + " (more than 5 %): check the unit of --P, or drop it");
     } else if (c.med > 0 && (c.hi - c.lo) > 0.05 * c.med) {
       out.untrusted = true;
-      out.warnings.push_back(t.source + ": the normal-force channel varies by " + Pct((c.hi - c.lo) / c.med) + " (" + Num(c.lo) +
-                             " to " + Num(c.hi) + " N) along the fitted points while --P holds it constant: drop --P to use P "
+      out.warnings.push_back(t.source + ": the normal-force channel varies by " + Pct((c.hi - c.lo) / c.med) + " (" + FormatSignificant(c.lo, 4) +
+                             " to " + FormatSignificant(c.hi, 4) + " N) along the fitted points while --P holds it constant: drop --P to use P "
                              "point by point");
     }
     return;
   }
   const auto s = stats(t.P_N);
   if (s.med > 0 && (s.hi - s.lo) > 0.05 * s.med)
-    out.warnings.push_back(t.source + ": the normal force varies by " + Pct((s.hi - s.lo) / s.med) + " (" + Num(s.lo) + " to " +
-                           Num(s.hi) + " N) along the fitted points: P is taken point by point (the Masing rule assumes a "
+    out.warnings.push_back(t.source + ": the normal force varies by " + Pct((s.hi - s.lo) / s.med) + " (" + FormatSignificant(s.lo, 4) + " to " +
+                           FormatSignificant(s.hi, 4) + " N) along the fitted points: P is taken point by point (the Masing rule assumes a "
                            "constant P)");
 }
 

@@ -8,6 +8,7 @@
 
 #include "twistfit/analysis/slip_internal.h"
 #include "twistfit/common/error.h"
+#include "twistfit/common/format.h"
 #include "twistfit/fit/least_squares.h"
 #include "twistfit/model/hertz.h"
 #include "twistfit/model/master_curve.h"
@@ -19,12 +20,6 @@ namespace {
 using slip::Model;
 using slip::Median;
 using slip::Noise;
-
-std::string Fmt(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
 
 // A value with its interval: value -/+ t_{dof,(1+level)/2} sd (normal quantile for dof > 1e6).
 SlipValue WithInterval(double value, double sd, double dof, double level) {
@@ -193,7 +188,7 @@ std::optional<std::size_t> FindPeak(const Prepared& p, const std::vector<double>
   std::size_t js = jp;
   while (js < sm.size() && sm[js] > plateau + band) ++js;
   if (js == sm.size()) {
-    k.why_not = "the torque peaks at " + Fmt(sm[jp]) + " N.m and has not settled to a plateau by the end of the branch";
+    k.why_not = "the torque peaks at " + FormatSignificant(sm[jp], 4) + " N.m and has not settled to a plateau by the end of the branch";
     return std::nullopt;
   }
   k.peak = jp;
@@ -251,8 +246,8 @@ Pick AutoWindow(const Prepared& p) {
       if (p.contact[j] && p.u[j] >= u_start) k.pos.push_back(j);
     if (k.pos.size() < 5) {
       k.why_not = "only " + std::to_string(k.pos.size()) + " points lie beyond the start of full slip (twist " +
-                  Fmt(u_start) + " rad from the start of motion, " + Fmt(u_start / k.beta_s) +
-                  " twist scales; the branch ends at " + Fmt(p.u.back() / k.beta_s) + ")";
+                  FormatSignificant(u_start, 4) + " rad from the start of motion, " + FormatSignificant(u_start / k.beta_s, 4) +
+                  " twist scales; the branch ends at " + FormatSignificant(p.u.back() / k.beta_s, 4) + ")";
       return k;
     }
     plateau = WindowPlateau(p, k);
@@ -268,7 +263,7 @@ Pick GivenWindow(const TorsionTest& t, const Prepared& p, double lo, double hi) 
     if (p.contact[j] && b >= lo && b <= hi) k.pos.push_back(j);
   }
   if (k.pos.size() < 5)
-    throw InputError({Where(t), 0, 0}, "--window " + Fmt(lo) + ":" + Fmt(hi) + " rad: expected at least 5 points of the loading branch (in contact) in it, found " +
+    throw InputError({Where(t), 0, 0}, "--window " + FormatSignificant(lo, 4) + ":" + FormatSignificant(hi, 4) + " rad: expected at least 5 points of the loading branch (in contact) in it, found " +
                                            std::to_string(k.pos.size()));
   const std::vector<double> sm = slip::MovingMedian(p.m, p.h);
   double se_sm = 0, plateau = 0;
@@ -339,16 +334,16 @@ TorqueParts MeasureWindow(const TorsionTest& t, const Prepared& p, const Pick& k
   std::string why;
   if (!(k.beta_s > 0)) why = "the twist scale could not be found from the loading curve";
   else if (w.x_end - w.x_start < slip::kMinWindowX)
-    why = "the window spans " + Fmt(w.x_end - w.x_start) + " twist scales (at least " + Fmt(slip::kMinWindowX) + " needed)";
+    why = "the window spans " + FormatSignificant(w.x_end - w.x_start, 4) + " twist scales (at least " + FormatSignificant(slip::kMinWindowX, 4) + " needed)";
   else if (w.stick_ratio_upper > slip::kMaxStickRatio)
-    why = "the torque still rises over the window (slope " + Fmt(line.slope) + " N.m/rad, upper bound " +
-          Fmt(w.slope_upper) + "; stick ratio up to " + Fmt(w.stick_ratio_upper) + " > " + Fmt(slip::kMaxStickRatio) + ")";
+    why = "the torque still rises over the window (slope " + FormatSignificant(line.slope, 4) + " N.m/rad, upper bound " +
+          FormatSignificant(w.slope_upper, 4) + "; stick ratio up to " + FormatSignificant(w.stick_ratio_upper, 4) + " > " + FormatSignificant(slip::kMaxStickRatio, 4) + ")";
   if (!why.empty()) {
     r.status = "no_full_slip";
     r.warnings.push_back((o.window_lo ? "the window given is not in full slip: " : "no full slip: ") + why);
   }
   if (w.slope_upper < 0 && line.slope * (u.back() - u.front()) < -0.02 * M)
-    r.warnings.push_back("the torque falls by " + Fmt(-100 * line.slope * (u.back() - u.front()) / M) +
+    r.warnings.push_back("the torque falls by " + FormatSignificant(-100 * line.slope * (u.back() - u.front()) / M, 4) +
                          " % over the window (wear, or a falling normal force?)");
   r.window = w;
   r.torque_slip = SlipValue{M};
@@ -370,9 +365,9 @@ Part MeasureP(const TorsionTest& t, const Prepared& p, const std::vector<std::si
     const Noise nz = slip::SerialNoise(e, 1);
     part = {nz.se_mean, nz.dof};
     if (mean < 0)
-      r.warnings.push_back("the normal force is negative (compression-sign convention): |P| = " + Fmt(-mean) + " N used");
+      r.warnings.push_back("the normal force is negative (compression-sign convention): |P| = " + FormatSignificant(-mean, 4) + " N used");
     if ((hi - lo) > 0.1 * std::abs(mean))
-      r.warnings.push_back("the normal force varies by " + Fmt(100 * (hi - lo) / std::abs(mean)) +
+      r.warnings.push_back("the normal force varies by " + FormatSignificant(100 * (hi - lo) / std::abs(mean), 4) +
                            " % over the window; the model assumes it constant (mean used)");
   }
   r.P = SlipValue{std::abs(mean), part.u, part.dof};

@@ -158,4 +158,10 @@ std::string FormatHuman(double v) {
   return s.substr(0, e + 1) + (neg ? "-" : "") + exp;
 }
 
+std::string FormatSignificant(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
 }  // namespace twistfit

@@ -9,6 +9,8 @@
 // '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
 // 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
 // and tables a person reads. Non-finite values print as "nan", "inf", "-inf" in all three.
+// FormatSignificant(v, d) is printf "%.*g" with d significant digits, exponent as printf writes
+// it (1.234e+06): short numbers in notes, tables and plot labels.
 #pragma once
 
 #include <cstddef>
@@ -24,5 +26,6 @@ inline constexpr std::size_t kFormatDoubleChars = 48;
 char* FormatDoubleTo(char* out, double v);
 std::string FormatDouble(double v);
 std::string FormatHuman(double v);
+std::string FormatSignificant(double v, int digits);
 
 }  // namespace twistfit

@@ -9,12 +9,6 @@
 namespace twistfit::dem {
 namespace {
 
-std::string Short(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-
 std::string Percent(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.1f %%", 100 * v);
@@ -97,8 +91,8 @@ std::string ErrorReport(const Export& e, const std::string& c) {
   const Scene& s = e.scene;
   std::string out;
   out += c + "Twisting laws against the exact model (elastic, slow twist) for fruit-fruit contacts,\n";
-  out += c + "R = " + Short(s.R) + " m, P in [" + Short(s.P_min) + ", " + Short(s.P_max) + "] N, twist in [0, " +
-         Short(s.twist_max) + "] rad, tolerance " + Percent(s.tolerance) + ":\n";
+  out += c + "R = " + FormatSignificant(s.R, 4) + " m, P in [" + FormatSignificant(s.P_min, 4) + ", " + FormatSignificant(s.P_max, 4) + "] N, twist in [0, " +
+         FormatSignificant(s.twist_max, 4) + "] rad, tolerance " + Percent(s.tolerance) + ":\n";
   out += c + "  law       max rel. error  at P [N]  at twist [rad]  k/S0 over P      |slip/exact-1|  here\n";
   for (std::size_t i = 0; i < e.candidates.size(); ++i) {
     const Candidate& k = e.candidates[i];
