@@ -23,7 +23,7 @@ namespace {
 constexpr const char* kColours[] = {"1f77b4", "d62728", "2ca02c", "9467bd", "ff7f0e",
                                     "8c564b", "e377c2", "17becf", "7f7f7f", "bcbd22"};
 
-std::string Num(double v) { return HumanNumber(v, 5); }
+std::string Num(double v) { return FormatSignificant(v, 5); }
 
 // Single-quoted gnuplot string: a quote is doubled, nothing else is special.
 std::string Quote(const std::string& s) {

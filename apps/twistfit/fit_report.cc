@@ -6,11 +6,12 @@
 
 #include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_report.h"
+#include "twistfit/common/format.h"
 
 namespace twistfit::cli {
 namespace {
 
-std::string Num(double v) { return HumanNumber(v, 6); }
+std::string Num(double v) { return FormatSignificant(v, 6); }
 
 // The SI unit of a parameter (parameters.h); "-" for mu and the nuisance parameters.
 std::string Unit(const std::string& name) {
@@ -63,12 +64,6 @@ std::string BootstrapLine(const analysis::TorsionFitResult& r, const analysis::T
 }
 
 }  // namespace
-
-std::string HumanNumber(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
 
 std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vector<analysis::TorsionTest>& tests,
                            const analysis::TorsionFitOptions& o) {

@@ -8,9 +8,6 @@
 
 namespace twistfit::cli {
 
-// v to `digits` significant digits (printf %g): numbers for people (machines get FormatDouble).
-std::string HumanNumber(double v, int digits);
-
 // Value, interval, relative standard uncertainty (100 se/|value| %), unit and status per
 // parameter; derived quantities; the correlation matrix of the free parameters; the model chosen
 // and why; goodness of fit and residual diagnostics; the bootstrap replicate count (from `o`)
