@@ -37,6 +37,14 @@ foreach(name gfortran quadmath gomp)
     list(APPEND _missing lib${name}.a)
   endif()
 endforeach()
+# Optional: libunwind's and liblzma's archives and libgcc_eh, for executables with a static runtime (glog below).
+find_library(TWISTFIT_A_unwind NAMES libunwind.a)
+find_library(TWISTFIT_A_lzma NAMES liblzma.a)
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgcc_eh.a OUTPUT_VARIABLE TWISTFIT_A_gcc_eh
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(NOT IS_ABSOLUTE "${TWISTFIT_A_gcc_eh}")
+  set(TWISTFIT_A_gcc_eh "")
+endif()
 find_library(TWISTFIT_SO_metis NAMES metis libmetis.so.5)  # Debian: no libmetis.so symlink without libmetis-dev
 find_library(TWISTFIT_SO_unwind NAMES unwind)
 foreach(t GSL::gsl GSL::gslcblas glog::glog gflags SuiteSparse::CHOLMOD SuiteSparse::SPQR CXSparse::CXSparse)
@@ -51,6 +59,11 @@ if(_missing)
   message(STATUS "twistfit: linking shared libraries (TWISTFIT_STATIC_DEPS: missing ${_missing})")
   return()
 endif()
+
+# An executable that sets the target property TWISTFIT_STATIC_RUNTIME (twistfit-solver) is
+# linked fully static: libunwind's archive instead of its shared library (glog, below) and no
+# libmetis (apps/twistfit/no_metis.cc says why that is safe).
+set(_static_rt "$<BOOL:$<TARGET_PROPERTY:TWISTFIT_STATIC_RUNTIME>>")
 
 # An imported target now names the archive, for every configuration.
 function(_twistfit_use_archive target archive)
@@ -72,11 +85,22 @@ endif()
 _twistfit_use_archive(gflags ${TWISTFIT_A_gflags})
 set_property(TARGET gflags PROPERTY INTERFACE_LINK_LIBRARIES Threads::Threads)
 _twistfit_use_archive(glog::glog ${TWISTFIT_A_glog})
-set_property(TARGET glog::glog PROPERTY INTERFACE_LINK_LIBRARIES gflags ${TWISTFIT_SO_unwind})
+# glog's stack traces use libunwind. Its archive also defines the C++ unwinder's _Unwind_*
+# (Resume.o), which clash with libgcc_eh's: a TWISTFIT_STATIC_RUNTIME executable gets
+# libgcc_eh.a ahead of libunwind.a, so _Unwind_* come from libgcc_eh and only libunwind's own
+# unw_* objects (and liblzma.a, for its compressed debug info) are pulled in. Everything else
+# (tests and benchmarks with the shared libgcc_s, where a second unwinder must not be linked)
+# keeps libunwind.so.
+set(_unwind_so ${TWISTFIT_SO_unwind})
+if(TWISTFIT_A_gcc_eh AND TWISTFIT_A_unwind AND TWISTFIT_A_lzma)
+  set(_unwind_so "$<$<NOT:${_static_rt}>:${TWISTFIT_SO_unwind}>" "$<${_static_rt}:${TWISTFIT_A_gcc_eh}>"
+      "$<${_static_rt}:${TWISTFIT_A_unwind}>" "$<${_static_rt}:${TWISTFIT_A_lzma}>")
+endif()
+set_property(TARGET glog::glog PROPERTY INTERFACE_LINK_LIBRARIES gflags ${_unwind_so})
 _twistfit_use_archive(SuiteSparse::CHOLMOD ${TWISTFIT_A_cholmod})
 set_property(TARGET SuiteSparse::CHOLMOD PROPERTY INTERFACE_LINK_LIBRARIES
              ${TWISTFIT_A_amd} ${TWISTFIT_A_camd} ${TWISTFIT_A_ccolamd} ${TWISTFIT_A_colamd}
-             ${TWISTFIT_A_suitesparseconfig} ${TWISTFIT_SO_metis} ${_blas})
+             ${TWISTFIT_A_suitesparseconfig} $<$<NOT:${_static_rt}>:${TWISTFIT_SO_metis}> ${_blas})
 _twistfit_use_archive(SuiteSparse::SPQR ${TWISTFIT_A_spqr})
 set_property(TARGET SuiteSparse::SPQR PROPERTY INTERFACE_LINK_LIBRARIES SuiteSparse::CHOLMOD ${_blas})
 _twistfit_use_archive(CXSparse::CXSparse ${TWISTFIT_A_cxsparse})

@@ -13,9 +13,6 @@
 #include "twistfit/common/atomic_file.h"
 #include "twistfit/common/error.h"
 #include "twistfit/common/format.h"
-#ifdef TWISTFIT_HAVE_ANALYSIS
-#include "read_options.h"
-#endif
 
 namespace twistfit::cli {
 namespace {
@@ -133,23 +130,5 @@ void WriteTableAndJson(const std::string& table, const std::string& json, const 
     if (!json_path.empty()) WriteOutput(json_path, json);
   }
 }
-
-#ifdef TWISTFIT_HAVE_ANALYSIS
-std::vector<analysis::TorsionTest> ReadTests(const std::vector<std::string>& files, io::ReadOptions read,
-                                             const std::string& delimiter, const std::string& decimal,
-                                             const std::string& step, const QuantityOption& P) {
-  FinishReadOptions(&read, delimiter, decimal);
-  const std::optional<double> P_si = P.si_if_given();
-  if (P_si && !(*P_si > 0)) throw UsageError("--" + P.name + ": must be positive");
-  read.step = step;
-  std::vector<analysis::TorsionTest> tests;
-  for (const auto& file : files) {
-    io::Dataset ds = io::ReadFile(file, read);
-    PrintWarnings(ds);
-    for (auto& t : analysis::TestsFromDataset(std::move(ds), step, P_si)) tests.push_back(std::move(t));
-  }
-  return tests;
-}
-#endif
 
 }  // namespace twistfit::cli

@@ -6,6 +6,13 @@
 // Everything else (`twistfit help [CMD]`, "did you mean", --version on every command, plain
 // sentences for CLI11's parse errors) comes from the table (dispatch.h). To add a command:
 // declare its Setup here and add its row to kCommands.
+//
+// Start-up (issue 14): the commands that solve (fit, slip, batch, merge) need the solver stack
+// (Ceres, glog, gflags, SuiteSparse, ATLAS, libgomp, SQLite, OpenSSL), whose loading and static
+// initialisers cost more than the rest of a short run. They live in a second executable,
+// `twistfit-solver`, built from the same main.cc and table; in the front executable `twistfit`
+// their row has setup == nullptr and dispatch execs the solver with the same arguments (the
+// table stays the one list of commands: `twistfit help` and "did you mean" come from it).
 #pragma once
 
 #include <string_view>
@@ -17,7 +24,7 @@ namespace twistfit::cli {
 struct Command {
   std::string_view name;     // what the user types: `twistfit NAME ...`
   std::string_view summary;  // one line for `twistfit help`
-  void (*setup)(CLI::App* sub, int* exit_code);
+  void (*setup)(CLI::App* sub, int* exit_code);  // nullptr: the command runs in twistfit-solver
 };
 
 void SetupPredict(CLI::App* sub, int* exit_code);

@@ -1,8 +1,14 @@
 #include "dispatch.h"
 
+#include <limits.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 namespace twistfit::cli {
@@ -113,6 +119,49 @@ std::string Plain(const CLI::ParseError& e, CLI::App& sub) {
   return msg;
 }
 
+// The i-th path of twistfit-solver (i = 0, 1) into buf: beside this executable (the build tree),
+// then at TWISTFIT_SOLVER_FROM_BINDIR relative to it (an installed tree: ../libexec/twistfit).
+// False when this executable's own path cannot be read or the path does not fit. Plain C, no
+// allocation: the front's constructor runs it before the C++ runtime is set up (main.cc).
+bool SolverPath(int i, char (&buf)[PATH_MAX]) {
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf);
+  if (n <= 0 || n >= static_cast<ssize_t>(sizeof buf)) return false;
+  buf[n] = '\0';
+  char* slash = std::strrchr(buf, '/');
+  if (!slash) return false;
+  slash[1] = '\0';
+  const std::size_t used = static_cast<std::size_t>(slash + 1 - buf);
+  const int m = std::snprintf(slash + 1, sizeof buf - used, "%s%s", i == 0 ? "" : TWISTFIT_SOLVER_FROM_BINDIR "/",
+                              TWISTFIT_SOLVER_NAME);
+  return m > 0 && static_cast<std::size_t>(m) < sizeof buf - used;
+}
+
+// Replaces this process by the solver with the same argv; returns only when no path can be run.
+void ExecSolverQuietly(char** argv) {
+  char path[PATH_MAX];
+  for (int i = 0; i < 2; ++i)
+    if (SolverPath(i, path)) ::execv(path, argv);
+}
+
+// A command whose setup is not in this executable (commands.h): the same argv, executed by
+// twistfit-solver. Returns only when it cannot be run: the message names the paths tried, exit 2.
+int ExecSolver(const Command& cmd, char** argv) {
+  std::string why;
+  char path[PATH_MAX];
+  for (int i = 0; i < 2; ++i) {
+    if (!SolverPath(i, path)) {
+      why = "cannot find this executable's own path (/proc/self/exe)";
+      break;
+    }
+    ::execv(path, argv);  // replaces this process; returns only on failure
+    why += (why.empty() ? "" : ", ") + std::filesystem::path(path).lexically_normal().string() + " (" +
+           std::strerror(errno) + ")";
+  }
+  std::fprintf(stderr, "twistfit: error: command '%s' runs in the executable %s, which cannot be run: %s\n",
+               std::string(cmd.name).c_str(), TWISTFIT_SOLVER_NAME, why.c_str());
+  return 2;
+}
+
 int RunOne(const Command& cmd, int argc, char** argv) {
   CLI::App app{"twistfit: torsion of fruit in contact -> DEM contact parameters", "twistfit"};
   app.require_subcommand(1);
@@ -134,9 +183,10 @@ int RunOne(const Command& cmd, int argc, char** argv) {
   return exit_code;
 }
 
-int Help(std::span<const Command> commands, const std::string& name) {
+int Help(std::span<const Command> commands, const std::string& name, char** argv) {
   const Command* cmd = Find(commands, name);
   if (!cmd) return UnknownCommand(commands, name);
+  if (!cmd->setup) return ExecSolver(*cmd, argv);
   CLI::App app{"", "twistfit"};
   CLI::App* sub = app.add_subcommand(std::string(cmd->name), std::string(cmd->summary));
   sub->set_version_flag("--version", "twistfit " TWISTFIT_VERSION);
@@ -168,6 +218,13 @@ std::string_view ClosestName(std::string_view word, const std::vector<std::strin
   return best;
 }
 
+void ExecSolverIfElsewhere(std::span<const Command> commands, int argc, char** argv) {
+  if (argc < 2) return;
+  const std::string_view first = argv[1];
+  const Command* cmd = Find(commands, first == "help" && argc == 3 ? std::string_view(argv[2]) : first);
+  if (cmd && !cmd->setup) ExecSolverQuietly(argv);
+}
+
 int RunCommandLine(std::span<const Command> commands, int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
@@ -188,7 +245,7 @@ int RunCommandLine(std::span<const Command> commands, int argc, char** argv) {
       std::fprintf(stderr, "twistfit: error: 'twistfit help' takes one command, found %zu words\n", args.size() - 1);
       return 2;
     }
-    return Help(commands, args[1]);
+    return Help(commands, args[1], argv);
   }
   if (StartsWith(first, "-")) {
     std::fprintf(stderr, "twistfit: error: unknown option '%s' before the command\n\n%s", first.c_str(),
@@ -197,6 +254,7 @@ int RunCommandLine(std::span<const Command> commands, int argc, char** argv) {
   }
   const Command* cmd = Find(commands, first);
   if (!cmd) return UnknownCommand(commands, first);
+  if (!cmd->setup) return ExecSolver(*cmd, argv);
   return RunOne(*cmd, argc, argv);
 }
 

@@ -9,7 +9,10 @@
 //   command documented in ../shared/docs/cli.md but not in this build says so, exit 2;
 // - CLI11's parse errors become plain sentences naming the option ("--json was given 2 times;
 //   give it once"), exit 2; errors thrown by a command print "twistfit: error: WHAT", exit 2;
-//   otherwise the command's own exit code.
+//   otherwise the command's own exit code;
+// - a command whose row has no setup (commands.h: the solving commands, in the front executable)
+//   is run, `help CMD` included, by exec'ing twistfit-solver with the same argv (same process id,
+//   streams and exit code); if it cannot be run, a message naming the paths tried, exit 2.
 #pragma once
 
 #include <span>
@@ -22,6 +25,12 @@
 namespace twistfit::cli {
 
 int RunCommandLine(std::span<const Command> commands, int argc, char** argv);
+
+// What RunCommandLine would do first for `CMD ...` and `help CMD` when CMD's row has no setup:
+// exec twistfit-solver with the same argv. Returns (silently) when the command is another, or
+// the solver cannot be run (RunCommandLine then says why). For the front's start (main.cc): it
+// may run before the C++ runtime's static initialisers.
+void ExecSolverIfElsewhere(std::span<const Command> commands, int argc, char** argv);
 
 // The candidate closest to `word` by edit distance (insertions, deletions, substitutions and
 // swaps of neighbours count 1), if it is within max(1, size/3) edits or `word` is a prefix of

@@ -9,8 +9,17 @@ namespace {
 
 using twistfit::cli::Command;
 
+// A command that solves: its setup in twistfit-solver, nullptr (exec the solver) in the front
+// executable, which then links none of the solver stack (commands.h; apps/twistfit/CMakeLists.txt).
+#ifdef TWISTFIT_SOLVER_EXE
+#define TWISTFIT_SOLVES(setup) setup
+#else
+#define TWISTFIT_SOLVES(setup) nullptr
+#endif
+
 // One row per command, in the order `twistfit help` lists them. A command whose layer is not
-// built (CMake options TWISTFIT_WITH_IO / TWISTFIT_WITH_FIT) is left out.
+// built (CMake options TWISTFIT_WITH_IO / TWISTFIT_WITH_FIT) is left out. The same table is
+// compiled into both executables.
 constexpr Command kCommands[] = {
     {"predict", "torque against twist from the model, on a grid of angles (CSV)", twistfit::cli::SetupPredict},
 #ifdef TWISTFIT_HAVE_IO
@@ -19,17 +28,27 @@ constexpr Command kCommands[] = {
     {"convert", "a tidy SI table (CSV) of any supported export", twistfit::cli::SetupConvert},
 #endif
 #ifdef TWISTFIT_HAVE_ANALYSIS
-    {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", twistfit::cli::SetupFit},
-    {"slip", "friction coefficient from the full-slip torque", twistfit::cli::SetupSlip},
+    {"fit", "fit mu, G, eta and a to torque-twist data, with confidence intervals", TWISTFIT_SOLVES(twistfit::cli::SetupFit)},
+    {"slip", "friction coefficient from the full-slip torque", TWISTFIT_SOLVES(twistfit::cli::SetupSlip)},
 #endif
 #ifdef TWISTFIT_HAVE_BATCH
     {"batch", "fit many samples (a manifest or a directory) into a results store, with group statistics",
-     twistfit::cli::SetupBatch},
-    {"merge", "combine the shard outputs of one batch (--shard K/N) into one directory", twistfit::cli::SetupMerge},
+     TWISTFIT_SOLVES(twistfit::cli::SetupBatch)},
+    {"merge", "combine the shard outputs of one batch (--shard K/N) into one directory", TWISTFIT_SOLVES(twistfit::cli::SetupMerge)},
 #endif
     {"dem", "contact parameters for a DEM code (LAMMPS, LIGGGHTS, Yade, EDEM), with each twisting law's error",
      twistfit::cli::SetupDem},
 };
+
+#ifndef TWISTFIT_SOLVER_EXE
+// The front hands a solving command to the solver before its own C++ static initialisers
+// (iostream and locale, CLI11's validators: ~35 of its ~60 page faults), which the solver runs
+// again anyway. Priority 101 runs ahead of every default-priority initialiser; glibc passes
+// argc and argv to the functions of .init_array. The table is constant-initialised.
+__attribute__((constructor(101))) void ExecSolverFirst(int argc, char** argv, char** /*envp*/) {
+  twistfit::cli::ExecSolverIfElsewhere(kCommands, argc, argv);
+}
+#endif
 
 }  // namespace
 

@@ -34,3 +34,10 @@ if(TARGET twistfit::analysis)
   twistfit_add_test(test_fit_hertz_cli SOURCES test_fit_hertz_cli.cc LIBS nlohmann_json::nlohmann_json)
   add_dependencies(test_fit_hertz_cli twistfit)
 endif()
+# The front executable and the solver it execs (start-up, issue 14; apps/twistfit/CMakeLists.txt).
+if(TARGET twistfit-solver)
+  twistfit_add_test(test_startup_cli SOURCES test_startup_cli.cc)
+  target_compile_definitions(test_startup_cli PRIVATE TWISTFIT_SOLVER_BINARY="$<TARGET_FILE:twistfit-solver>"
+                             TWISTFIT_CMAKE_COMMAND="${CMAKE_COMMAND}" TWISTFIT_BUILD_DIR="${PROJECT_BINARY_DIR}")
+  add_dependencies(test_startup_cli twistfit)
+endif()

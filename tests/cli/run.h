@@ -23,15 +23,15 @@ inline std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
-// `args` is appended to the binary's path as shell words; `cwd` (optional, a shell-quoted
+// `args` is appended to the path of `binary` as shell words; `cwd` (optional, a shell-quoted
 // directory) is where the command runs.
-inline RunResult RunTwistfit(const std::string& args, const std::string& cwd = "") {
+inline RunResult RunBinary(const std::string& binary, const std::string& args, const std::string& cwd = "") {
   static int counter = 0;
   // ctest runs each test as its own process, several at once: the pid keeps the files apart.
   const std::string err_path = ::testing::TempDir() + "twistfit_err_" + std::to_string(::getpid()) + "_" +
                                std::to_string(++counter);
-  const std::string cmd = (cwd.empty() ? std::string() : "cd " + cwd + " && ") + "'" + TWISTFIT_BINARY +
-                          "' " + args + " 2>'" + err_path + "'";
+  const std::string cmd = (cwd.empty() ? std::string() : "cd " + cwd + " && ") + "'" + binary + "' " +
+                          args + " 2>'" + err_path + "'";
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -43,6 +43,11 @@ inline RunResult RunTwistfit(const std::string& args, const std::string& cwd = "
   r.err = ReadFile(err_path);
   std::remove(err_path.c_str());
   return r;
+}
+
+// The built twistfit (TWISTFIT_BINARY).
+inline RunResult RunTwistfit(const std::string& args, const std::string& cwd = "") {
+  return RunBinary(TWISTFIT_BINARY, args, cwd);
 }
 
 }  // namespace twistfit::testing
