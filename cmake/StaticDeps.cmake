@@ -1,20 +1,22 @@
 # Start-up time (issue 14): link the static archives Debian ships for the dependencies instead
 # of their shared libraries. `twistfit --version` spent most of its 11-18 ms in the kernel and
 # the dynamic loader (28 shared libraries, 3061 relocations, 368 page faults); with the archives
-# it loads 6 (libc, libm, ld.so, libmetis, libunwind, liblzma: Debian ships no libmetis.a, and
-# its libunwind.a clashes with libgcc_eh) and takes about 0.4x the CPU time. The tool itself is
-# then linked as a fixed-address executable (-no-pie, apps/twistfit/CMakeLists.txt): a PIE of
-# this size carries ~25000 relative relocations that the loader applies, dirtying their pages,
-# at every start.
+# it loaded 6 (libc, libm, ld.so, libmetis, libunwind, liblzma) and took about 0.4x the CPU
+# time. Now both executables of apps/twistfit are fully static: the front `twistfit` needs none of
+# the solver stack, and twistfit-solver takes libunwind's archive (ordered behind libgcc_eh, see
+# glog below) and no libmetis (Debian ships no archive; apps/twistfit/no_metis.cc). They are
+# fixed-address executables (-no-pie): a PIE of this size carries ~25000 relative relocations
+# to apply, dirtying their pages, at every start.
 #
 # Included from the top-level CMakeLists.txt after find_package. It rewrites the imported
 # targets' locations (GSL, glog, gflags, SuiteSparse, CXSparse, SQLite) and Ceres's link
 # interface (LAPACK/BLAS from ATLAS), so every executable of the build (the tool, its tests and
-# benchmarks) links the same way; libstdc++ and libgcc are linked statically into the tool only
-# (apps/twistfit/CMakeLists.txt). Off under TWISTFIT_SANITIZE (ASan wants the shared runtime
+# benchmarks) links the same way; libstdc++, libgcc and libc are linked statically into the tool
+# only (apps/twistfit/CMakeLists.txt). Off under TWISTFIT_SANITIZE (ASan wants the shared runtime
 # libraries) and when any archive is missing: then nothing changes and a message says why.
 option(TWISTFIT_STATIC_DEPS "Link static archives of the dependencies where they exist (start-up time)" ON)
 set(TWISTFIT_STATIC_DEPS_ACTIVE OFF)
+set(TWISTFIT_STATIC_RUNTIME_OK OFF)  # below: a fully static twistfit-solver can be linked
 if(NOT TWISTFIT_STATIC_DEPS OR TWISTFIT_SANITIZE)
   return()
 endif()
@@ -63,7 +65,13 @@ endif()
 # An executable that sets the target property TWISTFIT_STATIC_RUNTIME (twistfit-solver) is
 # linked fully static: libunwind's archive instead of its shared library (glog, below) and no
 # libmetis (apps/twistfit/no_metis.cc says why that is safe).
+# TWISTFIT_STATIC_RUNTIME_OK says whether the archives for that are there.
 set(_static_rt "$<BOOL:$<TARGET_PROPERTY:TWISTFIT_STATIC_RUNTIME>>")
+set(_metis ${TWISTFIT_SO_metis})
+if(TWISTFIT_A_gcc_eh AND TWISTFIT_A_unwind AND TWISTFIT_A_lzma)
+  set(TWISTFIT_STATIC_RUNTIME_OK ON)
+  set(_metis "$<$<NOT:${_static_rt}>:${TWISTFIT_SO_metis}>")
+endif()
 
 # An imported target now names the archive, for every configuration.
 function(_twistfit_use_archive target archive)
@@ -92,7 +100,7 @@ _twistfit_use_archive(glog::glog ${TWISTFIT_A_glog})
 # (tests and benchmarks with the shared libgcc_s, where a second unwinder must not be linked)
 # keeps libunwind.so.
 set(_unwind_so ${TWISTFIT_SO_unwind})
-if(TWISTFIT_A_gcc_eh AND TWISTFIT_A_unwind AND TWISTFIT_A_lzma)
+if(TWISTFIT_STATIC_RUNTIME_OK)
   set(_unwind_so "$<$<NOT:${_static_rt}>:${TWISTFIT_SO_unwind}>" "$<${_static_rt}:${TWISTFIT_A_gcc_eh}>"
       "$<${_static_rt}:${TWISTFIT_A_unwind}>" "$<${_static_rt}:${TWISTFIT_A_lzma}>")
 endif()
@@ -100,7 +108,7 @@ set_property(TARGET glog::glog PROPERTY INTERFACE_LINK_LIBRARIES gflags ${_unwin
 _twistfit_use_archive(SuiteSparse::CHOLMOD ${TWISTFIT_A_cholmod})
 set_property(TARGET SuiteSparse::CHOLMOD PROPERTY INTERFACE_LINK_LIBRARIES
              ${TWISTFIT_A_amd} ${TWISTFIT_A_camd} ${TWISTFIT_A_ccolamd} ${TWISTFIT_A_colamd}
-             ${TWISTFIT_A_suitesparseconfig} $<$<NOT:${_static_rt}>:${TWISTFIT_SO_metis}> ${_blas})
+             ${TWISTFIT_A_suitesparseconfig} ${_metis} ${_blas})
 _twistfit_use_archive(SuiteSparse::SPQR ${TWISTFIT_A_spqr})
 set_property(TARGET SuiteSparse::SPQR PROPERTY INTERFACE_LINK_LIBRARIES SuiteSparse::CHOLMOD ${_blas})
 _twistfit_use_archive(CXSparse::CXSparse ${TWISTFIT_A_cxsparse})

@@ -69,7 +69,9 @@ endif()
 # relocations to apply (25374 of them in the PIE: 305 page faults of `--version` against 170).
 if(TWISTFIT_STATIC_DEPS_ACTIVE)
   target_link_options(twistfit PRIVATE -static -no-pie)
-  if(TARGET twistfit-solver)
+  if(TARGET twistfit-solver AND NOT TWISTFIT_STATIC_RUNTIME_OK)  # no libunwind.a/liblzma.a: as before
+    target_link_options(twistfit-solver PRIVATE -static-libstdc++ -static-libgcc -no-pie)
+  elseif(TARGET twistfit-solver)
     target_link_options(twistfit-solver PRIVATE -static -no-pie)
     target_sources(twistfit-solver PRIVATE no_metis.cc)
     # glog and gflags come as -Wl,-Bstatic -lNAME -Wl,-Bdynamic: end the line static, so that the
