@@ -67,7 +67,15 @@ endif()
 # is one static executable (the kernel maps it and jumps to it), and the solver carries the C++
 # runtime and libunwind, leaving the dynamic loader libc, libm and libmetis (no archive in Debian). Neither is position-independent, so the loader has no relative
 # relocations to apply (25374 of them in the PIE: 305 page faults of `--version` against 170).
+# Both also drop the archives' unreferenced sections and keep code and read-only data in one
+# segment (fewer mappings, fewer page faults: fault-around does not cross one): the solver's
+# `--version` 107 -> 87 page faults, 5.35 -> 4.63 ms; the front 59 -> 53 (load 13, paired).
 if(TWISTFIT_STATIC_DEPS_ACTIVE)
+  foreach(t twistfit twistfit-solver)
+    if(TARGET ${t})
+      target_link_options(${t} PRIVATE -Wl,--gc-sections -Wl,-z,noseparate-code)
+    endif()
+  endforeach()
   target_link_options(twistfit PRIVATE -static -no-pie)
   if(TARGET twistfit-solver AND NOT TWISTFIT_STATIC_RUNTIME_OK)  # no libunwind.a/liblzma.a: as before
     target_link_options(twistfit-solver PRIVATE -static-libstdc++ -static-libgcc -no-pie)
