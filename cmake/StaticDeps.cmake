@@ -2,9 +2,10 @@
 # of their shared libraries. `twistfit --version` spent most of its 11-18 ms in the kernel and
 # the dynamic loader (28 shared libraries, 3061 relocations, 368 page faults); with the archives
 # it loaded 6 (libc, libm, ld.so, libmetis, libunwind, liblzma) and took about 0.4x the CPU
-# time. Now both executables of apps/twistfit are fully static: the front `twistfit` needs none of
-# the solver stack, and twistfit-solver takes libunwind's archive (ordered behind libgcc_eh, see
-# glog below) and no libmetis (Debian ships no archive; apps/twistfit/no_metis.cc). They are
+# time. Now the executables of apps/twistfit are fully static: the one that solves takes
+# libunwind's archive (ordered behind libgcc_eh, see glog below) and no libmetis (Debian ships no
+# archive; apps/twistfit/no_metis.cc), a separate front (TWISTFIT_SEPARATE_SOLVER) needs none of
+# the solver stack. They are
 # fixed-address executables (-no-pie): a PIE of this size carries ~25000 relative relocations
 # to apply, dirtying their pages, at every start.
 #
@@ -16,7 +17,7 @@
 # libraries) and when any archive is missing: then nothing changes and a message says why.
 option(TWISTFIT_STATIC_DEPS "Link static archives of the dependencies where they exist (start-up time)" ON)
 set(TWISTFIT_STATIC_DEPS_ACTIVE OFF)
-set(TWISTFIT_STATIC_RUNTIME_OK OFF)  # below: a fully static twistfit-solver can be linked
+set(TWISTFIT_STATIC_RUNTIME_OK OFF)  # below: the executable that solves can be linked fully static
 if(NOT TWISTFIT_STATIC_DEPS OR TWISTFIT_SANITIZE)
   return()
 endif()
@@ -62,7 +63,7 @@ if(_missing)
   return()
 endif()
 
-# An executable that sets the target property TWISTFIT_STATIC_RUNTIME (twistfit-solver) is
+# An executable that sets the target property TWISTFIT_STATIC_RUNTIME (the one that solves) is
 # linked fully static: libunwind's archive instead of its shared library (glog, below) and no
 # libmetis (apps/twistfit/no_metis.cc says why that is safe).
 # TWISTFIT_STATIC_RUNTIME_OK says whether the archives for that are there.

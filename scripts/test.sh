@@ -12,7 +12,10 @@ ctest --test-dir build --output-on-failure -j"$JOBS"
 
 if [ -z "${TWISTFIT_NO_SANITIZE:-}" ]; then
   echo "== the suite again under ASan + UBSan ==" >&2
-  scripts/setup.sh build-asan -DTWISTFIT_SANITIZE=ON -DTWISTFIT_BENCH=OFF -DTWISTFIT_STUDIES=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  # With the solving commands in their own executable (TWISTFIT_SEPARATE_SOLVER, apps/twistfit/
+  # CMakeLists.txt), the build's other layout: tests/cli/test_startup_cli.cc runs here.
+  scripts/setup.sh build-asan -DTWISTFIT_SANITIZE=ON -DTWISTFIT_BENCH=OFF -DTWISTFIT_STUDIES=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DTWISTFIT_SEPARATE_SOLVER=ON
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$JOBS"
 fi

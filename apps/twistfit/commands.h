@@ -8,11 +8,12 @@
 // declare its Setup here and add its row to kCommands.
 //
 // Start-up (issue 14): the commands that solve (fit, slip, batch, merge) need the solver stack
-// (Ceres, glog, gflags, SuiteSparse, ATLAS, libgomp, SQLite, OpenSSL), whose loading and static
-// initialisers cost more than the rest of a short run. They live in a second executable,
-// `twistfit-solver`, built from the same main.cc and table; in the front executable `twistfit`
-// their row has setup == nullptr and dispatch execs the solver with the same arguments (the
-// table stays the one list of commands: `twistfit help` and "did you mean" come from it).
+// (Ceres, glog, gflags, SuiteSparse, ATLAS, libgomp, SQLite, OpenSSL), whose static initialisers
+// and size cost start-up. Built with TWISTFIT_SEPARATE_SOLVER (apps/twistfit/CMakeLists.txt),
+// they live in a second executable, `twistfit-solver`, from the same main.cc and table; in the
+// front executable `twistfit` their row has setup == nullptr and dispatch execs the solver with
+// the same arguments (the table stays the one list of commands: `twistfit help` and "did you
+// mean" come from it). By default one executable has every setup.
 #pragma once
 
 #include <string_view>

@@ -9,8 +9,9 @@ namespace {
 
 using twistfit::cli::Command;
 
-// A command that solves: its setup in twistfit-solver, nullptr (exec the solver) in the front
-// executable, which then links none of the solver stack (commands.h; apps/twistfit/CMakeLists.txt).
+// A command that solves: its setup where the solver stack is linked (twistfit by default, or
+// twistfit-solver), nullptr (exec the solver) in a separate front executable (commands.h;
+// apps/twistfit/CMakeLists.txt, TWISTFIT_SEPARATE_SOLVER).
 #ifdef TWISTFIT_SOLVER_EXE
 #define TWISTFIT_SOLVES(setup) setup
 #else
