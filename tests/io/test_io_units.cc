@@ -85,6 +85,19 @@ TEST(Number, SameBitsAsFromCharsOnRandomDecimalCells) {
     ++compared;
   }
   EXPECT_GT(compared, 250000);
+  // The bytes next to the digits ('/' = '0' - 1, ':' = '9' + 1), a NUL and bytes >= 0x80 put in
+  // anywhere after the first byte: never a digit to the 8-byte scan, so never a number.
+  int rejected = 0;
+  double v_bad = 0;
+  for (std::size_t k = 20; k < cells.size(); k += 7) {
+    std::string c = cells[k];
+    if (c.size() < 2) continue;
+    const char bad[] = {'/', ':', '\0', '\x80', '\xB0', '\xFF'};
+    c[1 + rng() % (c.size() - 1)] = bad[rng() % sizeof bad];
+    ASSERT_EQ(ParseNumber(c, '.', &v_bad), NumberStatus::kBad) << c;
+    ++rejected;
+  }
+  EXPECT_GT(rejected, 40000);
   // Exponents too long for the fast path (whose digits must not overflow it) go the full route.
   double v = 0;
   EXPECT_EQ(ParseNumber("1e99999999999999999999", '.', &v), NumberStatus::kNonFinite);

@@ -24,22 +24,30 @@ std::vector<std::string> TrimmedCopies(const std::vector<std::string_view>& fiel
 
 void SplitSimple(std::string_view line, char delim, std::vector<std::string_view>* out) {
   // 16 bytes per step (SSE2, every x86-64): one compare finds every delimiter of the block, each
-  // ends a field. A data line of six short fields is three blocks (a byte loop took ~7
-  // instructions per byte).
+  // ends a field. A line of 16 bytes or more ends with the block of its last 16 bytes, the bytes
+  // already seen shifted out of the mask: no byte loop for the tail (it took ~5 instructions a
+  // byte, a third of the split), and no byte read outside the line.
   out->clear();
   const char* p = line.data();
   const char* const e = p + line.size();
   const char* start = p;
 #if defined(__SSE2__)
-  const __m128i d = _mm_set1_epi8(delim);
-  for (; e - p >= 16; p += 16) {
-    auto m = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), d)));
-    while (m != 0) {
-      const char* hit = p + __builtin_ctz(m);
-      out->emplace_back(start, static_cast<std::size_t>(hit - start));
-      start = hit + 1;
-      m &= m - 1;
-    }
+  if (line.size() >= 16) {
+    const __m128i d = _mm_set1_epi8(delim);
+    auto mask = [&](const char* at) {
+      return static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(at)), d)));
+    };
+    auto fields = [&](const char* at, unsigned m) {  // the delimiters of m (bit i: byte at + i)
+      while (m != 0) {
+        const char* hit = at + __builtin_ctz(m);
+        out->emplace_back(start, static_cast<std::size_t>(hit - start));
+        start = hit + 1;
+        m &= m - 1;
+      }
+    };
+    for (; e - p >= 16; p += 16) fields(p, mask(p));
+    if (p != e) fields(p, mask(e - 16) >> (16 - (e - p)));
+    p = e;
   }
 #endif
   for (; p != e; ++p) {
