@@ -6,6 +6,7 @@
 #include "twistfit/common/error.h"
 #include "twistfit/io/internal.h"
 #include "twistfit/io/number.h"
+#include "twistfit/io/number_scan.h"
 
 namespace twistfit::io {
 namespace {
@@ -408,7 +409,9 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     any_used = true;
     const std::string_view cell = static_cast<std::size_t>(f) < fields.size() ? fields[static_cast<std::size_t>(f)] : std::string_view();
     double v = 0;
-    switch (ParseNumber(cell, ctx_.decimal, &v)) {
+    // (the common cell in line, without a call: number_scan.h)
+    const bool plain = ctx_.decimal != ',' && internal::ScanDecimal(cell.data(), cell.data() + cell.size(), &v);
+    switch (plain ? NumberStatus::kOk : ParseNumber(cell, ctx_.decimal, &v)) {
       case NumberStatus::kOk:
         values[q] = divisor_[q] != 0 ? v / divisor_[q] : v * scale_[q];
         any_value = true;

@@ -1,5 +1,7 @@
 #include "twistfit/io/number.h"
 
+#include "twistfit/io/number_scan.h"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -41,39 +43,9 @@ NumberStatus OutOfRange(const char* b, const char* e, double* out) {
   return NumberStatus::kUnderflow;
 }
 
-// Up to the first 8 bytes of [p, e) in one little-endian word, zeros past e: never a byte
-// outside the cell is read (a cell may end the mapped file). Cells under 8 bytes are assembled
-// from two overlapping loads (4 + 4 bytes, or three single bytes), which agree where they meet.
-[[gnu::always_inline]] inline std::uint64_t CellWord(const char* p, const char* e) {
-  const std::size_t n = static_cast<std::size_t>(e - p);
-  std::uint64_t w = 0;
-  if (n >= 8) {
-    std::memcpy(&w, p, 8);
-  } else if (n >= 4) {
-    std::uint32_t lo, hi;
-    std::memcpy(&lo, p, 4);
-    std::memcpy(&hi, e - 4, 4);
-    w = lo | (std::uint64_t{hi} << (8 * (n - 4)));
-  } else if (n > 0) {
-    w = std::uint64_t{static_cast<unsigned char>(p[0])} |
-        std::uint64_t{static_cast<unsigned char>(p[n / 2])} << (8 * (n / 2)) |
-        std::uint64_t{static_cast<unsigned char>(p[n - 1])} << (8 * (n - 1));
-  }
-  return w;
-}
+}  // namespace
 
-// The value of the first n (0..8) digits of y, whose bytes hold digit values 0..9 (y = word ^
-// '0' in every byte), the first digit in the lowest byte: shifted so that the n digits fill the
-// top bytes (zeros below are leading zeros), then pairs, quads and the two halves combined by
-// multiplications (D. Lemire, "Quickly parsing eight digits", 2022; as in fast_float).
-[[gnu::always_inline]] inline std::uint64_t DigitsValue(std::uint64_t y, int n) {
-  if (n == 0) return 0;
-  std::uint64_t v = y << (64 - 8 * n);
-  v = v * 10 + (v >> 8);
-  constexpr std::uint64_t kMask = 0x000000FF000000FFull;
-  constexpr std::uint64_t kMul1 = 100 + (1000000ull << 32), kMul2 = 1 + (10000ull << 32);
-  return (((v & kMask) * kMul1) + (((v >> 16) & kMask) * kMul2)) >> 32;
-}
+namespace internal {
 
 // Clinger's fast path (W. D. Clinger, "How to read floating point numbers accurately", PLDI
 // 1990): a cell [-]digits[.digits][(e|E)[+-]digits] whose significand m has at most 19 digits,
@@ -83,21 +55,13 @@ NumberStatus OutOfRange(const char* b, const char* e, double* out) {
 // to from_chars (which then also reports what is wrong).
 // The first 8 bytes after the sign are scanned at once (SWAR): which bytes are digits, where the
 // point is, and the value of up to 8 digits around it; a longer significand goes on byte by byte.
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-constexpr std::uint64_t kHigh = 0x8080808080808080ull;
-
-// y >= 10 in a byte of y (see FastDecimal): its high bit in the result.
-[[gnu::always_inline]] inline std::uint64_t NonDigits(std::uint64_t y) { return (((y | kHigh) - 0x0A0A0A0A0A0A0A0Aull) | y) & kHigh; }
-
-[[gnu::noinline]] bool FastDecimal(const char* p, const char* e, double* out) {
+bool FastDecimal(const char* p, const char* e, double* out) {
   auto digit = [](char c) { return static_cast<unsigned>(c - '0') < 10; };
   const bool neg = p != e && *p == '-';
   p += neg;
   const std::uint64_t w = CellWord(p, e);
   const std::uint64_t y = w ^ 0x3030303030303030ull;  // digit bytes -> 0..9
-  // A byte is a non-digit when y >= 10: (y | 0x80) - 10 keeps its high bit exactly then (no
-  // borrow crosses bytes), or y's own high bit is set. Bytes past the cell are 0: non-digits.
+  // (bytes past the cell are 0: non-digits)
   std::uint64_t nondigit = NonDigits(y);
   const int i1 = nondigit ? __builtin_ctzll(nondigit) / 8 : 8;  // digits before the first non-digit
   std::uint64_t m;
@@ -153,57 +117,10 @@ constexpr std::uint64_t kHigh = 0x8080808080808080ull;
   return true;
 }
 
-// The common cell: [-]digits[.digits][(e|E)[+-]d[d[d]]] whose significand (with its point)
-// lies in the first 8 bytes after the sign ("1004.64", "0.2", "1.000000e-03"), handled from one
-// word: m < 10^8 is exact, so with |k| <= 22 this is FastDecimal's correctly rounded value.
-// Anything else goes to FastDecimal (a longer significand, a longer exponent) or returns false.
-[[gnu::always_inline]] inline bool ShortDecimal(const char* p, const char* e, double* out) {
-  const char* const cell = p;
-  const bool neg = p != e && *p == '-';
-  p += neg;
-  const std::size_t n = static_cast<std::size_t>(e - p);
-  const std::uint64_t w = CellWord(p, e);
-  const std::uint64_t y = w ^ 0x3030303030303030ull;
-  std::uint64_t nondigit = NonDigits(y);
-  const std::size_t i1 = nondigit ? static_cast<std::size_t>(__builtin_ctzll(nondigit)) / 8 : 8;
-  std::uint64_t m;
-  std::size_t end;  // bytes of the significand
-  long k = 0;
-  if (i1 < n && static_cast<char>(w >> (8 * i1)) == '.') {
-    nondigit &= nondigit - 1;
-    end = nondigit ? static_cast<std::size_t>(__builtin_ctzll(nondigit)) / 8 : 8;
-    if (end == 1) return false;  // no digit
-    const std::uint64_t below = (std::uint64_t{1} << (8 * i1)) - 1;
-    m = DigitsValue((y & below) | ((y >> 8) & ~below), static_cast<int>(end - 1));
-    k = -static_cast<long>(end - 1 - i1);
-  } else {
-    end = i1;
-    if (end == 0) return false;  // no digit
-    m = DigitsValue(y, static_cast<int>(end));
-  }
-  if (end < n) {  // an exponent, or more than the word holds
-    const char* q = p + end;
-    if ((*q | 0x20) != 'e') return FastDecimal(cell, e, out);
-    ++q;
-    const bool eneg = q != e && *q == '-';
-    q += (q != e && (*q == '-' || *q == '+'));
-    if (q == e || e - q > 3) return FastDecimal(cell, e, out);
-    long x = 0;
-    for (; q != e; ++q) {
-      if (static_cast<unsigned>(*q - '0') >= 10) return false;
-      x = x * 10 + (*q - '0');
-    }
-    k += eneg ? -x : x;
-  }
-  double v = static_cast<double>(m);
-  if (m != 0) {
-    if (k < -22 || k > 22) return false;
-    v = k < 0 ? v / kPow10[-k] : v * kPow10[k];
-  }
-  *out = neg ? -v : v;
-  return true;
-}
 
+}  // namespace internal
+
+namespace {
 // Cells that are not plain decimals: spaces, '+', decimal ',', words, overflow.
 [[gnu::noinline]] NumberStatus ParseOther(std::string_view cell, char decimal, double* out);
 
@@ -222,7 +139,7 @@ bool IsMissingToken(std::string_view t) {
 NumberStatus ParseNumber(std::string_view cell, char decimal, double* out) {
   // Most cells are plain decimals: tried first, as they stand (no spaces, no '+', decimal '.';
   // anything else takes the full route, which gives the same value for them).
-  if (decimal != ',' && ShortDecimal(cell.data(), cell.data() + cell.size(), out)) return NumberStatus::kOk;
+  if (decimal != ',' && internal::ScanDecimal(cell.data(), cell.data() + cell.size(), out)) return NumberStatus::kOk;
   return ParseOther(cell, decimal, out);
 }
 
@@ -248,7 +165,7 @@ NumberStatus ParseOther(std::string_view cell, char decimal, double* out) {
     e = buf + num.size();
   }
   double v = 0;
-  if (FastDecimal(b, e, &v)) {  // finite by construction
+  if (internal::FastDecimal(b, e, &v)) {  // finite by construction
     *out = v;
     return NumberStatus::kOk;
   }
