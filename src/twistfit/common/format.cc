@@ -60,7 +60,7 @@ void Store8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
 // shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, n digits, no trailing zero.
 // The digits are scaled to exactly 17 (digits x 10^(17-n): the significant ones first, then
-// zeros) and kept in registers, the first one and two words of eight, which are stored where
+// zeros; with n <= 9 the last eight are zeros without arithmetic) and kept in registers, the first one and two words of eight, which are stored where
 // the layout wants them: no reload of text just written (a store-to-load stall), and words may
 // run past the returned end (kFormatDoubleChars leaves room: those bytes are scratch).
 char* Layout(char* out, std::uint64_t digits, int q) {
@@ -69,11 +69,22 @@ char* Layout(char* out, std::uint64_t digits, int q) {
   const int ae = e < 0 ? -e : e;
   const int sci_len = n + (n > 1) + 2 + (ae >= 100 ? 3 : 2);
   const int fixed_len = q >= 0 ? n + q : (e >= 0 ? n + 1 : n + 1 - e);
-  const std::uint64_t d17 = digits * kPow10[17 - n];
-  const auto c0 = static_cast<char>('0' + d17 / 10000000000000000ull);
-  const std::uint64_t rest = d17 % 10000000000000000ull;
-  const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
-  const std::uint64_t a = EightDigits(hi / 10000, hi % 10000), b = EightDigits(lo / 10000, lo % 10000);
+  char c0;
+  std::uint64_t a, b;
+  if (n <= 9) {  // few digits (values read from files: "0.005", "20.0367"): one word, then zeros
+    const std::uint64_t d9 = digits * kPow10[9 - n];
+    c0 = static_cast<char>('0' + d9 / 100000000);
+    const std::uint64_t rest = d9 % 100000000;
+    a = EightDigits(rest / 10000, rest % 10000);
+    b = 0x3030303030303030ull;
+  } else {
+    const std::uint64_t d17 = digits * kPow10[17 - n];
+    c0 = static_cast<char>('0' + d17 / 10000000000000000ull);
+    const std::uint64_t rest = d17 % 10000000000000000ull;
+    const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
+    a = EightDigits(hi / 10000, hi % 10000);
+    b = EightDigits(lo / 10000, lo % 10000);
+  }
   if (sci_len < fixed_len) {
     out[0] = c0;
     out[1] = '.';
