@@ -71,7 +71,7 @@ bool FastDecimal(const char* p, const char* e, double* out);
   std::uint64_t m;
   std::size_t end;  // bytes of the significand
   long k = 0;
-  if (i1 < n && static_cast<char>(w >> (8 * i1)) == '.') {
+  if (i1 < 8 && i1 < n && static_cast<char>(w >> (8 * i1)) == '.') {  // (i1 = 8: no shift by 64)
     nondigit &= nondigit - 1;
     end = nondigit ? static_cast<std::size_t>(__builtin_ctzll(nondigit)) / 8 : 8;
     if (end == 1) return false;  // no digit
