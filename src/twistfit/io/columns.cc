@@ -403,14 +403,18 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
   }
   double values[kNumQuantities];
   bool any_used = false, any_value = false;
+  // Read once: the stores below may alias them for the compiler, which then reloads them per cell.
+  const std::string_view* const cells = fields.data();
+  const std::size_t ncells = fields.size();
+  const bool point = ctx_.decimal != ',';
   for (int q = 0; q < kNumQuantities; ++q) {
     const int f = used_field_[q];
     if (f < 0) continue;
     any_used = true;
-    const std::string_view cell = static_cast<std::size_t>(f) < fields.size() ? fields[static_cast<std::size_t>(f)] : std::string_view();
+    const std::string_view cell = static_cast<std::size_t>(f) < ncells ? cells[static_cast<std::size_t>(f)] : std::string_view();
     double v = 0;
     // (the common cell in line, without a call: number_scan.h)
-    const bool plain = ctx_.decimal != ',' && internal::ScanDecimal(cell.data(), cell.data() + cell.size(), &v);
+    const bool plain = point && internal::ScanDecimal(cell.data(), cell.data() + cell.size(), &v);
     switch (plain ? NumberStatus::kOk : ParseNumber(cell, ctx_.decimal, &v)) {
       case NumberStatus::kOk:
         values[q] = divisor_[q] != 0 ? v / divisor_[q] : v * scale_[q];
