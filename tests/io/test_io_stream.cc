@@ -100,6 +100,36 @@ TEST(Stream, ChunksHoldTheValuesOfTheWholeReadAcrossChunkBorders) {
     ExpectSameAsWhole(File(rows, 5), "");
 }
 
+// A read that keeps no data (inspect: metadata_only) counts rows, missing cells, underflows and
+// dropped rows, and finds the ranges, as the whole read does: the step builder takes the ranges
+// while it parses and counts missing cells only for rows it keeps. Ranges checked against the
+// cells themselves: time 1..6 s, torque from the underflow's 0 to 3 N.m (the dropped row ",,b",
+// NA and -- take no part). Fails when the underflow or a missing cell is left out of either.
+TEST(Stream, ReadKeepingNoDataCountsAndRangesAsTheWholeRead) {
+  const std::string text = "time (s),torque (N.m),note\n1,NA,a\n2,3,a\n3,--,a\n,,b\n5,1e-400,a\n6,2,a\n";
+  ReadOptions meta;
+  meta.metadata_only = true;
+  for (const ReadOptions& o : {ReadOptions{}, meta}) {
+    const Dataset ds = ReadBuffer(text, "m.csv", o);
+    ASSERT_EQ(ds.steps.size(), 1u);
+    const Step& s = ds.steps[0];
+    EXPECT_EQ(s.rows, 5u) << o.metadata_only;
+    const ChannelRange& t = s.range[static_cast<int>(Quantity::kTime)];
+    const ChannelRange& m = s.range[static_cast<int>(Quantity::kTorque)];
+    EXPECT_EQ(t.min, 1.0);
+    EXPECT_EQ(t.max, 6.0);
+    EXPECT_EQ(m.min, 0.0) << o.metadata_only;
+    EXPECT_EQ(m.max, 3.0);
+    const std::vector<std::string> want = {
+        "step 1 (data): 2 missing torque value(s) kept as NaN (column \"torque\"; first lines 2, 4)",
+        "step 1 (data): 1 value(s) below the smallest double, read as 0 or subnormal",
+        "step 1 (data): 1 row(s) with no value in any used column skipped"};
+    for (const std::string& w : want)
+      EXPECT_NE(std::find(ds.warnings.begin(), ds.warnings.end(), w), ds.warnings.end())
+          << "metadata_only " << o.metadata_only << ": no warning \"" << w << "\"";
+  }
+}
+
 // convert streams its rows to the output as they are read, yet a bad cell after many blocks of
 // output (~500 KB) must still leave stdout empty and no -o file, with the located message.
 TEST(Stream, ConvertBadCellLateInTheFileLeavesNoOutput) {

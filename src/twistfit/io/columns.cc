@@ -407,6 +407,14 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
   const std::string_view* const cells = fields.data();
   const std::size_t ncells = fields.size();
   const bool point = ctx_.decimal != ',';
+  // A row with a value is kept, so the ranges take the values as they are parsed; missing cells
+  // are counted below, once the row is known to be kept (a row of missing cells is dropped).
+  auto extend = [this](int q, double x) {
+    ChannelRange& r = step_.range[q];
+    if (!(x >= r.min)) r.min = x;
+    if (!(x <= r.max)) r.max = x;
+  };
+  bool any_missing = false;
   for (int q = 0; q < kNumQuantities; ++q) {
     const int f = used_field_[q];
     if (f < 0) continue;
@@ -418,15 +426,18 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     switch (plain ? NumberStatus::kOk : ParseNumber(cell, ctx_.decimal, &v)) {
       case NumberStatus::kOk:
         values[q] = divisor_[q] != 0 ? v / divisor_[q] : v * scale_[q];
+        extend(q, values[q]);
         any_value = true;
         break;
       case NumberStatus::kUnderflow:
         values[q] = v * scale_[q];
+        extend(q, values[q]);
         any_value = true;
         ++underflow_;
         break;
       case NumberStatus::kMissing:
         values[q] = std::numeric_limits<double>::quiet_NaN();
+        any_missing = true;
         break;
       case NumberStatus::kNonFinite:
         ctx_.Fail(line, static_cast<std::uint64_t>(f + 1),
@@ -458,18 +469,15 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     for (auto* ch : channel_)
       if (ch) ch->reserve(estimate);
   }
-  for (int q = 0; q < kNumQuantities; ++q) {
-    if (used_field_[q] < 0) continue;
-    if (std::isnan(values[q])) {
-      ++missing_[q];
-      if (missing_lines_.size() < 5 && (missing_lines_.empty() || missing_lines_.back() != line)) missing_lines_.push_back(line);
+  if (keep_ || any_missing) {  // (channel_[q] is set for the used quantities when keep_)
+    for (int q = 0; q < kNumQuantities; ++q) {
+      if (used_field_[q] < 0) continue;
+      if (std::isnan(values[q])) {
+        ++missing_[q];
+        if (missing_lines_.size() < 5 && (missing_lines_.empty() || missing_lines_.back() != line)) missing_lines_.push_back(line);
+      }
+      if (channel_[q]) channel_[q]->push_back(values[q]);
     }
-    else {
-      ChannelRange& r = step_.range[q];
-      if (!(values[q] >= r.min)) r.min = values[q];
-      if (!(values[q] <= r.max)) r.max = values[q];
-    }
-    if (channel_[q]) channel_[q]->push_back(values[q]);
   }
   ++step_.rows;
   if (stream_ && ++buffered_ >= kChunkRows) Emit(false);
