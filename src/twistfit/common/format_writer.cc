@@ -12,9 +12,6 @@
 namespace twistfit {
 
 namespace {
-// Room past a full block, so that one Put of up to this many bytes never splits.
-constexpr std::size_t kSlack = 256;
-
 [[noreturn]] void SpoolError(const char* what) {
   throw std::runtime_error(std::string("stdout: ") + what + " the temporary file that holds the output: " +
                            std::strerror(errno));
@@ -56,15 +53,9 @@ BlockWriter::~BlockWriter() {
   if (spool_ >= 0) ::close(spool_);
 }
 
-void BlockWriter::Put(std::string_view s) {
-  if (s.size() > kSlack) {
-    Flush();
-    Emit(s);
-    return;
-  }
-  Reserve(s.size());
-  std::memcpy(end_, s.data(), s.size());
-  end_ += s.size();
+void BlockWriter::PutLarge(std::string_view s) {
+  Flush();
+  Emit(s);
 }
 
 void BlockWriter::Emit(std::string_view s) {

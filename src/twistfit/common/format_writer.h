@@ -14,6 +14,7 @@
 // Throws std::runtime_error naming the path on a write error (stdout: none, as before).
 #pragma once
 
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +28,7 @@ namespace twistfit {
 class BlockWriter {
  public:
   static constexpr std::size_t kBlockBytes = std::size_t{1} << 16;
+  static constexpr std::size_t kSlack = 256;  // room past a full block: a Put of up to this never splits
 
   enum Stdout { kStreamed, kWholeOutput };
   explicit BlockWriter(const std::string& path, Stdout mode = kStreamed);
@@ -38,7 +40,12 @@ class BlockWriter {
     Reserve(1);
     *end_++ = c;
   }
-  void Put(std::string_view s);
+  void Put(std::string_view s) {  // short ones (cells, separators) in line, without a call
+    if (s.size() > kSlack) return PutLarge(s);
+    Reserve(s.size());
+    std::memcpy(end_, s.data(), s.size());
+    end_ += s.size();
+  }
   void PutDouble(double v) {  // FormatDouble(v)
     Reserve(kFormatDoubleChars);
     end_ = FormatDoubleTo(end_, v);
@@ -50,6 +57,7 @@ class BlockWriter {
     if (static_cast<std::size_t>(limit_ - end_) < n) Flush();
   }
   void Flush();
+  void PutLarge(std::string_view s);  // more than kSlack bytes: the buffer flushed, then s written directly
   void Emit(std::string_view s);  // to the file, the spool or stdout, unbuffered
   std::unique_ptr<char[]> buf_;
   char* end_;
