@@ -1,5 +1,7 @@
 #include "twistfit/io/number.h"
 
+#include "twistfit/io/number_scan.h"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -41,27 +43,55 @@ NumberStatus OutOfRange(const char* b, const char* e, double* out) {
   return NumberStatus::kUnderflow;
 }
 
+}  // namespace
+
+namespace internal {
+
 // Clinger's fast path (W. D. Clinger, "How to read floating point numbers accurately", PLDI
 // 1990): a cell [-]digits[.digits][(e|E)[+-]digits] whose significand m has at most 19 digits,
 // m <= 2^53, and whose decimal exponent k is within +-22 is m * 10^k or m / 10^-k in one IEEE
 // operation on two exact doubles, hence correctly rounded: the bits std::from_chars gives, at a
 // fraction of its cost (rheometer cells are short decimals). False: not of that form, leave it
 // to from_chars (which then also reports what is wrong).
+// The first 8 bytes after the sign are scanned at once (SWAR): which bytes are digits, where the
+// point is, and the value of up to 8 digits around it; a longer significand goes on byte by byte.
 bool FastDecimal(const char* p, const char* e, double* out) {
-  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   auto digit = [](char c) { return static_cast<unsigned>(c - '0') < 10; };
   const bool neg = p != e && *p == '-';
   p += neg;
-  std::uint64_t m = 0;
-  const char* const d0 = p;
-  while (p != e && digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
-  long digits = p - d0, frac = 0;
-  if (p != e && *p == '.') {
-    const char* const f0 = ++p;
+  const std::uint64_t w = CellWord(p, e);
+  const std::uint64_t y = w ^ 0x3030303030303030ull;  // digit bytes -> 0..9
+  // (bytes past the cell are 0: non-digits)
+  std::uint64_t nondigit = NonDigits(y);
+  const int i1 = nondigit ? __builtin_ctzll(nondigit) / 8 : 8;  // digits before the first non-digit
+  std::uint64_t m;
+  long digits, frac = 0;
+  bool point = false;
+  if (i1 < 8 && static_cast<char>(w >> (8 * i1)) == '.') {
+    point = true;
+    nondigit &= nondigit - 1;
+    const int i2 = nondigit ? __builtin_ctzll(nondigit) / 8 : 8;  // end of the fraction's digits
+    const std::uint64_t below = (std::uint64_t{1} << (8 * i1)) - 1;
+    m = DigitsValue((y & below) | ((y >> 8) & ~below), i2 - 1);  // the point taken out
+    digits = i2 - 1;
+    frac = i2 - 1 - i1;
+    p += i2;
+  } else {
+    m = DigitsValue(y, i1);
+    digits = i1;
+    p += i1;
+  }
+  if (!point) {  // (8 digits and more to come)
+    const char* const d0 = p;
     while (p != e && digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
-    frac = p - f0;
-    digits += frac;
+    digits += p - d0;
+    if (p != e && *p == '.') point = true, ++p;
+  }
+  if (point) {
+    const char* const f0 = p;
+    while (p != e && digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+    frac += p - f0;
+    digits += p - f0;
   }
   if (digits == 0 || digits > 19) return false;
   long k = -frac;
@@ -87,6 +117,13 @@ bool FastDecimal(const char* p, const char* e, double* out) {
   return true;
 }
 
+
+}  // namespace internal
+
+namespace {
+// Cells that are not plain decimals: spaces, '+', decimal ',', words, overflow.
+[[gnu::noinline]] NumberStatus ParseOther(std::string_view cell, char decimal, double* out);
+
 }  // namespace
 
 bool IsMissingToken(std::string_view t) {
@@ -101,8 +138,13 @@ bool IsMissingToken(std::string_view t) {
 
 NumberStatus ParseNumber(std::string_view cell, char decimal, double* out) {
   // Most cells are plain decimals: tried first, as they stand (no spaces, no '+', decimal '.';
-  // anything else takes the full route below, which gives the same value for them).
-  if (decimal != ',' && FastDecimal(cell.data(), cell.data() + cell.size(), out)) return NumberStatus::kOk;
+  // anything else takes the full route, which gives the same value for them).
+  if (decimal != ',' && internal::ScanDecimal(cell.data(), cell.data() + cell.size(), out)) return NumberStatus::kOk;
+  return ParseOther(cell, decimal, out);
+}
+
+namespace {
+NumberStatus ParseOther(std::string_view cell, char decimal, double* out) {
   std::string_view s = cell;
   if (!s.empty() && (s.front() == ' ' || s.back() == ' ' || s.front() == '\t' || s.back() == '\t'))
     s = Trim(s);
@@ -123,7 +165,7 @@ NumberStatus ParseNumber(std::string_view cell, char decimal, double* out) {
     e = buf + num.size();
   }
   double v = 0;
-  if (FastDecimal(b, e, &v)) {  // finite by construction
+  if (internal::FastDecimal(b, e, &v)) {  // finite by construction
     *out = v;
     return NumberStatus::kOk;
   }
@@ -138,6 +180,7 @@ NumberStatus ParseNumber(std::string_view cell, char decimal, double* out) {
   if (IsMissingToken(s)) return NumberStatus::kMissing;
   return NumberStatus::kBad;
 }
+}  // namespace
 
 bool LooksNumeric(std::string_view cell, char decimal) {
   double v;
