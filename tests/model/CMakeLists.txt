@@ -3,6 +3,7 @@
 twistfit_add_test(test_master_accuracy SOURCES test_master_accuracy.cc LIBS twistfit::model)
 twistfit_add_test(test_errata SOURCES test_errata.cc LIBS twistfit::model)
 twistfit_add_test(test_model_properties SOURCES test_model_properties.cc LIBS twistfit::model)
+twistfit_add_test(test_fast_table SOURCES test_fast_table.cc LIBS twistfit::model)
 # Not a test: the accuracy numbers of the speed/accuracy chart (scripts/accuracy_summary.sh).
 add_executable(accuracy_summary accuracy_summary.cc)
 target_link_libraries(accuracy_summary PRIVATE twistfit::model twistfit_warnings)

@@ -2,100 +2,40 @@
 //
 // 52 pieces of width 1/16 cover [0, 3.25]; each holds degree-11 interpolants (at Chebyshev
 // nodes, stored as monomials in the local variable) of f (as f/x on the first piece, so that f
-// keeps its relative accuracy as x -> 0), f', f'' and kp. Within a piece kp changes by less than
+// keeps its relative accuracy as x -> 0), f', f'', kp. Within a piece kp changes by less than
 // a factor e^(pi/12) ~ 1.3, so the interpolants keep relative accuracy in f' and kp even where
-// they decay exponentially. The coefficients are computed once (thread-safe static) from the
-// extended-precision exact curve and rounded once to double; this costs ~0.5 ms at first use.
+// they decay exponentially. The coefficients are computed at build time from the
+// extended-precision exact curve and rounded once to double (kFastTable, master_fast_internal.h).
 // Beyond x = 3.25 f equals 3 pi/16 to double precision and kp follows the full-slip asymptote
 //   kp = 4 exp(-L),  L = L0 (1 + q0/4),  L0 = 1 + 4 pi x/3,  q0 = 16 exp(-2 L0)
 // (from K - E = (1 - kp^2/4) ln(4/kp) - 1 + O(kp^4 ln kp), DLMF 19.12.1-2): relative error of
 // the neglected term < 1e-20 there.
-#include <array>
 #include <limits>
 #include <cmath>
 #include <numbers>
 
+#include "master_fast_internal.h"
 #include "master_internal.h"
 
 namespace twistfit::model::internal {
 namespace {
 
-constexpr double kInvWidth = 16;
-constexpr int kPieces = static_cast<int>(3.25 * kInvWidth);
-
+constexpr double kInvWidth = kFastInvWidth;
+constexpr int kPieces = kFastPieces;
 constexpr double kWidth = 1.0 / kInvWidth;
 constexpr double kFastMaxX = kPieces * kWidth;  // 3.25; beyond, f = 3 pi/16 in double
-constexpr int kDegree = 11;
-constexpr int kN = kDegree + 1;
+constexpr int kN = kFastN;
 
-// Four lanes per point, {f (f/x on the first piece), f', f'', kp} (GCC/Clang vector extension).
-// The portable build works on them as two SSE2 halves (V2: {f, f'}, {f'', kp}); the AVX2 clone
-// of the batch loop below (run-time dispatch) as one V4. Each lane sees the same
-// multiplications and additions in the same order either way (no FMA contraction: the clone
-// enables AVX2 only, not FMA), so both paths give bit-identical results.
-typedef double V4 __attribute__((vector_size(32)));
+// The portable build works on the four lanes {f, f', f'', kp} of a V4 (master_fast_internal.h)
+// as two SSE2 halves (V2: {f, f'}, {f'', kp}); the AVX2 clone of the batch loop below (run-time
+// dispatch) as one V4. Each lane sees the same multiplications and additions in the same order
+// either way (no FMA contraction: the clone enables AVX2 only, not FMA), so both paths give
+// bit-identical results.
 typedef double V2 __attribute__((vector_size(16), may_alias));
+using Piece = FastPiece;
+using Table = FastTable;
 
-struct Piece {
-  V4 c[kN];  // monomial coefficients in the local variable t in [-1, 1]
-};
-
-struct Table {
-  std::array<Piece, kPieces> piece;
-};
-
-Table Build() {
-  using LD = long double;
-  constexpr LD kPi = 3.141592653589793238462643383279502884L;
-  Table t{};
-  for (int p = 0; p < kPieces; ++p) {
-    const LD center = (p + 0.5L) * kWidth, half = 0.5L * kWidth;
-    LD v[kN][4];
-    for (int j = 0; j < kN; ++j) {
-      const LD node = std::cos(kPi * (j + 0.5L) / kN);
-      const LD x = center + half * node;
-      ExactMasterExtended(x, v[j]);
-      if (p == 0) v[j][0] /= x;  // nodes are interior: x > 0
-    }
-    for (int q = 0; q < 4; ++q) {
-      // Chebyshev coefficients at the Chebyshev nodes, then T_k -> monomials in t
-      // (in extended precision; the coefficients decay fast, so the conversion is benign).
-      LD cheb[kN];
-      for (int k = 0; k < kN; ++k) {
-        LD s = 0;
-        for (int j = 0; j < kN; ++j) s += v[j][q] * std::cos(kPi * k * (j + 0.5L) / kN);
-        cheb[k] = s * 2.0L / kN / (k == 0 ? 2 : 1);
-      }
-      LD mono[kN] = {}, tkm1[kN] = {}, tk[kN] = {}, tkp1[kN];
-      tkm1[0] = 1;  // T_0
-      tk[1] = 1;    // T_1
-      mono[0] += cheb[0];
-      if (kN > 1) mono[1] += cheb[1];
-      for (int k = 2; k < kN; ++k) {
-        for (int i = 0; i < kN; ++i) tkp1[i] = (i > 0 ? 2 * tk[i - 1] : 0) - tkm1[i];
-        for (int i = 0; i < kN; ++i) {
-          mono[i] += cheb[k] * tkp1[i];
-          tkm1[i] = tk[i];
-          tk[i] = tkp1[i];
-        }
-      }
-      // Whole-vector stores through a plain array: a subscript on a conditional of two vector
-      // lvalues lost a store under -fsanitize=address with GCC 12.
-      for (int k = 0; k < kN; ++k) {
-        V4& lane = t.piece[p].c[k];
-        double tmp[4] = {lane[0], lane[1], lane[2], lane[3]};
-        tmp[q] = static_cast<double>(mono[k]);
-        lane = V4{tmp[0], tmp[1], tmp[2], tmp[3]};
-      }
-    }
-  }
-  return t;
-}
-
-const Table& GetTable() {
-  static const Table table = Build();
-  return table;
-}
+const Table& GetTable() { return kFastTable; }
 
 // Estrin's scheme: the same polynomial as Horner with a dependency chain of depth log2(n)
 // instead of n, so consecutive points overlap in the pipeline. Coefficient k is c[k * stride].
