@@ -72,10 +72,16 @@ NoiseProfile ModelFreeNoise(const std::vector<BranchSeries>& branches) {
 
 LackOfFit CheckLackOfFit(const std::vector<BranchSeries>& branches, const std::vector<double>& r, double sse,
                          int dof, int p, double sst, double residual_rho) {
+  if (r.size() < 10 || dof < 1) return {};
+  return CheckLackOfFit(ModelFreeNoise(branches), r, sse, dof, p, sst, residual_rho);
+}
+
+LackOfFit CheckLackOfFit(const NoiseProfile& noise, const std::vector<double>& r, double sse, int dof, int p,
+                         double sst, double residual_rho) {
   LackOfFit out;
   const std::size_t n = r.size();
   if (n < 10 || dof < 1) return out;
-  out.noise = ModelFreeNoise(branches);
+  out.noise = noise;
   const double s2 = sse / dof;
   if (out.noise.sd > 0) {
     const double sqn = std::sqrt(static_cast<double>(n));

@@ -83,5 +83,10 @@ struct LackOfFit {
 // branch, summed.
 LackOfFit CheckLackOfFit(const std::vector<BranchSeries>& branches, const std::vector<double>& residuals, double sse,
                          int dof, int p, double sst, double residual_rho);
+// The same with noise = ModelFreeNoise(branches) given: it depends on the data only, so a fit
+// that judges several solutions of the same data (the restart decision, the status) computes it
+// once (it is most of this check's cost: two selections over all points).
+LackOfFit CheckLackOfFit(const NoiseProfile& noise, const std::vector<double>& residuals, double sse, int dof, int p,
+                         double sst, double residual_rho);
 
 }  // namespace twistfit::analysis

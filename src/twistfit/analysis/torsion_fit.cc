@@ -108,15 +108,13 @@ constexpr Restart kRestarts[] = {{1, 1, 1, true}, {1, 30, 1, true},      {1, 1.0
 
 // A fit that may sit in a local minimum or off the data: not ok, a free parameter at a bound,
 // or a misfit beyond the noise (lack_of_fit.h).
-bool Suspicious(const Attempt& at, const std::vector<TestSeries>& series) {
+bool Suspicious(const Attempt& at, const NoiseProfile& noise) {
   const fit::FitResult& c = at.res;
   if (c.status != fit::FitStatus::kOk && c.status != fit::FitStatus::kNotIdentifiable) return true;
   for (const auto& p : c.parameters)
     if (p.status == fit::ParameterStatus::kAtBound) return true;
   if (c.residuals.size() != static_cast<std::size_t>(c.n)) return false;
-  std::vector<BranchSeries> bs;
-  for (const auto& b : series) bs.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
-  return CheckLackOfFit(bs, c.residuals, c.sse, c.dof, c.p, 0, c.residual_diagnostics.lag1_autocorrelation).misfit;
+  return CheckLackOfFit(noise, c.residuals, c.sse, c.dof, c.p, 0, c.residual_diagnostics.lag1_autocorrelation).misfit;
 }
 
 // The model choice keeps a nuisance term (eta, the torque offset) when its AICc is lower by more
@@ -293,6 +291,14 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
   for (const auto& w : check.warnings) out.warnings.push_back(w);
 
+  // The model-free noise of the data (lack_of_fit.h): the same for every solution judged below
+  // (the restart decisions, the status), so computed once.
+  const NoiseProfile noise = [&] {
+    std::vector<BranchSeries> bs;
+    for (const auto& b : branches) bs.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
+    return ModelFreeNoise(bs);
+  }();
+
   const OffsetPlan offset_plan = OffsetDetermined(branches, o.torque_offset, out.warnings);
   const std::vector<char>& offset_free = offset_plan.on;
 
@@ -431,7 +437,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     // A viscous jump of a fifth of the plateau or more makes the initial slope, hence G's start,
     // unreliable (the viscous moment decays as the elastic one rises): restart there too.
     const bool big_jump = viscous && DataStarts(branches[0], a_ref, o.hertz).jump_share > 0.2;
-    if (best.res.status == fit::FitStatus::kInvalidProblem || (!big_jump && !Suspicious(best, branches))) return best;
+    if (best.res.status == fit::FitStatus::kInvalidProblem || (!big_jump && !Suspicious(best, noise))) return best;
     for (const Restart& rs : kRestarts) {
       if (!viscous && rs.tau != 1) continue;
       Attempt at = run_bounded(viscous, ev, rs);
@@ -594,7 +600,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   }
 
   const TwistSummary twists = SummarizeTwists(chosen, branches, o.hertz);
-  JudgeResult(twists, branches, out);
+  JudgeResult(twists, branches, noise, out);
   if (check.untrusted && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInconsistentData;
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
     const std::size_t beyond = twists.beyond_series;

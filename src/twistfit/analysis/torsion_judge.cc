@@ -85,19 +85,17 @@ void JudgeStickMu(const fit::FitResult& c, TorsionFitResult& out) {
 
 // Lack of fit and parameters at bounds (lack_of_fit.h): an `ok` that the numbers do not
 // support becomes poor_fit / at_bound, with the reason in the warnings.
-void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out) {
+void JudgeFit(const std::vector<TestSeries>& branches, const NoiseProfile& noise, TorsionFitResult& out) {
   const fit::FitResult& c = out.core;
   if (c.residuals.size() == static_cast<std::size_t>(c.n) && c.n > 0) {
-    std::vector<BranchSeries> series;
     double sst = 0;
     for (const auto& b : branches) {
-      series.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
       double mean = 0;
       for (const double y : b.torque) mean += y;
       mean /= static_cast<double>(b.torque.size());
       for (const double y : b.torque) sst += (y - mean) * (y - mean);
     }
-    out.lack_of_fit = CheckLackOfFit(series, c.residuals, c.sse, c.dof, c.p, sst,
+    out.lack_of_fit = CheckLackOfFit(noise, c.residuals, c.sse, c.dof, c.p, sst,
                                      c.residual_diagnostics.lag1_autocorrelation);
     for (const auto& w : out.lack_of_fit.warnings) out.warnings.push_back(w);
     if (out.status == TorsionStatus::kOk && (out.lack_of_fit.misfit || out.lack_of_fit.no_signal)) out.status = TorsionStatus::kPoorFit;
@@ -179,8 +177,9 @@ void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& b
 
 // After JudgeFit: too few points for intervals that rest on asymptotics, G without points in
 // the stick region, and every parameter in out.not_determined (not ok); the near-stick warning.
-void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& branches, TorsionFitResult& out) {
-  JudgeFit(branches, out);
+void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& branches, const NoiseProfile& noise,
+                 TorsionFitResult& out) {
+  JudgeFit(branches, noise, out);
   // Too few points for intervals that rest on asymptotics (kMinPointsPerParameter).
   const std::size_t moving = twists.moving;
   if (out.core.p > 0 && moving < kMinPointsPerParameter * static_cast<std::size_t>(out.core.p) && out.status == TorsionStatus::kOk) {

@@ -59,7 +59,7 @@ TwistSummary SummarizeTwists(const Attempt& at, const std::vector<TestSeries>& s
 
 // Lack of fit and parameters at bounds: an `ok` the numbers do not support becomes poor_fit /
 // at_bound, with the reason in the warnings.
-void JudgeFit(const std::vector<TestSeries>& branches, TorsionFitResult& out);
+void JudgeFit(const std::vector<TestSeries>& branches, const NoiseProfile& noise, TorsionFitResult& out);
 
 // The Wald check and the switch to profile intervals (`refit(true)` repeats the chosen fit with
 // them); the parameters left without an honest interval go to out.not_determined.
@@ -68,6 +68,7 @@ void CheckIntervals(const TorsionFitOptions& o, const std::vector<TestSeries>& b
 
 // JudgeFit, then the honest-interval rules on the chosen fit, whose twists are `twists`
 // (status, warnings).
-void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& branches, TorsionFitResult& out);
+void JudgeResult(const TwistSummary& twists, const std::vector<TestSeries>& branches, const NoiseProfile& noise,
+                 TorsionFitResult& out);
 
 }  // namespace twistfit::analysis

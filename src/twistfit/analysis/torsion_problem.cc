@@ -18,7 +18,17 @@ double HertzRadius(const HertzTie& h, double P, double G) {
 // on the stack: no heap traffic per evaluation. Turning points are few: their elastic moment and
 // its gradient (M_e*, then d/d mu, G, eta, a, torque0) are kept in a small stack array when
 // there are at most kTurns of them, else in a vector.
-bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) const {
+//
+// The loop is compiled twice (kJ: with the Jacobian, or residuals only, as the Wald check's and
+// the fitted curve's evaluations ask): the same arithmetic in the same order either way, without
+// the per-point tests of J.
+namespace {
+template <bool kJ>
+bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, std::size_t rows) {
+  const std::vector<TestSeries>* series = self.series;
+  const Layout* layout = self.layout;
+  const std::optional<HertzTie>& hertz = self.hertz;
+  const model::Evaluator ev = self.ev;
   constexpr std::size_t kChunk = 128, kTurns = 64;
   std::size_t row = 0;
   for (std::size_t t = 0; t < series->size(); ++t) {
@@ -65,7 +75,7 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
         const double fac = b.fac[i];
         const model::Params pm{fac * mu, G, eta, a[q]};
         model::MomentGradient g;
-        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], J ? &g : nullptr,
+        const model::Moment m = model::MomentFromMaster(pm, b.P[i], x[q], b.omega[i], mp[q], kJ ? &g : nullptr,
                                                         pick(inv_fac_mu, fac, 1 / pm.mu), inv_G);  // pm.G = G
         const int o = b.origin[i];
         const std::array<double, 6>* ds = o >= 0 ? &turn[o] : nullptr;
@@ -80,7 +90,7 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
         if (is_turn) {
           std::array<double, 6>& st = turn[next_turn++];
           st[0] = Mstar + m.elastic;
-          if (J) {
+          if constexpr (kJ) {
             // The elastic part of the gradient (torsion.h with eta = 0), chained like d.
             const double xf1 = x[q] * mp[q].dfdx;
             double e[4] = {fac * b.P[i] * a[q] * (mp[q].f - xf1), pm.mu * b.P[i] * a[q] * xf1 * inv_G, 0,
@@ -90,7 +100,7 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
             st[5] = ds ? (*ds)[5] : 0;
           }
         }
-        if (!J) continue;
+        if constexpr (!kJ) continue;
         for (int k = 0; k < 4; ++k)
           if (idx[k] >= 0) J[idx[k] * rows + row] = -(d[k] + (ds ? (*ds)[1 + k] : 0));
         if (i0 >= 0) J[i0 * rows + row] = ds ? -(*ds)[5] : 0;
@@ -99,6 +109,11 @@ bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) 
     }
   }
   return true;
+}
+}  // namespace
+
+bool Evaluation::Eval(const double* th, double* r, double* J, std::size_t rows) const {
+  return J ? EvalPoints<true>(*this, th, r, J, rows) : EvalPoints<false>(*this, th, r, nullptr, rows);
 }
 
 }  // namespace twistfit::analysis
