@@ -66,6 +66,10 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   if (window && window->by_time && t.time_s.size() != n)
     throw UsageError(t.source + ": --window on time, but the test has no time channel (give a twist range, e.g. --window 0rad:0.3rad)");
   std::size_t finite = 0;
+  // Room for every row at once: growing by push_back copied each channel ~log2(n) times and
+  // faulted in twice its final size in a fresh process (issue 14, the 100k-point fit).
+  for (auto* v : {&s.beta, &s.torque, &s.omega, &s.P}) v->reserve(n);
+  s.row.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!(std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]) &&
           (t.omega_rad_s.empty() || std::isfinite(t.omega_rad_s[i]))))
@@ -107,6 +111,8 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   for (const std::size_t k : turns) s.turns.push_back({k, s.beta[k], false, s.torque[k]});
   if (s.starts_at_turn) s.turns.insert(s.turns.begin(), {0, s.beta0, true, s.torque[0]});
   const int shift = s.starts_at_turn ? 1 : 0;
+  s.origin.reserve(used);
+  for (auto* v : {&s.fac, &s.dbeta, &s.inv_P}) v->reserve(used);
   for (std::size_t i = 0; i < used; ++i) {
     int o = origin[i] < 0 ? (s.starts_at_turn ? 0 : -1) : origin[i] + shift;
     s.origin.push_back(o);

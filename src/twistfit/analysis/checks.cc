@@ -53,6 +53,7 @@ TorsionTest CleanTest(const TorsionTest& in, DataCheck& out) {
     }
     // Consecutive duplicates (same time, twist and torque): a logger repeating a sample.
     std::vector<std::size_t> keep{0};
+    keep.reserve(n);  // one allocation, not ~log2(n) copies (issue 14)
     for (std::size_t i = 1; i < n; ++i)
       if (!(t.time_s[i] == t.time_s[i - 1] && t.beta_rad[i] == t.beta_rad[i - 1] && t.torque_Nm[i] == t.torque_Nm[i - 1]))
         keep.push_back(i);
