@@ -63,9 +63,21 @@ void RemoveStaleTemporaries(const std::string& out_dir) {
     if (e.path().filename().string().find(".svg.tmp.") != std::string::npos) fs::remove(e.path(), ec);
 }
 
-int FinishBatch(batch::Store& store, const std::string& out_dir, bool plots, double* output_s) {
+namespace {
+
+// The summaries: the streamed ones when the stream came through, else from the store.
+batch::SummaryCounts Summaries(batch::Store& store, const std::string& out_dir, batch::SummaryStream* stream) {
+  if (stream && stream->complete()) return stream->Finish();
+  if (stream) stream->Abandon();
+  return batch::WriteSummaries(store, out_dir);
+}
+
+}  // namespace
+
+int FinishBatch(batch::Store& store, const std::string& out_dir, bool plots, double* output_s,
+                batch::SummaryStream* stream) {
   const auto t0 = std::chrono::steady_clock::now();
-  const batch::SummaryCounts c = batch::WriteSummaries(store, out_dir);
+  const batch::SummaryCounts c = Summaries(store, out_dir, stream);
   if (plots) {
     fs::create_directories(fs::path(out_dir) / "plots");
     for (const std::string& g : c.groups) {

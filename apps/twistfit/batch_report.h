@@ -7,13 +7,17 @@
 #include "twistfit/batch/group_stats.h"
 #include "twistfit/batch/runner.h"
 #include "twistfit/batch/store.h"
+#include "twistfit/batch/summary.h"
 
 namespace twistfit::cli {
 
 // Writes DIR/summary.csv, summary.jsonl, groups.csv (batch/summary.h) and, with `plots`,
 // DIR/plots/GROUP.svg; prints the group table on stdout. Returns the exit code (../shared/docs/cli.md):
 // 0 when every sample is ok, 1 otherwise. *output_s (when given): seconds spent on the output.
-int FinishBatch(batch::Store& store, const std::string& out_dir, bool plots, double* output_s);
+// `stream` (when given): the summaries streamed during the run; finished when complete, else
+// abandoned and the files regenerated from the store.
+int FinishBatch(batch::Store& store, const std::string& out_dir, bool plots, double* output_s,
+                batch::SummaryStream* stream = nullptr);
 
 // Removes the temporary files a killed run left in DIR (summary.csv.tmp.PID, ...).
 void RemoveStaleTemporaries(const std::string& out_dir);

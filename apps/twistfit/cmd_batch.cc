@@ -12,6 +12,7 @@
 #include "twistfit/batch/manifest.h"
 #include "twistfit/batch/runner.h"
 #include "twistfit/batch/store.h"
+#include "twistfit/batch/summary.h"
 #include "twistfit/common/error.h"
 
 namespace twistfit::cli {
@@ -88,10 +89,10 @@ void PrintTiming(const batch::RunStats& s, double output_s) {
   const double n = double(std::max<std::size_t>(1, s.run));
   std::fprintf(stderr,
                "timing: %zu samples (%zu run, %zu reused), %d jobs, wall %.3f s (+ output %.3f s)\n"
-               "  thread-seconds: read %.4f, hash %.4f, parse %.4f, fit %.4f, store %.4f\n"
-               "  per sample run: parse %.1f us, fit %.1f us, store %.1f us\n",
+               "  thread-seconds: read %.4f, hash %.4f, parse %.4f, fit %.4f, store %.4f, summaries %.4f\n"
+               "  per sample run: parse %.1f us, fit %.1f us, store %.1f us, summaries %.1f us\n",
                s.total, s.run, s.reused, s.jobs, s.wall_s, output_s, s.read_s, s.hash_s, s.parse_s, s.fit_s, s.store_s,
-               1e6 * s.parse_s / n, 1e6 * s.fit_s / n, 1e6 * s.store_s / n);
+               s.output_s, 1e6 * s.parse_s / n, 1e6 * s.fit_s / n, 1e6 * s.store_s / n, 1e6 * s.output_s / n);
 }
 
 int RunBatch(const BatchCliOptions& c) {
@@ -109,13 +110,17 @@ int RunBatch(const BatchCliOptions& c) {
   store.BeginRun({std::string(cmd->name()), batch::ManifestId(m.samples, std::string(cmd->name()), defaults), k, n,
                   m.samples.size()},
                  mine);
+  batch::SummaryStream stream(c.out, mine.size());  // the summaries written while the samples finish
   batch::RunOptions ro;
   ro.jobs = c.jobs;
   ro.on_progress = ProgressBar(mine.size());
+  ro.on_result = [&stream](std::size_t pos, const batch::SampleRow& row, const batch::SampleResult& r) {
+    stream.Add(pos, row, r);
+  };
   const batch::RunStats stats = batch::RunSamples(mine, *cmd, defaults, store, ro);
   if (ro.on_progress) EndProgressBar();
   double output_s = 0;
-  const int rc = FinishBatch(store, c.out, !c.no_plots, &output_s);
+  const int rc = FinishBatch(store, c.out, !c.no_plots, &output_s, &stream);
   if (c.timing) PrintTiming(stats, output_s);
   return rc;
 }

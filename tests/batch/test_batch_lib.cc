@@ -6,12 +6,19 @@
 //   the measurement error; the random-effects mean equals the plain mean for equal weights;
 // - the manifest's errors: file:line:col for an unknown column, no file column, a sample named
 //   twice, a ragged row; quoted cells; paths relative to the manifest;
-// - CSV cells quoted as RFC 4180 says.
+// - CSV cells quoted as RFC 4180 says;
+// - the streamed summaries (SummaryStream): rows handed over in a scrambled order come out in
+//   manifest order, byte-identical to the same rows handed over in order, with the group mean
+//   of mu equal to the closed form (mu_k = 0.2 + k/1000, group k % 2); more rows waiting than
+//   the window holds make the stream give up (complete() false) and Abandon() leaves no file.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
+#include <unistd.h>
 
 #include "twistfit/batch/command.h"
 #include "twistfit/batch/group_stats.h"
@@ -140,6 +147,76 @@ TEST(Summary, CsvCellsQuotedPerRfc4180) {
   EXPECT_EQ(CsvCell("a,b"), "\"a,b\"");
   EXPECT_EQ(CsvCell("say \"x\""), "\"say \"\"x\"\"\"");
   EXPECT_EQ(CsvCell("two\nlines"), "\"two\nlines\"");
+}
+
+SampleRow StreamRow(std::size_t k) {
+  SampleRow row;
+  row.idx = k, row.sample = "s" + std::to_string(1000 + k), row.group = k % 2 ? "odd" : "even";
+  row.file = "data/" + row.sample + ".txt", row.has_result = true, row.report = "{\"k\":" + std::to_string(k) + "}";
+  return row;
+}
+
+SampleResult StreamResult(std::size_t k) {
+  SampleResult r;
+  r.status = std::string(kStatusOk), r.model = "viscoelastic", r.n = 300, r.sse = 1e-9;
+  const double mu = 0.2 + double(k) / 1000;
+  r.estimates[0] = {mu, mu - 0.01, mu + 0.01, 0.005};
+  return r;
+}
+
+std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Summary, StreamWritesManifestOrderWhateverTheArrivalOrder) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / ("twistfit_stream_" + std::to_string(::getpid()));
+  const fs::path in_order = base / "in_order", scrambled = base / "scrambled";
+  fs::create_directories(in_order), fs::create_directories(scrambled);
+  constexpr std::size_t n = 40;
+  {
+    SummaryStream a(in_order.string(), n);
+    for (std::size_t k = 0; k < n; ++k) a.Add(k, StreamRow(k), StreamResult(k));
+    ASSERT_TRUE(a.complete());
+    a.Finish();
+  }
+  {
+    SummaryStream b(scrambled.string(), n);
+    for (std::size_t block = 0; block < n; block += 8)  // each block of 8 backwards, the blocks too
+      for (std::size_t j = 0; j < 8; ++j) {
+        const std::size_t k = n - 8 - block + (7 - j);
+        b.Add(k, StreamRow(k), StreamResult(k));
+        if (k != 0) EXPECT_FALSE(b.complete());
+      }
+    ASSERT_TRUE(b.complete());
+    const SummaryCounts c = b.Finish();
+    EXPECT_EQ(c.samples, n);
+    ASSERT_EQ(c.groups, (std::vector<std::string>{"even", "odd"}));  // in order of first appearance
+    // even k = 0, 2, ..., 38: mean k 19, so mean mu 0.219; odd: 0.220
+    EXPECT_NEAR(*c.stats[0][0].mean, 0.219, 4 * 0.219 * 2.2e-16);
+    EXPECT_NEAR(*c.stats[1][0].mean, 0.220, 4 * 0.220 * 2.2e-16);
+  }
+  for (const char* f : kOutputFiles) EXPECT_EQ(Slurp(in_order / f), Slurp(scrambled / f)) << f;
+  std::istringstream csv(Slurp(scrambled / "summary.csv"));
+  std::string line;
+  std::getline(csv, line);  // the header
+  for (std::size_t k = 0; k < n; ++k) {
+    ASSERT_TRUE(std::getline(csv, line));
+    EXPECT_EQ(line.substr(0, line.find(',')), "s" + std::to_string(1000 + k));
+  }
+  const fs::path overflow = base / "overflow";
+  fs::create_directories(overflow);
+  {
+    SummaryStream o(overflow.string(), SummaryStream::kMaxPending + 2);
+    for (std::size_t k = SummaryStream::kMaxPending + 1; k > 0; --k) o.Add(k, StreamRow(k), StreamResult(k));
+    o.Add(0, StreamRow(0), StreamResult(0));
+    EXPECT_FALSE(o.complete()) << "more than kMaxPending rows waited";
+    EXPECT_THROW(o.Finish(), std::runtime_error);
+    o.Abandon();
+  }
+  EXPECT_TRUE(fs::is_empty(overflow)) << "an abandoned stream leaves no file";
+  fs::remove_all(base);
 }
 
 }  // namespace

@@ -61,12 +61,24 @@ void Finish(Shared& sh, bool failed, bool reused, const RunStats& local) {
   std::lock_guard<std::mutex> lock(sh.mu);
   RunStats& s = sh.stats;
   s.read_s += local.read_s, s.hash_s += local.hash_s, s.parse_s += local.parse_s;
-  s.fit_s += local.fit_s, s.store_s += local.store_s;
+  s.fit_s += local.fit_s, s.store_s += local.store_s, s.output_s += local.output_s;
   (reused ? s.reused : s.run) += 1;
   s.failed += failed;
   sh.progress.done += 1, sh.progress.failed += failed, sh.progress.reused += reused;
   sh.progress.elapsed_s = Since(sh.start);
   if (sh.options.on_progress) sh.options.on_progress(sh.progress);
+}
+
+// Hands sample pos's stored text to on_result (RunOptions), timed as output.
+void Report(Shared& sh, std::size_t pos, std::string summary, std::string report, RunStats& t) {
+  if (!sh.options.on_result) return;
+  const auto c = Clock::now();
+  const SampleSpec& s = sh.samples[pos];
+  SampleRow row;
+  row.idx = s.index, row.sample = s.sample, row.group = s.group, row.file = s.file;
+  row.has_result = true, row.summary = std::move(summary), row.report = std::move(report);
+  sh.options.on_result(pos, row, ParseSummaryText(row.summary));
+  t.output_s = Since(c);
 }
 
 void Work(Shared& sh) {
@@ -86,10 +98,12 @@ void Work(Shared& sh) {
     t.hash_s = Since(c);
     if (readable) {
       c = Clock::now();
-      const auto stored = sh.store.AttachIfStored(s.index, key);
+      auto stored = sh.store.AttachIfStored(s.index, key);
       t.store_s = Since(c);
       if (stored) {
-        Finish(sh, *stored != kStatusOk, true, t);
+        const bool failed = stored->status != kStatusOk;
+        Report(sh, i, std::move(stored->summary), std::move(stored->report), t);
+        Finish(sh, failed, true, t);
         continue;
       }
     }
@@ -106,8 +120,10 @@ void Work(Shared& sh) {
     }
     t.parse_s = r.read_s, t.fit_s = r.work_s;
     c = Clock::now();
-    sh.store.Put(s.index, key, hash, s.file, std::string(sh.command.name()), options, r);
+    std::string summary = SummaryText(r);
+    sh.store.Put(s.index, key, hash, s.file, std::string(sh.command.name()), options, r, summary);
     t.store_s += Since(c);
+    Report(sh, i, std::move(summary), std::move(r.report), t);
     Finish(sh, r.status != kStatusOk, false, t);
   }
 }

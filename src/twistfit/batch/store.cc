@@ -84,7 +84,7 @@ void PutInfo(sqlite3* db, const RunInfo& info) {
 // The statements every sample uses, prepared once.
 struct Store::Statements {
   explicit Statements(sqlite3* db)
-      : lookup(db, "SELECT status FROM results WHERE key = ?1"),
+      : lookup(db, "SELECT status, summary, report FROM results WHERE key = ?1"),
         attach(db, "UPDATE samples SET result_key = ?1 WHERE idx = ?2"),
         insert(db, "INSERT OR REPLACE INTO results(key, command, content_hash, file, options, status, message, summary, "
                    "report, curve) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)"),
@@ -229,24 +229,25 @@ std::optional<RunInfo> Store::Info() {
   return info;
 }
 
-std::optional<std::string> Store::AttachIfStored(std::size_t idx, const std::string& key) {
+std::optional<Store::Stored> Store::AttachIfStored(std::size_t idx, const std::string& key) {
   std::lock_guard<std::mutex> lock(mu_);
   Stmt& q = st_->lookup;
   q.Reset();
   q.Bind(1, key);
   if (!q.Step()) return std::nullopt;
-  const std::string status = q.Text(0);
+  Stored stored{q.Text(0), q.Text(1), q.Text(2)};
   q.Reset();
   BeginLocked();  // grouped with the other writes (a rerun reusing every result: one commit per 50 ms)
   Stmt& a = st_->attach;
   a.Reset();
   a.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
-  return status;
+  return stored;
 }
 
 void Store::Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
-                const std::string& command, const std::string& options, const SampleResult& r) {
-  const std::string summary = SummaryText(r), curve = CurveBlob(r.curve);
+                const std::string& command, const std::string& options, const SampleResult& r,
+                const std::string& summary) {
+  const std::string curve = CurveBlob(r.curve);
   std::lock_guard<std::mutex> lock(mu_);
   Statements& st = *st_;
   BeginLocked();

@@ -71,13 +71,17 @@ class Store {
   void BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples);
   std::optional<RunInfo> Info();  // of the last BeginRun; nullopt for a new store
 
-  // Marks sample idx as having the stored result `key` and returns its status; nullopt (and no
-  // change) when there is no such result.
-  std::optional<std::string> AttachIfStored(std::size_t idx, const std::string& key);
-  // Stores a result and attaches it to sample idx (one transaction with its neighbours in time,
-  // committed within kCommitInterval: see Group commit above).
+  // Marks sample idx as having the stored result `key` and returns it (status, SummaryText,
+  // report); nullopt (and no change) when there is no such result.
+  struct Stored {
+    std::string status, summary, report;
+  };
+  std::optional<Stored> AttachIfStored(std::size_t idx, const std::string& key);
+  // Stores a result (summary = SummaryText(r), made by the caller outside the store's lock) and
+  // attaches it to sample idx (one transaction with its neighbours in time, committed within
+  // kCommitInterval: see Group commit above).
   void Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
-           const std::string& command, const std::string& options, const SampleResult& r);
+           const std::string& command, const std::string& options, const SampleResult& r, const std::string& summary);
   // Commits what Put() left open (RunSamples calls it at the end; every reader calls it first).
   void Flush();
   static constexpr std::chrono::milliseconds kCommitInterval{50};

@@ -2,7 +2,13 @@
 
 #include <array>
 #include <filesystem>
+#include <cstdint>
+#include <cstdio>
 #include <map>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
@@ -15,7 +21,7 @@ namespace {
 
 std::string Num(const std::optional<double>& v) { return v ? FormatDouble(*v) : std::string(); }
 
-struct Group {
+struct Group {  // one group's accumulators, per quantity
   std::array<GroupAccumulator, kQuantities.size()> acc;
   std::size_t failed = 0;
 };
@@ -74,50 +80,159 @@ std::string CsvCell(const std::string& s) {
   return out + "\"";
 }
 
-SummaryCounts WriteSummaries(Store& store, const std::string& out_dir) {
-  namespace fs = std::filesystem;
+namespace {
+
+// A finished row, formatted, waiting for its turn (or written at once).
+struct Pending {
+  std::string csv, json, group;
+  bool ok = false, not_run = false;
+  std::array<std::optional<double>, kQuantities.size()> y, se;
+};
+
+Pending MakePending(const SampleRow& row, const SampleResult& r) {
+  Pending p{SummaryLine(row, r), JsonLine(row, r), row.group, r.status == kStatusOk, r.status == "not_run", {}, {}};
+  for (std::size_t k = 0; k < kQuantities.size(); ++k) p.y[k] = r.estimates[k].value, p.se[k] = r.estimates[k].se;
+  return p;
+}
+
+// An ok sample's values for the second pass, in the unnamed temporary file.
+struct SpillRecord {
+  std::uint64_t group = 0;
+  std::array<std::uint8_t, kQuantities.size()> has_y{}, has_se{};
+  std::array<double, kQuantities.size()> y{}, se{};
+};
+
+}  // namespace
+
+struct SummaryStream::Impl {
+  Impl(const std::string& dir, std::size_t n)
+      : out_dir(dir), total(n), spill(std::tmpfile()) {
+    if (!spill) throw std::runtime_error(out_dir + ": cannot create a temporary file for the group statistics");
+    csv.emplace((std::filesystem::path(dir) / "summary.csv").string());
+    jsonl.emplace((std::filesystem::path(dir) / "summary.jsonl").string());
+    csv->Write(SummaryHeader());
+  }
+  ~Impl() { std::fclose(spill); }
+  void Write(const Pending& p);  // the next row in order (mu held)
+  void FlushBuffers() {          // the rows gathered so far into the files (a write call per row was 2 % of the run)
+    csv->Write(csv_buf), jsonl->Write(json_buf);
+    csv_buf.clear(), json_buf.clear();
+  }
+  static constexpr std::size_t kFlushBytes = 1 << 16;
+  void GiveUp(std::string why) {
+    failed = std::move(why);
+    pending.clear();
+  }
+
+  std::string out_dir;
+  std::size_t total, next = 0;
+  std::optional<AtomicFile> csv, jsonl;
+  std::string csv_buf, json_buf;  // rows not yet handed to the files
+  std::string failed;  // why the stream gave up; empty while it goes on
+  std::map<std::size_t, Pending> pending;
+  std::mutex mu;
   SummaryCounts counts;
-  std::map<std::string, Group> groups;
-  AtomicFile csv((fs::path(out_dir) / "summary.csv").string());
-  AtomicFile jsonl((fs::path(out_dir) / "summary.jsonl").string());
-  csv.Write(SummaryHeader());
-  store.ForEachSample([&](const SampleRow& row) {
-    const SampleResult r = ResultOf(row);
-    csv.Write(SummaryLine(row, r));
-    jsonl.Write(JsonLine(row, r));
-    auto [it, fresh] = groups.try_emplace(row.group);
-    if (fresh) counts.groups.push_back(row.group);
-    ++counts.samples;
-    counts.not_run += r.status == "not_run";
-    if (r.status != kStatusOk) {
-      ++counts.failed, ++it->second.failed;
+  std::unordered_map<std::string, std::size_t> index;  // group -> position in groups
+  std::vector<Group> groups;
+  std::FILE* spill;
+};
+
+void SummaryStream::Impl::Write(const Pending& p) {
+  csv_buf += p.csv, json_buf += p.json;
+  if (csv_buf.size() + json_buf.size() >= kFlushBytes) FlushBuffers();
+  const auto [it, fresh] = index.try_emplace(p.group, groups.size());
+  if (fresh) groups.emplace_back(), counts.groups.push_back(p.group);
+  Group& g = groups[it->second];
+  ++counts.samples;
+  counts.not_run += p.not_run;
+  if (!p.ok) {
+    ++counts.failed, ++g.failed;
+    return;
+  }
+  ++counts.ok;
+  SpillRecord rec;
+  rec.group = it->second;
+  for (std::size_t k = 0; k < kQuantities.size(); ++k) {
+    if (!p.y[k]) continue;
+    g.acc[k].Add(*p.y[k], p.se[k]);
+    rec.has_y[k] = 1, rec.y[k] = *p.y[k];
+    if (p.se[k]) rec.has_se[k] = 1, rec.se[k] = *p.se[k];
+  }
+  if (std::fwrite(&rec, sizeof rec, 1, spill) != 1)
+    throw std::runtime_error(out_dir + ": cannot write the temporary file of the group statistics");
+}
+
+SummaryStream::SummaryStream(const std::string& out_dir, std::size_t samples)
+    : impl_(std::make_unique<Impl>(out_dir, samples)) {}
+SummaryStream::~SummaryStream() = default;
+
+void SummaryStream::Add(std::size_t pos, const SampleRow& row, const SampleResult& r) {
+  const Pending p = MakePending(row, r);  // the formatting, outside the lock
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mu);
+  if (!m.failed.empty()) return;
+  try {
+    if (pos != m.next) {
+      if (m.pending.size() >= kMaxPending) return m.GiveUp("more than " + std::to_string(kMaxPending) + " rows waiting");
+      m.pending.emplace(pos, p);
       return;
     }
-    ++counts.ok;
-    for (std::size_t k = 0; k < kQuantities.size(); ++k)
-      if (r.estimates[k].value) it->second.acc[k].Add(*r.estimates[k].value, r.estimates[k].se);
-  });
+    m.Write(p);
+    ++m.next;
+    for (auto it = m.pending.begin(); it != m.pending.end() && it->first == m.next; it = m.pending.erase(it), ++m.next)
+      m.Write(it->second);
+  } catch (const std::exception& e) {  // a full disk: the caller regenerates (and reports) at the end
+    m.GiveUp(e.what());
+  }
+}
+
+bool SummaryStream::complete() {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->failed.empty() && impl_->next == impl_->total;
+}
+
+void SummaryStream::Abandon() {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  impl_->csv.reset(), impl_->jsonl.reset();  // their temporary files removed
+  if (impl_->failed.empty()) impl_->GiveUp("abandoned");
+}
+
+SummaryCounts SummaryStream::Finish() {
+  Impl& m = *impl_;
+  std::lock_guard<std::mutex> lock(m.mu);
+  if (!m.failed.empty()) throw std::runtime_error(m.failed);
   bool second = false;
-  for (const auto& [name, g] : groups)
+  for (const Group& g : m.groups)
     for (const auto& a : g.acc) second = second || a.needs_second_pass();
-  if (second)  // the random-effects weights need tau^2 first: read the stored summaries again
-    store.ForEachSample([&](const SampleRow& row) {
-      if (!row.has_result) return;
-      const SampleResult r = ParseSummaryText(row.summary);
-      if (r.status != kStatusOk) return;
+  if (second) {  // the random-effects weights need tau^2 first: the values again, from the spill file
+    std::rewind(m.spill);
+    SpillRecord rec;
+    while (std::fread(&rec, sizeof rec, 1, m.spill) == 1)
       for (std::size_t k = 0; k < kQuantities.size(); ++k)
-        if (r.estimates[k].value) groups[row.group].acc[k].AddSecondPass(*r.estimates[k].value, r.estimates[k].se);
-    });
-  AtomicFile gcsv((fs::path(out_dir) / "groups.csv").string());
+        if (rec.has_y[k])
+          m.groups[rec.group].acc[k].AddSecondPass(rec.y[k], rec.has_se[k] ? std::optional<double>(rec.se[k]) : std::nullopt);
+    if (std::ferror(m.spill)) throw std::runtime_error(m.out_dir + ": cannot read the temporary file of the group statistics");
+  }
+  AtomicFile gcsv((std::filesystem::path(m.out_dir) / "groups.csv").string());
   gcsv.Write("group,quantity,n,mean,sd,ci95_lo,ci95_hi,n_failed,n_se,re_mean,re_ci95_lo,re_ci95_hi,tau,I2,pi95_lo,pi95_hi\n");
-  counts.stats.resize(counts.groups.size());
-  for (const std::string& name : counts.groups) counts.group_failed.push_back(groups[name].failed);
-  for (std::size_t i = 0; i < counts.groups.size(); ++i)
-    gcsv.Write(GroupLines(counts.groups[i], groups[counts.groups[i]], counts.stats[i]));
-  csv.Commit();
-  jsonl.Commit();
+  SummaryCounts& c = m.counts;
+  c.stats.resize(c.groups.size());
+  for (std::size_t i = 0; i < c.groups.size(); ++i) {
+    c.group_failed.push_back(m.groups[i].failed);
+    gcsv.Write(GroupLines(c.groups[i], m.groups[i], c.stats[i]));
+  }
+  m.FlushBuffers();
+  m.csv->Commit();
+  m.jsonl->Commit();
   gcsv.Commit();
-  return counts;
+  return c;
+}
+
+SummaryCounts WriteSummaries(Store& store, const std::string& out_dir) {
+  SummaryStream stream(out_dir, 0);
+  std::size_t pos = 0;
+  store.ForEachSample([&](const SampleRow& row) { stream.Add(pos++, row, ResultOf(row)); });
+  return stream.Finish();
 }
 
 }  // namespace twistfit::batch
