@@ -187,7 +187,9 @@ TEST(Summary, StreamWritesManifestOrderWhateverTheArrivalOrder) {
       for (std::size_t j = 0; j < 8; ++j) {
         const std::size_t k = n - 8 - block + (7 - j);
         b.Add(k, StreamRow(k), StreamResult(k));
-        if (k != 0) EXPECT_FALSE(b.complete());
+        if (k != 0) {
+          EXPECT_FALSE(b.complete());
+        }
       }
     ASSERT_TRUE(b.complete());
     const SummaryCounts c = b.Finish();

@@ -116,8 +116,6 @@ Store::Store(const std::string& path) : path_(path) {
   try {
     Exec("PRAGMA journal_mode=WAL");
     Exec("PRAGMA synchronous=NORMAL");
-    // Checkpoint (which fsyncs the database) every ~16 MB of log, not every 4 MB: fewer stalls.
-    Exec("PRAGMA wal_autocheckpoint=4000");
     Exec(kSchemaSql);
     const auto schema = GetMeta(db_, "schema");
     if (schema && *schema != kResultSchema)
@@ -125,6 +123,7 @@ Store::Store(const std::string& path) : path_(path) {
                        kResultSchema + "); use a new --out");
     if (!schema) SetMeta(db_, "schema", kResultSchema);
     st_ = std::make_unique<Statements>(db_);
+    sqlite3_wal_hook(db_, &Store::WalHook, this);  // replaces SQLite's autocheckpoint (store.h, Checkpoints)
   } catch (const StoreError& e) {
     sqlite3_close(db_);
     db_ = nullptr;
@@ -144,6 +143,7 @@ Store::~Store() {
   }
   wake_.notify_all();
   if (flusher_.joinable()) flusher_.join();
+  sqlite3_close(ckpt_db_);  // before db_: the last connection to close checkpoints the rest
   st_.reset();  // statements first: sqlite3_close refuses a connection with live statements
   sqlite3_close(db_);
 }
@@ -171,18 +171,58 @@ void Store::Flush() {
   CommitLocked();
 }
 
-// Commits a transaction that has been open for kCommitInterval when no Put() came to do it.
+int Store::WalHook(void* store, sqlite3*, const char*, int pages) {
+  auto* self = static_cast<Store*>(store);
+  self->wal_pages_ = pages;
+  if (pages >= kCheckpointPages && !self->checkpoint_wanted_ && self->flusher_.joinable()) {
+    self->checkpoint_wanted_ = true;
+    self->wake_.notify_all();
+  }
+  return SQLITE_OK;
+}
+
+// Errors are left alone: the log then grows until a later checkpoint or the close copies it.
+void Store::Checkpoint() {
+  if (!ckpt_db_) {
+    // A read first: a connection learns that the file is in WAL mode (and opens the log) only then.
+    if (sqlite3_open_v2(path_.c_str(), &ckpt_db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK ||
+        sqlite3_exec(ckpt_db_, "PRAGMA schema_version", nullptr, nullptr, nullptr) != SQLITE_OK) {
+      sqlite3_close(ckpt_db_);
+      ckpt_db_ = nullptr;
+      return;
+    }
+  }
+  sqlite3_wal_checkpoint_v2(ckpt_db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+}
+
+// Commits a transaction that has been open for kCommitInterval when no Put() came to do it, and
+// checkpoints the log when WalHook asks.
 void Store::Flusher() {
   std::unique_lock<std::mutex> lock(mu_);
-  while (!stop_) {
-    if (in_txn_ && std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) {
-      try {
-        CommitLocked();
-      } catch (const StoreError& e) {  // the next Put or Flush reports it
-        deferred_error_ = e.what();
-        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-      }
+  const auto commit = [this] {
+    try {
+      CommitLocked();
+    } catch (const StoreError& e) {  // the next Put or Flush reports it
+      deferred_error_ = e.what();
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     }
+  };
+  while (!stop_) {
+    if (checkpoint_wanted_) {
+      if (wal_pages_ >= kRestartPages) {
+        // Between transactions, with the log copied up to its end, the next write starts the log
+        // file over: without this a run that never pauses would grow it to the size of the run.
+        commit();
+        Checkpoint();
+      } else {
+        lock.unlock();
+        Checkpoint();
+        lock.lock();
+      }
+      checkpoint_wanted_ = false;
+      continue;
+    }
+    if (in_txn_ && std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) commit();
     wake_.wait_for(lock, in_txn_ ? kCommitInterval - (std::chrono::steady_clock::now() - txn_start_) : kCommitInterval);
   }
 }

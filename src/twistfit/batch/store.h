@@ -19,6 +19,11 @@
 // as much as a fit; one per 50 ms is noise. One Store object is shared by the runner's threads (a
 // mutex serialises the calls); two processes writing one store at once are not supported (SQLite
 // would serialise them, the samples table would not).
+// Checkpoints: the fitting threads never copy the log into the database. Once the log holds
+// kCheckpointPages pages, the background thread does it (a PASSIVE checkpoint on a second
+// connection, outside the mutex: the fits and commits go on meanwhile), so closing the store
+// after a run copies and syncs only the last few pages (it had copied the whole run's log,
+// ~10 MB for 1000 samples, with two fsyncs, on the critical path).
 // Errors: StoreError (an unusable DIR: not SQLite, another schema, a full disk) -> exit 2.
 #pragma once
 
@@ -85,6 +90,11 @@ class Store {
   // Commits what Put() left open (RunSamples calls it at the end; every reader calls it first).
   void Flush();
   static constexpr std::chrono::milliseconds kCommitInterval{50};
+  static constexpr int kCheckpointPages = 256;  // 1 MB of log
+  // The log keeps growing while commits follow each other (each checkpoint copies only the new
+  // pages, but a log restarts only when nothing is open): at this size the background thread
+  // checkpoints between two transactions, holding the mutex for the last few pages.
+  static constexpr int kRestartPages = 4096;  // 16 MB
 
   // Every sample in manifest order, with its result's text.
   void ForEachSample(const std::function<void(const SampleRow&)>& f);
@@ -100,12 +110,16 @@ class Store {
   void BeginLocked();   // opens the group's transaction unless open (mu_ held); starts the flusher
   void CommitLocked();  // commits the open transaction, if any (mu_ held)
   void Flusher();       // the background thread's loop
+  void Checkpoint();    // a PASSIVE checkpoint on ckpt_db_ (the flusher, mu_ not held)
+  static int WalHook(void* store, sqlite3*, const char*, int pages);  // after each commit (mu_ held)
   struct Statements;
   sqlite3* db_ = nullptr;
   std::unique_ptr<Statements> st_;
   std::string path_;
   std::mutex mu_;
-  bool in_txn_ = false, stop_ = false;
+  bool in_txn_ = false, stop_ = false, checkpoint_wanted_ = false;
+  int wal_pages_ = 0;  // pages in the log after the last commit (WalHook)
+  sqlite3* ckpt_db_ = nullptr;  // the flusher's own connection, for checkpoints
   std::string deferred_error_;  // a commit of the flusher that failed: thrown by the next call
   std::chrono::steady_clock::time_point txn_start_;
   std::condition_variable wake_;
