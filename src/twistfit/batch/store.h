@@ -13,7 +13,8 @@
 // killed at any moment (SIGKILL); only a power loss may drop the last commits.
 // Group commit: Put() adds its row to an open transaction, committed at most kCommitInterval
 // after its first row (by the next Put, or by a background thread when no Put comes), at Flush()
-// and on destruction. So a finished sample is on disk within about 50 ms; a SIGKILL loses at
+// and on destruction. So a finished sample is on disk within about 50 ms (when no Put comes and
+// the background thread is in a checkpoint, after it: a few ms more); a SIGKILL loses at
 // most the rows of the last 50 ms, which a rerun computes again (results are pure functions of
 // the key, so the outputs stay byte-identical). One commit per sample cost ~0.5 ms under load,
 // as much as a fit; one per 50 ms is noise. One Store object is shared by the runner's threads (a
