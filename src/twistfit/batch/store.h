@@ -13,12 +13,18 @@
 // killed at any moment (SIGKILL); only a power loss may drop the last commits.
 // Group commit: Put() adds its row to an open transaction, committed at most kCommitInterval
 // after its first row (by the next Put, or by a background thread when no Put comes), at Flush()
-// and on destruction. So a finished sample is on disk within about 50 ms; a SIGKILL loses at
+// and on destruction. So a finished sample is on disk within about 50 ms (when no Put comes and
+// the background thread is in a checkpoint, after it: a few ms more); a SIGKILL loses at
 // most the rows of the last 50 ms, which a rerun computes again (results are pure functions of
 // the key, so the outputs stay byte-identical). One commit per sample cost ~0.5 ms under load,
 // as much as a fit; one per 50 ms is noise. One Store object is shared by the runner's threads (a
 // mutex serialises the calls); two processes writing one store at once are not supported (SQLite
 // would serialise them, the samples table would not).
+// Checkpoints: the fitting threads never copy the log into the database. Once the log holds
+// kCheckpointPages pages, the background thread does it (a PASSIVE checkpoint on a second
+// connection, outside the mutex: the fits and commits go on meanwhile), so closing the store
+// after a run copies and syncs only the last few pages (it had copied the whole run's log,
+// ~10 MB for 1000 samples, with two fsyncs, on the critical path).
 // Errors: StoreError (an unusable DIR: not SQLite, another schema, a full disk) -> exit 2.
 #pragma once
 
@@ -71,16 +77,25 @@ class Store {
   void BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples);
   std::optional<RunInfo> Info();  // of the last BeginRun; nullopt for a new store
 
-  // Marks sample idx as having the stored result `key` and returns its status; nullopt (and no
-  // change) when there is no such result.
-  std::optional<std::string> AttachIfStored(std::size_t idx, const std::string& key);
-  // Stores a result and attaches it to sample idx (one transaction with its neighbours in time,
-  // committed within kCommitInterval: see Group commit above).
+  // Marks sample idx as having the stored result `key` and returns it (status, SummaryText,
+  // report); nullopt (and no change) when there is no such result.
+  struct Stored {
+    std::string status, summary, report;
+  };
+  std::optional<Stored> AttachIfStored(std::size_t idx, const std::string& key);
+  // Stores a result (summary = SummaryText(r), made by the caller outside the store's lock) and
+  // attaches it to sample idx (one transaction with its neighbours in time, committed within
+  // kCommitInterval: see Group commit above).
   void Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
-           const std::string& command, const std::string& options, const SampleResult& r);
+           const std::string& command, const std::string& options, const SampleResult& r, const std::string& summary);
   // Commits what Put() left open (RunSamples calls it at the end; every reader calls it first).
   void Flush();
   static constexpr std::chrono::milliseconds kCommitInterval{50};
+  static constexpr int kCheckpointPages = 256;  // 1 MB of log
+  // The log keeps growing while commits follow each other (each checkpoint copies only the new
+  // pages, but a log restarts only when nothing is open): at this size the background thread
+  // checkpoints between two transactions, holding the mutex for the last few pages.
+  static constexpr int kRestartPages = 4096;  // 16 MB
 
   // Every sample in manifest order, with its result's text.
   void ForEachSample(const std::function<void(const SampleRow&)>& f);
@@ -96,12 +111,16 @@ class Store {
   void BeginLocked();   // opens the group's transaction unless open (mu_ held); starts the flusher
   void CommitLocked();  // commits the open transaction, if any (mu_ held)
   void Flusher();       // the background thread's loop
+  void Checkpoint();    // a PASSIVE checkpoint on ckpt_db_ (the flusher, mu_ not held)
+  static int WalHook(void* store, sqlite3*, const char*, int pages);  // after each commit (mu_ held)
   struct Statements;
   sqlite3* db_ = nullptr;
   std::unique_ptr<Statements> st_;
   std::string path_;
   std::mutex mu_;
-  bool in_txn_ = false, stop_ = false;
+  bool in_txn_ = false, stop_ = false, checkpoint_wanted_ = false;
+  int wal_pages_ = 0;  // pages in the log after the last commit (WalHook)
+  sqlite3* ckpt_db_ = nullptr;  // the flusher's own connection, for checkpoints
   std::string deferred_error_;  // a commit of the flusher that failed: thrown by the next call
   std::chrono::steady_clock::time_point txn_start_;
   std::condition_variable wake_;
