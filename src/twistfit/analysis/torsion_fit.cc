@@ -37,7 +37,6 @@ TorsionStatus StatusOf(fit::FitStatus s) {
   }
 }
 
-
 double Clamp(double v, double lo, double hi) { return std::min(std::max(v, lo), hi); }
 
 // Deterministic restarts over the identifiable combinations (torsion_fit.h): the slip torque
@@ -119,93 +118,25 @@ const char* ToString(ModelChoice m) { return NameOf<ModelChoice>(kModelChoices, 
 
 const char* ToString(BranchMode m) { return NameOf<BranchMode>(kBranchModes, m).data(); }
 
-TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& o) {
-  if (tests.empty()) throw UsageError("no test to fit");
-  const bool a_given = o.a.fixed || o.a_prior_mean;
-  if (o.hertz && (a_given || o.a.start || o.a_min))
-    throw UsageError("--hertz ties a to the load: do not give --a, --a-sd or --a-bounds with it");
-  if (o.a_prior_sd && !o.a_prior_mean) throw UsageError("--a-sd needs --a (the measured contact radius)");
-  // The data's own consistency (checks.h), then the branches of each test (branches.h).
-  DataCheck check;
-  std::vector<TestSeries> branches;
-  for (const auto& t : tests) {
-    const TorsionTest clean = CleanTest(t, check);
-    branches.push_back(BuildSeries(clean, o.branch, o.window));
-    CheckLoad(clean, branches.back().row, check);
-  }
-  {  // a user's start must lie within the bounds that apply (given or physical defaults)
-    for (const ParameterInfo& info : kParameters) {
-      const ParameterSetting& given = SettingOf(o, info.id);
-      if (!given.start) continue;
-      const Bounds d = info.bounds;
-      const double lo = given.lower.value_or(d.lower), hi = given.upper.value_or(d.upper);
-      if (!(*given.start >= lo && *given.start <= hi))
-        throw UsageError("parameter '" + std::string(info.name) + "': start " + FormatDouble(*given.start) +
-                         " is outside its bounds [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]");
-    }
-  }
+namespace {
 
-  // A held value outside the physical default range may be meant (a rigid plate: G = 1e12 Pa),
-  // but it is said: everything else is fitted given it.
-  std::vector<std::string> held_notes;
-  {
-    for (const ParameterInfo& info : kParameters) {
-      const ParameterSetting& given = SettingOf(o, info.id);
-      const std::string unit = info.unit.empty() ? "" : " " + std::string(info.unit);
-      if (!given.fixed) continue;
-      const Bounds d = info.bounds;
-      if (*given.fixed < d.lower || *given.fixed > d.upper)
-        held_notes.push_back(std::string(info.name) + " is held at " + FormatHuman(*given.fixed) + unit +
-                             ", outside its physical range [" + FormatHuman(d.lower) + ", " + FormatHuman(d.upper) + "]" +
-                             unit + ": the other parameters are fitted given that value");
-    }
-  }
+// What every solve of one FitTorsion call shares: the tests' series, the options, the reference
+// radius of the data starts, the data's noise and the torque-offset plan (built once).
+struct Fitter {
+  const std::vector<TorsionTest>& tests;
+  const TorsionFitOptions& o;
+  const std::vector<TestSeries>& branches;
+  const NoiseProfile& noise;
+  const std::vector<char>& offset_free;
+  bool a_identifiable = false;
+  double a_ref = 0;
+  fit::FitOptions engine;  // the interval check may ask for profile intervals (CheckIntervals)
 
-  const ParameterSetting* set[kParameters.size()];
-  for (std::size_t k = 0; k < kParameters.size(); ++k) set[k] = &SettingOf(o, kParameters[k].id);
-  const bool a_identifiable = a_given || o.hertz.has_value() || o.a.fixed;
-  const double a_ref = o.a_prior_mean ? *o.a_prior_mean
-                       : o.a.fixed   ? *o.a.fixed
-                       : o.a.start   ? *o.a.start
-                       : o.a_min && o.a_max ? std::sqrt(*o.a_min * *o.a_max)
-                                            : 5e-3;
-  double max_omega = 0;
-  for (const auto& b : branches)
-    for (const double w : b.omega) max_omega = std::max(max_omega, std::fabs(w));
-  const bool static_ramp = max_omega == 0;
-
-  TorsionFitResult out;
-  out.warnings = held_notes;
-  for (std::size_t t = 0; t < branches.size(); ++t) {
-    for (auto br : branches[t].branches) {
-      br.test = static_cast<int>(t);
-      out.branches.push_back(br);
-    }
-    out.points_per_test.push_back(branches[t].dbeta.size());
-    for (const auto& w : branches[t].notes) out.warnings.push_back(w);
-  }
-  for (const auto& w : check.warnings) out.warnings.push_back(w);
-
-  // The model-free noise of the data (lack_of_fit.h): the same for every solution judged below
-  // (the restart decisions, the status), so computed once.
-  const NoiseProfile noise = [&] {
-    std::vector<BranchSeries> bs;
-    for (const auto& b : branches) bs.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
-    return ModelFreeNoise(bs);
-  }();
-
-  const OffsetPlan offset_plan = OffsetDetermined(branches, o.torque_offset, out.warnings);
-  const std::vector<char>& offset_free = offset_plan.on;
-
-  // The default physical bounds are enforced by a second solve only when the first, on the
-  // open log scale, leaves them (or fails): finite bounds make Ceres add a projected line
-  // search with an extra Jacobian per iteration (least_squares.h).
-  fit::FitOptions engine = o.engine;  // the interval check below may ask for profile intervals
-  auto run_once = [&](bool viscous, model::Evaluator ev, bool default_bounds, const Restart& rs) {
-    Attempt at;
-    at.layout = Layout(tests.size());
-    Layout& L = at.layout;
+  // The parameters mu, G, eta, a (shared or per test) with their bounds and starts.
+  std::vector<fit::ParameterSpec> BaseSpecs(bool viscous, bool default_bounds, const Restart& rs, Layout& L) const {
     std::vector<fit::ParameterSpec> specs;
+    const ParameterSetting* set[kParameters.size()];
+    for (std::size_t k = 0; k < kParameters.size(); ++k) set[k] = &SettingOf(o, kParameters[k].id);
     const Starts st = DataStarts(branches[0], a_ref, o.hertz);
     const double start_of[4] = {st.mu, st.G, st.eta, st.a};
     for (int k = 0; k < 4; ++k) {
@@ -261,6 +192,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
           if (!per || static_cast<int>(t) == c) L.index[k][t] = idx;
       }
     }
+    return specs;
+  }
+
+  // The nuisance parameters: M* of each Masing branch, the torque zero offsets.
+  void NuisanceSpecs(std::vector<fit::ParameterSpec>& specs, Layout& L) const {
     // M* of every Masing branch is a nuisance parameter (the elastic moment at the turning
     // point): taking it from the first, noisy point would bias the fit.
     for (std::size_t t = 0; t < tests.size(); ++t) {
@@ -275,21 +211,30 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     // The torque zero offset of each test where it is a parameter (OffsetDetermined; a nuisance
     // parameter, linear, scaled to 1 % of the test's largest torque).
     for (std::size_t t = 0; t < tests.size(); ++t) {
-        if (!offset_free[t]) continue;
-        fit::ParameterSpec s;
-        s.name = tests.size() > 1 ? "torque_offset_" + std::to_string(t + 1) : "torque_offset";
-        double top = 0;
-        for (const double y : branches[t].torque) top = std::max(top, std::fabs(y));
-        s.scale = std::max(0.01 * top, 1e-300);
-        s.fixed = o.torque_offset == TorsionFitOptions::Offset::kFixed;
-        // Free: the mean torque at rest where there is a rest (the model is 0 there), else 0.
-        const std::size_t rest = RestPointsAtStart(branches[t]);
-        double rest_mean = 0;
-        for (std::size_t i = 0; i < rest; ++i) rest_mean += branches[t].torque[i] / static_cast<double>(rest);
-        s.start = s.fixed ? o.torque_offset_value : rest_mean;
-        L.offset[t] = static_cast<int>(specs.size());
-        specs.push_back(s);
-      }
+      if (!offset_free[t]) continue;
+      fit::ParameterSpec s;
+      s.name = tests.size() > 1 ? "torque_offset_" + std::to_string(t + 1) : "torque_offset";
+      double top = 0;
+      for (const double y : branches[t].torque) top = std::max(top, std::fabs(y));
+      s.scale = std::max(0.01 * top, 1e-300);
+      s.fixed = o.torque_offset == TorsionFitOptions::Offset::kFixed;
+      // Free: the mean torque at rest where there is a rest (the model is 0 there), else 0.
+      const std::size_t rest = RestPointsAtStart(branches[t]);
+      double rest_mean = 0;
+      for (std::size_t i = 0; i < rest; ++i) rest_mean += branches[t].torque[i] / static_cast<double>(rest);
+      s.start = s.fixed ? o.torque_offset_value : rest_mean;
+      L.offset[t] = static_cast<int>(specs.size());
+      specs.push_back(s);
+    }
+  }
+
+  // One solve (the default physical bounds enforced or not, from one restart).
+  Attempt Once(bool viscous, model::Evaluator ev, bool default_bounds, const Restart& rs) const {
+    Attempt at;
+    at.layout = Layout(tests.size());
+    Layout& L = at.layout;
+    std::vector<fit::ParameterSpec> specs = BaseSpecs(viscous, default_bounds, rs, L);
+    NuisanceSpecs(specs, L);
     for (const auto& s : specs) L.names.push_back(s.name);
     fit::Problem prob;
     prob.parameters = specs;
@@ -309,9 +254,13 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     // Fixed user values outside the bounds are the engine's to report.
     at.res = fit::Fit(prob, engine);
     return at;
-  };
-  auto run_bounded = [&](bool viscous, model::Evaluator ev, const Restart& rs) {
-    Attempt at = run_once(viscous, ev, false, rs);
+  }
+
+  // The default physical bounds are enforced by a second solve only when the first, on the
+  // open log scale, leaves them (or fails): finite bounds make Ceres add a projected line
+  // search with an extra Jacobian per iteration (least_squares.h).
+  Attempt Bounded(bool viscous, model::Evaluator ev, const Restart& rs) const {
+    Attempt at = Once(viscous, ev, false, rs);
     bool inside = at.res.usable();
     for (std::size_t j = 0; inside && j < at.res.parameters.size(); ++j) {
       const std::string& name = at.res.parameters[j].name;
@@ -322,20 +271,21 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       inside = at.res.parameters[j].status == fit::ParameterStatus::kFixed || (v >= d.lower && v <= d.upper);
     }
     if (inside || at.res.status == fit::FitStatus::kInvalidProblem) return at;
-    return run_once(viscous, ev, true, rs);
-  };
+    return Once(viscous, ev, true, rs);
+  }
+
   // The start from the data first; only a fit that looks wrong (not converged, a parameter at a
   // bound, a misfit beyond the noise) is repeated from the deterministic restarts, and the
   // lowest SSE wins. A good fit costs nothing extra.
-  auto run = [&](bool viscous, model::Evaluator ev) {
-    Attempt best = run_bounded(viscous, ev, Restart{});
+  Attempt Run(bool viscous, model::Evaluator ev) const {
+    Attempt best = Bounded(viscous, ev, Restart{});
     // A viscous jump of a fifth of the plateau or more makes the initial slope, hence G's start,
     // unreliable (the viscous moment decays as the elastic one rises): restart there too.
     const bool big_jump = viscous && DataStarts(branches[0], a_ref, o.hertz).jump_share > 0.2;
     if (best.res.status == fit::FitStatus::kInvalidProblem || (!big_jump && !Suspicious(best, noise))) return best;
     for (const Restart& rs : kRestarts) {
       if (!viscous && rs.tau != 1) continue;
-      Attempt at = run_bounded(viscous, ev, rs);
+      Attempt at = Bounded(viscous, ev, rs);
       ++best.restarts;
       if (Better(at, best)) {
         at.restarts = best.restarts;
@@ -344,12 +294,53 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       }
     }
     return best;
-  };
+  }
 
-  const model::Evaluator ev = o.evaluator.value_or(model::Evaluator::kFast);
+  // The model's torque at the attempt's parameters, point by point.
+  std::vector<double> Predictions(const Attempt& at, model::Evaluator e) const {
+    Evaluation eval{&branches, &at.layout, o.hertz, e};
+    std::vector<double> r(static_cast<std::size_t>(at.res.n));
+    std::vector<double> th;
+    for (const auto& p : at.res.parameters) th.push_back(p.value);
+    eval.Eval(th.data(), r.data(), nullptr, r.size());
+    return r;
+  }
+};
+
+// The options' own consistency (usage errors: a start outside the bounds that apply, Hertz with
+// a given radius) and a note for each held value outside the physical default range (a rigid
+// plate, G = 1e12 Pa, may be meant: it is said, and everything else is fitted given it).
+std::vector<std::string> CheckOptions(const TorsionFitOptions& o) {
+  const bool a_given = o.a.fixed || o.a_prior_mean;
+  if (o.hertz && (a_given || o.a.start || o.a_min))
+    throw UsageError("--hertz ties a to the load: do not give --a, --a-sd or --a-bounds with it");
+  if (o.a_prior_sd && !o.a_prior_mean) throw UsageError("--a-sd needs --a (the measured contact radius)");
+  std::vector<std::string> held_notes;
+  for (const ParameterInfo& info : kParameters) {
+    const ParameterSetting& given = SettingOf(o, info.id);
+    const Bounds d = info.bounds;
+    if (given.start) {  // within the bounds that apply (given or physical defaults)
+      const double lo = given.lower.value_or(d.lower), hi = given.upper.value_or(d.upper);
+      if (!(*given.start >= lo && *given.start <= hi))
+        throw UsageError("parameter '" + std::string(info.name) + "': start " + FormatDouble(*given.start) +
+                         " is outside its bounds [" + FormatDouble(lo) + ", " + FormatDouble(hi) + "]");
+    }
+    const std::string unit = info.unit.empty() ? "" : " " + std::string(info.unit);
+    if (given.fixed && (*given.fixed < d.lower || *given.fixed > d.upper))
+      held_notes.push_back(std::string(info.name) + " is held at " + FormatHuman(*given.fixed) + unit +
+                           ", outside its physical range [" + FormatHuman(d.lower) + ", " + FormatHuman(d.upper) + "]" +
+                           unit + ": the other parameters are fitted given that value");
+  }
+  return held_notes;
+}
+
+// The model (elastic or viscoelastic; forced, or chosen by AICc and by what dropping eta would
+// move, MovedBeyondInterval): its fit, with out.model_name and out.model_reason set.
+Attempt ChooseModel(const Fitter& f, model::Evaluator ev, bool static_ramp, TorsionFitResult& out) {
+  const TorsionFitOptions& o = f.o;
   Attempt chosen;
   if (o.model == ModelChoice::kElastic || (o.model == ModelChoice::kAuto && static_ramp)) {
-    chosen = run(false, ev);
+    chosen = f.Run(false, ev);
     out.model_name = "elastic";
     out.model_reason = o.model == ModelChoice::kElastic
                            ? "forced by --model elastic"
@@ -357,11 +348,11 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     if (static_ramp && o.model == ModelChoice::kAuto)
       out.warnings.push_back("eta is not determined: the twist rate is zero at every point (static ramp)");
   } else if (o.model == ModelChoice::kViscoelastic) {
-    chosen = run(true, ev);
+    chosen = f.Run(true, ev);
     out.model_name = "viscoelastic";
     out.model_reason = "forced by --model viscoelastic";
   } else {
-    Attempt el = run(false, ev), ve = run(true, ev);
+    Attempt el = f.Run(false, ev), ve = f.Run(true, ev);
     const bool ve_ok = ve.res.usable() || ve.res.status == fit::FitStatus::kNotIdentifiable;
     const double d = el.res.aicc && ve.res.aicc ? *el.res.aicc - *ve.res.aicc : 0;
     const std::string moved = ve_ok ? MovedBeyondInterval(ve, el) : "";
@@ -382,90 +373,54 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                              : "the viscoelastic fit did not converge";
     }
   }
-  // eta dropped by the model choice is not measured: reported as not determined, not as 0.
-  if (out.model_name == "elastic") {
-    const std::string why = o.model == ModelChoice::kElastic ? "the elastic model was forced (--model elastic)"
-                            : static_ramp                    ? "the twist rate is zero at every point (static ramp)"
-                                                             : "dropped by the model choice (" + out.model_reason + ")";
-    for (const auto& name : chosen.layout.names)
-      if (BaseName(name) == "eta") out.not_determined.push_back({name, why, false});
-  }
-  out.model_reason += offset_plan.note;
-  if (o.torque_offset == TorsionFitOptions::Offset::kFixed)
-    out.model_reason += "; torque zero offset held at " + FormatHuman(o.torque_offset_value) + " N.m (--torque-offset)";
-  out.evaluator = ev;
+  return chosen;
+}
 
-  // The series where it is as good as the exact curve (only when the user did not choose).
-  auto predictions = [&](const Attempt& at, model::Evaluator e) {
-    Evaluation eval{&branches, &at.layout, o.hertz, e};
-    std::vector<double> r(static_cast<std::size_t>(at.res.n));
-    std::vector<double> th;
-    for (const auto& p : at.res.parameters) th.push_back(p.value);
-    eval.Eval(th.data(), r.data(), nullptr, r.size());
-    return r;
-  };
-  if (!o.evaluator && chosen.res.usable()) {
-    // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
-    const bool valid = SummarizeTwists(chosen, branches, o.hertz).beyond_series == 0;  // none beyond
-    double dev = 0;
-    if (valid) {
-      const auto rf = predictions(chosen, model::Evaluator::kFast);
-      const auto rs = predictions(chosen, model::Evaluator::kSeries);
-      for (std::size_t i = 0; i < rf.size(); ++i) dev = std::max(dev, std::fabs(rf[i] - rs[i]));
+// The series where it is as good as the exact curve (only when the user did not choose).
+void ChooseEvaluator(const Fitter& f, Attempt& chosen, TorsionFitResult& out) {
+  const TorsionFitOptions& o = f.o;
+  if (o.evaluator || !chosen.res.usable()) return;
+  // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
+  const bool valid = SummarizeTwists(chosen, f.branches, o.hertz).beyond_series == 0;  // none beyond
+  double dev = 0;
+  if (valid) {
+    const auto rf = f.Predictions(chosen, model::Evaluator::kFast);
+    const auto rs = f.Predictions(chosen, model::Evaluator::kSeries);
+    for (std::size_t i = 0; i < rf.size(); ++i) dev = std::max(dev, std::fabs(rf[i] - rs[i]));
+  }
+  if (valid && dev < 0.1 * chosen.res.sigma) {
+    Attempt s = f.Run(out.model_name == "viscoelastic", model::Evaluator::kSeries);
+    if (s.res.usable()) {
+      chosen = std::move(s);
+      out.evaluator = model::Evaluator::kSeries;
+      out.model_reason += "; the two-term series deviates from the exact curve by at most " + FormatDouble(dev) +
+                          " N.m (< sigma/10) and every point is within its validity: series used";
     }
-    if (valid && dev < 0.1 * chosen.res.sigma) {
-      Attempt s = run(out.model_name == "viscoelastic", model::Evaluator::kSeries);
-      if (s.res.usable()) {
-        chosen = std::move(s);
-        out.evaluator = model::Evaluator::kSeries;
-        out.model_reason += "; the two-term series deviates from the exact curve by at most " + FormatDouble(dev) +
-                            " N.m (< sigma/10) and every point is within its validity: series used";
-      }
-    } else {
-      out.model_reason += valid ? "; exact curve (fast evaluator): the two-term series would deviate by " +
-                                      FormatDouble(dev) + " N.m (>= sigma/10)"
-                                : "; exact curve (fast evaluator): the data go beyond the series' validity (x > 33/128)";
+  } else {
+    out.model_reason += valid ? "; exact curve (fast evaluator): the two-term series would deviate by " +
+                                    FormatDouble(dev) + " N.m (>= sigma/10)"
+                              : "; exact curve (fast evaluator): the data go beyond the series' validity (x > 33/128)";
+  }
+}
+
+// Fitted curve for plots: observation minus residual (the engine keeps the residuals).
+void FittedCurve(const Fitter& f, const Attempt& chosen, TorsionFitResult& out) {
+  const bool kept = out.core.residuals.size() == static_cast<std::size_t>(out.core.n);
+  const std::vector<double> recomputed = kept ? std::vector<double>{} : f.Predictions(chosen, out.evaluator);
+  const std::vector<double>& r = kept ? out.core.residuals : recomputed;
+  for (auto* v : {&out.fitted_beta, &out.fitted_torque, &out.fitted}) v->reserve(r.size());
+  std::size_t row = 0;
+  for (const auto& b : f.branches)
+    for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
+      out.fitted_beta.push_back(b.beta[i]);
+      out.fitted_torque.push_back(b.torque[i]);
+      out.fitted.push_back(b.torque[i] - r[row]);
     }
-  }
+}
 
-  const bool near_stick = chosen.res.usable() && SummarizeTwists(chosen, branches, o.hertz).x_max < kSlipReachedX;
-  CheckIntervals(o, branches, near_stick, [&](bool profile) {
-    engine.interval_method = profile ? fit::IntervalMethod::kProfile : o.engine.interval_method;
-    return run(out.model_name == "viscoelastic", out.evaluator);
-  }, chosen, out);
-
-  out.core = chosen.res;  // a copy: `chosen` is still used below
-  out.restarts = chosen.restarts;
-  if (chosen.restarts > 0)
-    out.model_reason += "; the fit from the data start looked wrong (not converged, at a bound or a misfit), so it was repeated from " +
-                        std::to_string(chosen.restarts) + " deterministic restarts: " +
-                        (chosen.restarted_from >= 0 ? "restart " + std::to_string(chosen.restarted_from + 1) + " reached a lower SSE"
-                                                    : std::string("none reached a lower SSE"));
-  out.status = StatusOf(out.core.status);
-  for (const auto& w : out.core.warnings) out.warnings.push_back(w);
-  // Nothing was solved: no parameters to derive anything from.
-  if (out.core.parameters.size() != chosen.layout.names.size()) {
-    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInvalid;
-    return out;
-  }
-
-  // Fitted curve for plots: observation minus residual (the engine keeps the residuals).
-  {
-    const bool kept = out.core.residuals.size() == static_cast<std::size_t>(out.core.n);
-    const std::vector<double> recomputed = kept ? std::vector<double>{} : predictions(chosen, out.evaluator);
-    const std::vector<double>& r = kept ? out.core.residuals : recomputed;
-    for (auto* v : {&out.fitted_beta, &out.fitted_torque, &out.fitted}) v->reserve(r.size());
-    std::size_t row = 0;
-    for (const auto& b : branches)
-      for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
-        out.fitted_beta.push_back(b.beta[i]);
-        out.fitted_torque.push_back(b.torque[i]);
-        out.fitted.push_back(b.torque[i] - r[row]);
-      }
-  }
-
-  // Derived quantities (derived.h): at the mean normal force of the points used, and per test
-  // (at that test's mean force) when a parameter is estimated per test.
+// Derived quantities (derived.h): at the mean normal force of the points used, and per test
+// (at that test's mean force) when a parameter is estimated per test.
+void Derive(const std::vector<TestSeries>& branches, const Attempt& chosen, const TorsionFitOptions& o, TorsionFitResult& out) {
   const bool elastic = out.model_name == "elastic";
   std::vector<double> P_test(branches.size(), 0.0);
   double P_sum = 0;
@@ -493,6 +448,159 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     for (DerivedQuantity* q : {&out.torque_max, &out.stiffness0, &out.time_constant})
       q->note = (q->note.empty() ? "" : q->note + "; ") + "test 1's parameters at the mean P of all tests: each test's own in derived.per_test";
   }
+}
+
+// The seed's route forced (--evaluator lubkin) against the exact curve (below).
+// A forced evaluator off the exact curve is the root cause of what the honest-interval rules
+// see (a lubkin fit's G 95 % low leaves it undetermined): outside_validity wins over their
+// not_identifiable.
+// The seed's route forced (--evaluator lubkin) is judged against the exact curve: at the
+// solution, by the sigma/10 rule of the series choice above, and by the exact curve's own fit,
+// whose SSE must not be lower by more than the 95 % profile threshold t^2 s^2 (lubkin's Newton
+// fails beyond x ~ 1.2, so its solver can end at the edge of that domain, not at a minimum).
+// Found by the fit-method study (issue 13; tests/analysis/test_fit_methods_regressions.cc): a
+// lubkin fit came out `ok` with G 95 % low, where lubkin agrees with the exact curve.
+void JudgeLubkin(const Fitter& f, const Attempt& chosen, TorsionFitResult& out) {
+  if (f.o.evaluator != model::Evaluator::kLubkin) return;
+  const auto rl = f.Predictions(chosen, model::Evaluator::kLubkin);
+  const auto rf = f.Predictions(chosen, model::Evaluator::kFast);
+  std::size_t off = 0;
+  double dev = 0;
+  for (std::size_t i = 0; i < rl.size(); ++i) {
+    const double d = std::fabs(rl[i] - rf[i]);
+    off += !(d < 0.1 * out.core.sigma);
+    dev = std::isfinite(d) ? std::max(dev, d) : INFINITY;
+  }
+  const Attempt exact = f.Run(out.model_name == "viscoelastic", model::Evaluator::kFast);
+  const double gain = exact.res.usable() ? out.core.sse - exact.res.sse : 0;
+  const double threshold = out.core.t_quantile * out.core.t_quantile * out.core.s2;
+  if (off > 0)
+    out.warnings.push_back("the lubkin evaluator (the seed's Eqs. 10 + 12) deviates from the exact curve by up to " +
+                           FormatDouble(dev) + " N.m (>= sigma/10) at " + std::to_string(off) + " of " +
+                           std::to_string(rl.size()) + " points at the fitted parameters: use --evaluator fast");
+  if (gain > threshold)
+    out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
+                           "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
+                           FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
+  if ((off > 0 || gain > threshold) && (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable))
+    out.status = TorsionStatus::kOutsideValidity;
+  }
+
+// Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
+void JudgeUnknownRadius(const Fitter& f, const Attempt& chosen, TorsionFitResult& out) {
+  const TorsionFitOptions& o = f.o;
+  const double a_ref = f.a_ref;
+  if (f.a_identifiable || out.core.status == fit::FitStatus::kInvalidProblem ||
+      out.core.status == fit::FitStatus::kEvaluationFailed)
+    return;
+  out.a_reference = a_ref;
+  if (out.core.status == fit::FitStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
+  out.warnings.push_back(
+      "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
+      "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "
+      "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz with E* from an independent compression "
+      "test (--hertz R=35mm,Estar=5MPa; nu= instead leaves mu and G confounded). The fit was "
+      "made at a = " + FormatHuman(a_ref) + " m.");
+  if (o.a_min && o.a_max) {
+    const double lo = *o.a_min, hi = *o.a_max;
+    const auto value = [&](int k) { return out.core.parameters[chosen.layout.index[k][0]].value; };
+    const double mu = value(0), G = value(1), eta = value(2);
+    auto cube = [](double v) { return v * v * v; };
+    out.ranges.push_back({"mu", mu * a_ref / hi, mu * a_ref / lo});
+    out.ranges.push_back({"G", G * cube(a_ref / hi), G * cube(a_ref / lo)});
+    if (out.model_name == "viscoelastic") out.ranges.push_back({"eta", eta * cube(a_ref / hi), eta * cube(a_ref / lo)});
+    out.ranges.push_back({"a", lo, hi});
+  }
+}
+
+}  // namespace
+
+TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const TorsionFitOptions& o) {
+  if (tests.empty()) throw UsageError("no test to fit");
+  TorsionFitResult out;
+  out.warnings = CheckOptions(o);
+  // The data's own consistency (checks.h), then the branches of each test (branches.h).
+  DataCheck check;
+  std::vector<TestSeries> branches;
+  for (const auto& t : tests) {
+    const TorsionTest clean = CleanTest(t, check);
+    branches.push_back(BuildSeries(clean, o.branch, o.window));
+    CheckLoad(clean, branches.back().row, check);
+  }
+  const bool a_identifiable = o.a.fixed || o.a_prior_mean || o.hertz.has_value();
+  const double a_ref = o.a_prior_mean ? *o.a_prior_mean
+                       : o.a.fixed   ? *o.a.fixed
+                       : o.a.start   ? *o.a.start
+                       : o.a_min && o.a_max ? std::sqrt(*o.a_min * *o.a_max)
+                                            : 5e-3;
+  double max_omega = 0;
+  for (const auto& b : branches)
+    for (const double w : b.omega) max_omega = std::max(max_omega, std::fabs(w));
+  const bool static_ramp = max_omega == 0;
+
+  for (std::size_t t = 0; t < branches.size(); ++t) {
+    for (auto br : branches[t].branches) {
+      br.test = static_cast<int>(t);
+      out.branches.push_back(br);
+    }
+    out.points_per_test.push_back(branches[t].dbeta.size());
+    for (const auto& w : branches[t].notes) out.warnings.push_back(w);
+  }
+  for (const auto& w : check.warnings) out.warnings.push_back(w);
+
+  // The model-free noise of the data (lack_of_fit.h): the same for every solution judged below
+  // (the restart decisions, the status), so computed once.
+  const NoiseProfile noise = [&] {
+    std::vector<BranchSeries> bs;
+    for (const auto& b : branches) bs.push_back({b.beta.data(), b.torque.data(), b.beta.size()});
+    return ModelFreeNoise(bs);
+  }();
+
+  const OffsetPlan offset_plan = OffsetDetermined(branches, o.torque_offset, out.warnings);
+  const std::vector<char>& offset_free = offset_plan.on;
+
+  Fitter fitter{tests, o, branches, noise, offset_free, a_identifiable, a_ref, o.engine};
+
+  const model::Evaluator ev = o.evaluator.value_or(model::Evaluator::kFast);
+  Attempt chosen = ChooseModel(fitter, ev, static_ramp, out);
+  // eta dropped by the model choice is not measured: reported as not determined, not as 0.
+  if (out.model_name == "elastic") {
+    const std::string why = o.model == ModelChoice::kElastic ? "the elastic model was forced (--model elastic)"
+                            : static_ramp                    ? "the twist rate is zero at every point (static ramp)"
+                                                             : "dropped by the model choice (" + out.model_reason + ")";
+    for (const auto& name : chosen.layout.names)
+      if (BaseName(name) == "eta") out.not_determined.push_back({name, why, false});
+  }
+  out.model_reason += offset_plan.note;
+  if (o.torque_offset == TorsionFitOptions::Offset::kFixed)
+    out.model_reason += "; torque zero offset held at " + FormatHuman(o.torque_offset_value) + " N.m (--torque-offset)";
+  out.evaluator = ev;
+
+  ChooseEvaluator(fitter, chosen, out);
+
+  const bool near_stick = chosen.res.usable() && SummarizeTwists(chosen, branches, o.hertz).x_max < kSlipReachedX;
+  CheckIntervals(o, branches, near_stick, [&](bool profile) {
+    fitter.engine.interval_method = profile ? fit::IntervalMethod::kProfile : o.engine.interval_method;
+    return fitter.Run(out.model_name == "viscoelastic", out.evaluator);
+  }, chosen, out);
+
+  out.core = chosen.res;  // a copy: `chosen` is still used below
+  out.restarts = chosen.restarts;
+  if (chosen.restarts > 0)
+    out.model_reason += "; the fit from the data start looked wrong (not converged, at a bound or a misfit), so it was repeated from " +
+                        std::to_string(chosen.restarts) + " deterministic restarts: " +
+                        (chosen.restarted_from >= 0 ? "restart " + std::to_string(chosen.restarted_from + 1) + " reached a lower SSE"
+                                                    : std::string("none reached a lower SSE"));
+  out.status = StatusOf(out.core.status);
+  for (const auto& w : out.core.warnings) out.warnings.push_back(w);
+  // Nothing was solved: no parameters to derive anything from.
+  if (out.core.parameters.size() != chosen.layout.names.size()) {
+    if (out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInvalid;
+    return out;
+  }
+
+  FittedCurve(fitter, chosen, out);
+  Derive(branches, chosen, o, out);
 
   const TwistSummary twists = SummarizeTwists(chosen, branches, o.hertz);
   JudgeResult(twists, branches, noise, out);
@@ -506,62 +614,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
       if (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable) out.status = TorsionStatus::kOutsideValidity;
     }
   }
-  // A forced evaluator off the exact curve is the root cause of what the honest-interval rules
-  // see (a lubkin fit's G 95 % low leaves it undetermined): outside_validity wins over their
-  // not_identifiable.
-  // The seed's route forced (--evaluator lubkin) is judged against the exact curve: at the
-  // solution, by the sigma/10 rule of the series choice above, and by the exact curve's own fit,
-  // whose SSE must not be lower by more than the 95 % profile threshold t^2 s^2 (lubkin's Newton
-  // fails beyond x ~ 1.2, so its solver can end at the edge of that domain, not at a minimum).
-  // Found by the fit-method study (issue 13; tests/analysis/test_fit_methods_regressions.cc): a
-  // lubkin fit came out `ok` with G 95 % low, where lubkin agrees with the exact curve.
-  if (o.evaluator == model::Evaluator::kLubkin) {
-    const auto rl = predictions(chosen, model::Evaluator::kLubkin);
-    const auto rf = predictions(chosen, model::Evaluator::kFast);
-    std::size_t off = 0;
-    double dev = 0;
-    for (std::size_t i = 0; i < rl.size(); ++i) {
-      const double d = std::fabs(rl[i] - rf[i]);
-      off += !(d < 0.1 * out.core.sigma);
-      dev = std::isfinite(d) ? std::max(dev, d) : INFINITY;
-    }
-    const Attempt exact = run(out.model_name == "viscoelastic", model::Evaluator::kFast);
-    const double gain = exact.res.usable() ? out.core.sse - exact.res.sse : 0;
-    const double threshold = out.core.t_quantile * out.core.t_quantile * out.core.s2;
-    if (off > 0)
-      out.warnings.push_back("the lubkin evaluator (the seed's Eqs. 10 + 12) deviates from the exact curve by up to " +
-                             FormatDouble(dev) + " N.m (>= sigma/10) at " + std::to_string(off) + " of " +
-                             std::to_string(rl.size()) + " points at the fitted parameters: use --evaluator fast");
-    if (gain > threshold)
-      out.warnings.push_back("the lubkin evaluator's fit is not the least-squares fit of the exact curve: --evaluator fast "
-                             "reaches an SSE lower by " + FormatDouble(gain) + " (the 95 % threshold is " +
-                             FormatDouble(threshold) + "); its Newton solve fails beyond x ~ 1.2, where the solver stopped");
-    if ((off > 0 || gain > threshold) && (out.status == TorsionStatus::kOk || out.status == TorsionStatus::kNotIdentifiable))
-      out.status = TorsionStatus::kOutsideValidity;
-  }
-
-  // Not identifiable: mu, G, eta are known only along the family (mu/l, G/l^3, eta/l^3, l a).
-  if (!a_identifiable && out.core.status != fit::FitStatus::kInvalidProblem &&
-      out.core.status != fit::FitStatus::kEvaluationFailed) {
-    out.a_reference = a_ref;
-    if (out.core.status == fit::FitStatus::kOk) out.status = TorsionStatus::kNotIdentifiable;
-    out.warnings.push_back(
-        "mu, G and eta are not identifiable from this data: only mu*a (torque_max), G*a^3 (stiffness0) and "
-        "eta/G (time_constant) are determined. Give the contact radius: a measured value (--a 5.6mm, with its "
-        "uncertainty --a-sd 0.3mm), a range (--a-bounds 4mm:7mm) or Hertz with E* from an independent compression "
-        "test (--hertz R=35mm,Estar=5MPa; nu= instead leaves mu and G confounded). The fit was "
-        "made at a = " + FormatHuman(a_ref) + " m.");
-    if (o.a_min && o.a_max) {
-      const double lo = *o.a_min, hi = *o.a_max;
-      const auto value = [&](int k) { return out.core.parameters[chosen.layout.index[k][0]].value; };
-      const double mu = value(0), G = value(1), eta = value(2);
-      auto cube = [](double v) { return v * v * v; };
-      out.ranges.push_back({"mu", mu * a_ref / hi, mu * a_ref / lo});
-      out.ranges.push_back({"G", G * cube(a_ref / hi), G * cube(a_ref / lo)});
-      if (out.model_name == "viscoelastic") out.ranges.push_back({"eta", eta * cube(a_ref / hi), eta * cube(a_ref / lo)});
-      out.ranges.push_back({"a", lo, hi});
-    }
-  }
+  JudgeLubkin(fitter, chosen, out);
+  JudgeUnknownRadius(fitter, chosen, out);
   JudgeHertz(o, branches, chosen.layout, out);
   return out;
 }
