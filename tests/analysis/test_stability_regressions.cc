@@ -295,7 +295,7 @@ TEST(StabilityRegression, CoulombStepIsNotOk) {
 }
 
 // §5: data barely leaving stick (x_max 0.01): mu 5-8x low with a tight interval, no warning.
-// Protects the profile intervals near stick and JudgeStickMu (torsion_fit.cc): an ok fit's
+// Protects the profile intervals near stick and JudgeStickMu (torsion_judge.cc): an ok fit's
 // interval holds mu, or mu is not determined (status not ok).
 TEST(StabilityRegression, NearStickIsHonest) {
   for (unsigned seed : {3052027769u, 3455312296u, 511361082u})
@@ -303,7 +303,7 @@ TEST(StabilityRegression, NearStickIsHonest) {
 }
 
 // §5: a quarter oscillation of 10 points: G 2.5-3.5x low, interval missing by far. Protects
-// kMinPointsPerParameter and the failed-profile rule (torsion_fit.cc).
+// kMinPointsPerParameter and the failed-profile rule (torsion_judge.cc).
 TEST(StabilityRegression, FewPointsAreHonest) {
   for (unsigned seed : {2633494381u, 664125913u, 45773527u})
     ExpectHonest(QuarterScene(Base(seed), 4.75, 1.0, 10), "quarter osc. 10 points seed " + std::to_string(seed));
@@ -312,7 +312,7 @@ TEST(StabilityRegression, FewPointsAreHonest) {
 // §2 (fixed in 1aecba6): a ramp at omega 3.6 rad/s recorded with its rest before the twist
 // ended in a local minimum (G -97 %, ok, tight interval, 60/60 fits of the map): the data start
 // took the points at rest as part of the curve, so the viscous jump share was wrong and no
-// restart ran. Protects DataStarts' skipping of the rest points: the fit is ok and right.
+// restart ran. Protects DataStarts' (torsion_starts.cc) skipping of the rest points: the fit is ok and right.
 TEST(StabilityRegression, ViscousJumpWithRestFindsTheTruth) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     const auto r = ExpectHonest(RampScene(Rest(Base(seed)), 4.75, 3.6, 300), "ramp omega 3.6 with rest seed " + std::to_string(seed));
