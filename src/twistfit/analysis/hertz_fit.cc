@@ -7,7 +7,8 @@
 #include <optional>
 #include <string>
 
-#include <Eigen/Dense>
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include "twistfit/analysis/derived.h"
 #include "twistfit/analysis/parameters.h"
@@ -86,19 +87,19 @@ std::optional<fit::FitResult> HeldAtG(const TorsionFitOptions& o, const std::vec
   for (std::size_t j = 0; j < p; ++j) th[j] = core.parameters[j].value;
   const Evaluation eval{&branches, &layout, o.hertz, ev};
   if (free.empty() || n == 0 || !eval.Eval(th.data(), r.data(), J.data(), n)) return std::nullopt;
-  // (J_F^T J_F)^-1 from the SVD of the column-equilibrated J_F D (as the engine's covariance,
-  // least_squares.h): D V S^-2 V^T D; none when a column or a direction vanishes.
+  // (J_F^T J_F)^-1 = D (D J_F^T J_F D)^-1 D with D = diag(1/||J_j||): the equilibrated normal
+  // matrix (unit diagonal, a handful of columns) by LDL^T; none when a column vanishes or the
+  // matrix is numerically singular. (Eigen's JacobiSVD here cost 16 s of compile time a build.)
   const std::size_t m = free.size();
   Eigen::MatrixXd Jf(n, m);
   for (std::size_t a = 0; a < m; ++a) Jf.col(Eigen::Index(a)) = Eigen::Map<const Eigen::VectorXd>(J.data() + free[a] * n, Eigen::Index(n));
   const Eigen::VectorXd norm = Jf.colwise().norm().transpose();
   if (!(norm.minCoeff() > 0)) return std::nullopt;
   const Eigen::VectorXd d = norm.cwiseInverse();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jf * d.asDiagonal(), Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  if (!(sv.minCoeff() > sv.maxCoeff() * 1e-12)) return std::nullopt;
-  const Eigen::MatrixXd DV = d.asDiagonal() * svd.matrixV();
-  const Eigen::MatrixXd inv = DV * sv.cwiseAbs2().cwiseInverse().asDiagonal() * DV.transpose();
+  const Eigen::MatrixXd A = d.asDiagonal() * (Jf.transpose() * Jf) * d.asDiagonal();
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-14 * ldlt.vectorD().maxCoeff())) return std::nullopt;
+  const Eigen::MatrixXd inv = d.asDiagonal() * ldlt.solve(Eigen::MatrixXd::Identity(Eigen::Index(m), Eigen::Index(m))) * d.asDiagonal();
   const double scale = core.residual_diagnostics.covariance_inflation * core.s2;
   held.covariance.assign(p * p, 0.0);
   for (std::size_t a = 0; a < m; ++a)
