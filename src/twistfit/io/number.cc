@@ -108,13 +108,7 @@ bool FastDecimal(const char* p, const char* e, double* out) {
     k += eneg ? -x : x;
   }
   if (m > (std::uint64_t{1} << 53)) return false;
-  double v = static_cast<double>(m);
-  if (m != 0) {
-    if (k < -22 || k > 22) return false;
-    v = k < 0 ? v / kPow10[-k] : v * kPow10[k];
-  }
-  *out = neg ? -v : v;
-  return true;
+  return ScaleExact(m, k, neg, out);
 }
 
 

@@ -52,6 +52,18 @@ constexpr std::uint64_t kHigh = 0x8080808080808080ull;
 // (y | 0x80) - 10 keeps the high bit exactly then (no borrow crosses bytes), or y's own is set.
 [[gnu::always_inline]] inline std::uint64_t NonDigits(std::uint64_t y) { return (((y | kHigh) - 0x0A0A0A0A0A0A0A0Aull) | y) & kHigh; }
 
+// Clinger's step: (neg ? -1 : 1) m 10^k for m <= 2^53 (an exact double) and |k| <= 22 (10^|k|
+// exact) in one correctly rounded IEEE operation; false outside that range (m = 0: any k).
+[[gnu::always_inline]] inline bool ScaleExact(std::uint64_t m, long k, bool neg, double* out) {
+  double v = static_cast<double>(m);
+  if (m != 0) {
+    if (k < -22 || k > 22) return false;
+    v = k < 0 ? v / kPow10[-k] : v * kPow10[k];
+  }
+  *out = neg ? -v : v;
+  return true;
+}
+
 // Clinger's fast path for any plain decimal cell (number.cc; FastDecimal's contract there).
 bool FastDecimal(const char* p, const char* e, double* out);
 
@@ -97,13 +109,7 @@ bool FastDecimal(const char* p, const char* e, double* out);
     }
     k += eneg ? -x : x;
   }
-  double v = static_cast<double>(m);
-  if (m != 0) {
-    if (k < -22 || k > 22) return false;
-    v = k < 0 ? v / kPow10[-k] : v * kPow10[k];
-  }
-  *out = neg ? -v : v;
-  return true;
+  return ScaleExact(m, k, neg, out);
 }
 
 
