@@ -45,6 +45,18 @@ TEST(FormatHuman, SixSignificantDigitsAndAShortExponent) {
   EXPECT_EQ(FormatHuman(-std::numeric_limits<double>::infinity()), "-inf");
 }
 
+// printf's %.*g ([C11 7.21.6.1]: d significant digits, trailing zeros dropped, the exponent as
+// e+XX when it is < -4 or >= d): the short numbers of notes, tables and plot labels.
+TEST(FormatSignificant, IsPrintfG) {
+  EXPECT_EQ(FormatSignificant(1234567.0, 4), "1.235e+06");
+  EXPECT_EQ(FormatSignificant(20.0367, 4), "20.04");
+  EXPECT_EQ(FormatSignificant(0.000123456, 3), "0.000123");
+  EXPECT_EQ(FormatSignificant(0.0000123456, 3), "1.23e-05");
+  EXPECT_EQ(FormatSignificant(-0.5, 4), "-0.5");
+  EXPECT_EQ(FormatSignificant(3.42e6, 6), "3.42e+06");
+  EXPECT_EQ(FormatSignificant(6658, 4), "6658");
+}
+
 TEST(FormatDouble, StaysRoundTrip) {
   for (const double v : {4.9999999999999996e-06, 999999999.9999993, 0.0010000000000000002, 0.1 + 0.2}) {
     const std::string s = FormatDouble(v);
