@@ -111,3 +111,13 @@ if(TWISTFIT_STATIC_DEPS_ACTIVE)
     set_property(TARGET ${_solving} PROPERTY TWISTFIT_STATIC_RUNTIME ON)  # libunwind.a, no libmetis (StaticDeps.cmake)
   endif()
 endif()
+
+# Unity build of the apps (CI time): CLI11 2.1 is header-only and its namespace-scope validator
+# objects are code generated in every translation unit that includes it (8 s of CPU each in the
+# release build, 16 s under the sanitizers, for 12 of the apps' files). One TU per target makes it
+# once; no two apps files may define the same name at namespace scope (anonymous ones included).
+foreach(_t twistfit_cli twistfit twistfit-solver)
+  if(TARGET ${_t})
+    set_target_properties(${_t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
+endforeach()

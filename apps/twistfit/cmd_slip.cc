@@ -54,16 +54,12 @@ analysis::SlipOptions BuildOptions(const SlipCliOptions& c) {
   return o;
 }
 
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.5g", v);
-  return buf;
-}
+std::string SlipNum(double v) { return FormatSignificant(v, 5); }
 
 std::string Line(const char* name, const analysis::SlipValue& v, const char* unit) {
   char buf[256];
-  const std::string ci = v.has_interval ? "[" + Num(v.lo) + ", " + Num(v.hi) + "]" : "-";
-  std::snprintf(buf, sizeof buf, "    %-16s %-12s %-28s %s\n", name, Num(v.value).c_str(), ci.c_str(), unit);
+  const std::string ci = v.has_interval ? "[" + SlipNum(v.lo) + ", " + SlipNum(v.hi) + "]" : "-";
+  std::snprintf(buf, sizeof buf, "    %-16s %-12s %-28s %s\n", name, SlipNum(v.value).c_str(), ci.c_str(), unit);
   return buf;
 }
 
@@ -85,17 +81,17 @@ std::string RepeatTable(const analysis::SlipRepeat& r, int level) {
   if (r.window) {
     const auto& w = *r.window;
     std::snprintf(buf, sizeof buf,
-                  "    window (%s): twist %s .. %s rad", w.automatic ? "auto" : "given", Num(w.start_rad).c_str(), Num(w.end_rad).c_str());
+                  "    window (%s): twist %s .. %s rad", w.automatic ? "auto" : "given", SlipNum(w.start_rad).c_str(), SlipNum(w.end_rad).c_str());
     out += buf;
-    if (w.start_s) out += ", time " + Num(*w.start_s) + " .. " + Num(*w.end_s) + " s";
-    out += ", " + std::to_string(w.points) + " points, x " + Num(w.x_start) + " .. " + Num(w.x_end) +
-           " twist scales, plateau correction " + Num(100 * w.correction) + " %\n";
+    if (w.start_s) out += ", time " + SlipNum(*w.start_s) + " .. " + SlipNum(*w.end_s) + " s";
+    out += ", " + std::to_string(w.points) + " points, x " + SlipNum(w.x_start) + " .. " + SlipNum(w.x_end) +
+           " twist scales, plateau correction " + SlipNum(100 * w.correction) + " %\n";
     const auto& b = r.budget;
     std::snprintf(buf, sizeof buf,
                   "    uncertainty budget (share of var mu): torque %.2f, offset %.2f, correction %.2f, P %.2f, a %.2f; dominant: %s\n",
                   b.torque, b.torque_offset, b.plateau_correction, b.P, b.a, b.dominant.c_str());
     out += buf;
-    out += "    serial correlation: lag-1 " + Num(r.lag1_autocorrelation) + ", effective points " + Num(r.effective_points) + "\n";
+    out += "    serial correlation: lag-1 " + SlipNum(r.lag1_autocorrelation) + ", effective points " + SlipNum(r.effective_points) + "\n";
   }
   return out;
 }
@@ -106,7 +102,7 @@ std::string Table(const analysis::SlipResult& r) {
   for (const auto& rep : r.repeats) out += RepeatTable(rep, level);
   if (r.mean) {
     out += "  mean of " + std::to_string(r.mean->n) + " repeats:\n";
-    out += Line("mu", r.mean->mu, ("- (sd between repeats " + Num(r.mean->sd) + ")").c_str());
+    out += Line("mu", r.mean->mu, ("- (sd between repeats " + SlipNum(r.mean->sd) + ")").c_str());
     if (r.mean->mu_static) out += Line("mu_static", *r.mean->mu_static, "-");
   }
   if (!r.warnings.empty()) {

@@ -23,7 +23,7 @@ namespace {
 constexpr const char* kColours[] = {"1f77b4", "d62728", "2ca02c", "9467bd", "ff7f0e",
                                     "8c564b", "e377c2", "17becf", "7f7f7f", "bcbd22"};
 
-std::string Num(double v) { return FormatSignificant(v, 5); }
+std::string PlotNum(double v) { return FormatSignificant(v, 5); }
 
 // Single-quoted gnuplot string: a quote is doubled, nothing else is special.
 std::string Quote(const std::string& s) {
@@ -51,16 +51,16 @@ std::string ParameterText(const fit::ParameterResult& p, const analysis::Torsion
   const auto [f, unit] = DisplayUnit(p.name);
   const std::string base = p.name.substr(0, p.name.find('_'));
   if (const auto* nd = r.FindNotDetermined(p.name))  // no value or no interval: said so
-    return p.name + (nd->has_value ? " " + Num(p.value * f) + unit : std::string()) + " (not determined)";
-  std::string s = p.name + " " + Num(p.value * f);
+    return p.name + (nd->has_value ? " " + PlotNum(p.value * f) + unit : std::string()) + " (not determined)";
+  std::string s = p.name + " " + PlotNum(p.value * f);
   if (r.a_reference && base == "a") return s + unit + " (the reference radius: a is not determined)";
   if (r.a_reference && base != "torque0") {
     for (const auto& rg : r.ranges)
-      if (rg.name == base) return s + unit + " (not identifiable; " + Num(rg.lo * f) + " to " + Num(rg.hi * f) + " over --a-bounds)";
+      if (rg.name == base) return s + unit + " (not identifiable; " + PlotNum(rg.lo * f) + " to " + PlotNum(rg.hi * f) + " over --a-bounds)";
     return s + unit + " (not identifiable)";
   }
   if (p.ci)
-    return s + " [" + Num(p.ci->lower * f) + ", " + Num(p.ci->upper * f) + "]" + unit + (p.ci->one_sided ? " (1-sided)" : "");
+    return s + " [" + PlotNum(p.ci->lower * f) + ", " + PlotNum(p.ci->upper * f) + "]" + unit + (p.ci->one_sided ? " (1-sided)" : "");
   return s + unit + " (" + fit::ToString(p.status) + ")";
 }
 
@@ -106,12 +106,12 @@ std::vector<std::string> Caption(const analysis::TorsionFitResult& r, const std:
   for (const auto& p : c.parameters) params.push_back(ParameterText(p, r));
   const int level = static_cast<int>(std::lround(c.confidence_level * 100));
   if (r.a_reference && r.torque_max.ci)
-    params.push_back("torque_max " + Num(r.torque_max.value * 1e3) + " [" + Num(r.torque_max.ci->lower * 1e3) + ", " +
-                     Num(r.torque_max.ci->upper * 1e3) + "] mN.m");
+    params.push_back("torque_max " + PlotNum(r.torque_max.value * 1e3) + " [" + PlotNum(r.torque_max.ci->lower * 1e3) + ", " +
+                     PlotNum(r.torque_max.ci->upper * 1e3) + "] mN.m");
   for (const auto& l : Wrap(std::to_string(level) + "% intervals: ", params, 150)) lines.push_back(l);
-  std::string fit = "sigma " + Num(c.sigma * 1e3) + " mN.m (dashed: +/-2 sigma)";
-  if (c.r2) fit += "   R^2 " + Num(*c.r2);
-  fit += "   residual lag-1 autocorrelation " + Num(c.residual_diagnostics.lag1_autocorrelation) +
+  std::string fit = "sigma " + PlotNum(c.sigma * 1e3) + " mN.m (dashed: +/-2 sigma)";
+  if (c.r2) fit += "   R^2 " + PlotNum(*c.r2);
+  fit += "   residual lag-1 autocorrelation " + PlotNum(c.residual_diagnostics.lag1_autocorrelation) +
          (c.residual_diagnostics.autocorrelated ? " (significant: a misfit, or correlated noise)" : "") + "   n " +
          std::to_string(c.n) + "   model " + r.model_name;
   lines.push_back(fit);

@@ -11,7 +11,7 @@
 namespace twistfit::cli {
 namespace {
 
-std::string Num(double v) { return FormatSignificant(v, 6); }
+std::string ReportNum(double v) { return FormatSignificant(v, 6); }
 
 // The SI unit of a parameter (parameters.h); "-" for mu and the nuisance parameters.
 std::string Unit(const std::string& name) {
@@ -83,25 +83,25 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
     if (nid) {
       interval = "not identifiable";
       for (const auto& rg : r.ranges)
-        if (rg.name == base) interval = "range [" + Num(rg.lo) + ", " + Num(rg.hi) + "]";
+        if (rg.name == base) interval = "range [" + ReportNum(rg.lo) + ", " + ReportNum(rg.hi) + "]";
     } else if (p.ci) {
-      interval = "[" + Num(p.ci->lower) + ", " + Num(p.ci->upper) + "]" + (p.ci->one_sided ? " 1-sided" : "");
+      interval = "[" + ReportNum(p.ci->lower) + ", " + ReportNum(p.ci->upper) + "]" + (p.ci->one_sided ? " 1-sided" : "");
     } else {
       for (const auto& rg : r.ranges)  // Hertz with E* from G: the range along the null direction
-        if (rg.name == p.name) interval = "range [" + Num(rg.lo) + ", " + Num(rg.hi) + "]";
+        if (rg.name == p.name) interval = "range [" + ReportNum(rg.lo) + ", " + ReportNum(rg.hi) + "]";
     }
     if (const auto* nd = r.FindNotDetermined(p.name)) {  // no interval (a dropped term: no value)
-      Row(out, p.name, nd->has_value ? Num(p.value) : "-", "not determined", "-", Unit(p.name), "not determined");
+      Row(out, p.name, nd->has_value ? ReportNum(p.value) : "-", "not determined", "-", Unit(p.name), "not determined");
       continue;
     }
     std::string status = fit::ToString(p.status);
     if (p.ci_method != fit::IntervalKind::kNone && !nid) status += ", " + std::string(fit::ToString(p.ci_method));
     if (nid && base == "a") status = "held at a_ref";
-    Row(out, p.name, Num(p.value), interval, nid ? "-" : RelativeSe(p.standard_error, p.value), Unit(p.name), status);
+    Row(out, p.name, ReportNum(p.value), interval, nid ? "-" : RelativeSe(p.standard_error, p.value), Unit(p.name), status);
   }
   if (const auto& a = r.hertz_a) {  // a from Hertz with E* given
-    const std::string interval = a->ci ? "[" + Num(a->ci->lower) + ", " + Num(a->ci->upper) + "]" : "-";
-    Row(out, "a", Num(a->value), interval, RelativeSe(a->standard_error, a->value), "m", "derived (Hertz)");
+    const std::string interval = a->ci ? "[" + ReportNum(a->ci->lower) + ", " + ReportNum(a->ci->upper) + "]" : "-";
+    Row(out, "a", ReportNum(a->value), interval, RelativeSe(a->standard_error, a->value), "m", "derived (Hertz)");
   }
   out += "\n";
   Row(out, "derived", "value", std::to_string(level) + "% interval", "rel. se", "unit", "");
@@ -113,8 +113,8 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
             {"stiffness0 (16 G a^3/3)", &r.stiffness0, "N.m/rad"},
             {"time_constant (eta/G)", &r.time_constant, "s"}};
   auto row = [&](const std::string& name, const analysis::DerivedQuantity& q, const char* unit, const std::string& note) {
-    const std::string interval = q.ci ? "[" + Num(q.ci->lower) + ", " + Num(q.ci->upper) + "]" : "-";
-    Row(out, name, std::isfinite(q.value) ? Num(q.value) : "-", interval, RelativeSe(q.standard_error, q.value), unit, note);
+    const std::string interval = q.ci ? "[" + ReportNum(q.ci->lower) + ", " + ReportNum(q.ci->upper) + "]" : "-";
+    Row(out, name, std::isfinite(q.value) ? ReportNum(q.value) : "-", interval, RelativeSe(q.standard_error, q.value), unit, note);
   };
   if (r.derived_per_test.empty()) {
     for (const auto& d : dq) row(d.name, *d.q, d.unit, d.q->note);
@@ -127,15 +127,15 @@ std::string FitReportTable(const analysis::TorsionFitResult& r, const std::vecto
     }
   }
   out += CorrelationTable(c);
-  out += "\n  SSE " + Num(c.sse) + "   sigma " + Num(c.sigma) + " N.m";
-  if (c.r2) out += "   R^2 " + Num(*c.r2);
-  if (c.aicc) out += "   AICc " + Num(*c.aicc);
-  out += "   BIC " + Num(c.bic) + "   n " + std::to_string(c.n) + "   dof " + std::to_string(c.dof) + "\n";
+  out += "\n  SSE " + ReportNum(c.sse) + "   sigma " + ReportNum(c.sigma) + " N.m";
+  if (c.r2) out += "   R^2 " + ReportNum(*c.r2);
+  if (c.aicc) out += "   AICc " + ReportNum(*c.aicc);
+  out += "   BIC " + ReportNum(c.bic) + "   n " + std::to_string(c.n) + "   dof " + std::to_string(c.dof) + "\n";
   const auto& d = c.residual_diagnostics;
-  out += "  residuals: Durbin-Watson " + Num(d.durbin_watson) + ", lag-1 autocorrelation " + Num(d.lag1_autocorrelation);
+  out += "  residuals: Durbin-Watson " + ReportNum(d.durbin_watson) + ", lag-1 autocorrelation " + ReportNum(d.lag1_autocorrelation);
   out += d.correction == fit::Correction::kNone
              ? ", intervals uncorrected\n"
-             : ", intervals corrected (" + std::string(fit::ToString(d.correction)) + ", n_eff " + Num(d.effective_n) + ")\n";
+             : ", intervals corrected (" + std::string(fit::ToString(d.correction)) + ", n_eff " + ReportNum(d.effective_n) + ")\n";
   out += BootstrapLine(r, o);
   for (const auto& nd : r.not_determined)
     if (!nd.has_value) out += "  " + nd.name + " not determined: " + nd.reason + "\n";
