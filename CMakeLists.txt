@@ -49,12 +49,20 @@ if(TWISTFIT_NATIVE)
   target_compile_options(twistfit_flags INTERFACE -march=native)
 endif()
 if(TWISTFIT_SANITIZE)
-  target_compile_options(twistfit_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # The code under test (libraries and apps): AddressSanitizer + UndefinedBehaviorSanitizer at -O1
+  # -g1 (after the build type's flags, so they win): the level ASan recommends, line tables for
+  # its reports. -O2 -g doubled the sanitizer build's compile time (fit/solve.cc: 173 s against
+  # 81 s of CPU), which is most of what CI spends.
+  # The test code itself (targets with the property TWISTFIT_TEST_CODE: tests/CMakeLists.txt):
+  # AddressSanitizer only, at -O0. Its memory errors are still caught; UBSan's checks belong in the
+  # code under test, and gtest's expanded assertions are not where the tests spend their time.
+  # Measured on tests/batch/test_batch_cli.cc: 21.5 s of CPU -> 8.6 s.
+  set(_test_code "$<BOOL:$<TARGET_PROPERTY:TWISTFIT_TEST_CODE>>")
+  target_compile_options(twistfit_flags INTERFACE
+    $<IF:${_test_code},-fsanitize=address,-fsanitize=address$<COMMA>undefined>
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+    $<IF:${_test_code},-O0,-O1> -g1)
   target_link_options(twistfit_flags INTERFACE -fsanitize=address,undefined)
-  # -O1 -g1 (after the build type's flags, so they win): the level ASan recommends, line tables
-  # for its reports. -O2 -g doubled the sanitizer build's compile time (fit/solve.cc: 173 s
-  # against 81 s of CPU), which is most of what CI spends.
-  target_compile_options(twistfit_flags INTERFACE -O1 -g1)
 endif()
 
 add_subdirectory(src)

@@ -11,6 +11,7 @@ set(TWISTFIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The projec
 add_library(twistfit_test_pch OBJECT pch_anchor.cc)
 target_link_libraries(twistfit_test_pch PRIVATE GTest::gtest nlohmann_json::nlohmann_json twistfit_warnings twistfit_flags)
 target_compile_options(twistfit_test_pch PRIVATE -O1)
+set_target_properties(twistfit_test_pch PROPERTIES TWISTFIT_TEST_CODE ON)  # -O0 under the sanitizers (../CMakeLists.txt)
 target_compile_definitions(twistfit_test_pch PRIVATE
   TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
   TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -30,6 +31,7 @@ function(twistfit_add_test name)
   # expansions are where the build spends its time, not where the tests do (the libraries under
   # test keep the build's flags). Measured: test_slip_cli.cc 8.6 s -> 6.7 s of CPU.
   target_compile_options(${name} PRIVATE -O1)
+  set_target_properties(${name} PROPERTIES TWISTFIT_TEST_CODE ON)
   target_precompile_headers(${name} REUSE_FROM twistfit_test_pch)
   target_compile_definitions(${name} PRIVATE
     TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
