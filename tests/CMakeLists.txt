@@ -21,9 +21,19 @@ target_precompile_headers(twistfit_test_pch PRIVATE
   <algorithm> <cmath> <cstdio> <cstdlib> <filesystem> <fstream> <map> <numbers> <random>
   <sstream> <string> <vector>)
 
-# twistfit_add_test(NAME SOURCES... LIBS lib...)
+# CLI tests (the flag CLI of twistfit_add_test) only start the built binary and read what it writes:
+# they carry the ctest label `cli` and find the binary through tests/twistfit_binary.h. The
+# sanitizer build of scripts/test.sh turns them off (TWISTFIT_CLI_TESTS=OFF) and runs the release
+# build's ones against its own binary instead (TWISTFIT_TEST_BINARY), which saves compiling and
+# linking ~20 test drivers a second time; every test still runs against the instrumented binary.
+option(TWISTFIT_CLI_TESTS "Build the tests that drive the twistfit binary" ON)
+
+# twistfit_add_test(NAME [CLI] SOURCES... LIBS lib...)
 function(twistfit_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "CLI" "" "SOURCES;LIBS" ${ARGN})
+  if(T_CLI AND NOT TWISTFIT_CLI_TESTS)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings twistfit_flags)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -37,7 +47,12 @@ function(twistfit_add_test name)
     TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
     TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TWISTFIT_BINARY="$<TARGET_FILE:twistfit>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(T_CLI)
+    add_dependencies(${name} twistfit)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS cli)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 foreach(d common model io fit analysis batch cli dem)

@@ -336,7 +336,7 @@ TEST_F(Batch, ResumesAfterSigkillByteIdentical) {
   const std::string opts = " --model viscoelastic --no-plots --jobs 1 --out ";
   ASSERT_EQ(RunTwistfit("batch '" + manifest.string() + "'" + opts + "'" + ref.string() + "'").exit_code, 1);
 
-  const std::vector<std::string> args = {TWISTFIT_BINARY, "batch",  manifest.string(), "--model", "viscoelastic",
+  const std::vector<std::string> args = {TwistfitBinary(), "batch",  manifest.string(), "--model", "viscoelastic",
                                          "--no-plots",    "--jobs", "1",               "--out",   out.string()};
   ASSERT_TRUE(make_fifo(gate_a) && make_fifo(gate_b)) << std::strerror(errno);
   ASSERT_TRUE(KillAfter(args, out, 6)) << "the first 6 results were not all stored before gate a";

@@ -1,4 +1,4 @@
-// Runs the built twistfit binary (TWISTFIT_BINARY) through the shell and captures its output.
+// Runs the built twistfit binary (twistfit_binary.h) through the shell and captures its output.
 #pragma once
 
 #include <sys/wait.h>
@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "twistfit_binary.h"
 
 namespace twistfit::testing {
 
@@ -45,9 +47,9 @@ inline RunResult RunBinary(const std::string& binary, const std::string& args, c
   return r;
 }
 
-// The built twistfit (TWISTFIT_BINARY).
+// The built twistfit (TwistfitBinary(): this tree's, or $TWISTFIT_TEST_BINARY).
 inline RunResult RunTwistfit(const std::string& args, const std::string& cwd = "") {
-  return RunBinary(TWISTFIT_BINARY, args, cwd);
+  return RunBinary(TwistfitBinary(), args, cwd);
 }
 
 }  // namespace twistfit::testing

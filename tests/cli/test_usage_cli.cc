@@ -12,6 +12,7 @@ namespace twistfit {
 namespace {
 
 using testing::RunTwistfit;
+using testing::TwistfitBinary;
 const std::string kSlow = std::string(TWISTFIT_SOURCE_DIR) + "/data/examples/apple_pair_slow.txt";
 const std::string kHint = "twistfit: 'twistfit help fit' lists its options\n";
 
@@ -80,7 +81,7 @@ TEST(UsageCli, TheUsageLineNamesTheProgramNotTheBuildPath) {
     const auto r = RunTwistfit(std::string(cmd) + " --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_TRUE(Has(r.out, std::string("Usage: twistfit ") + cmd + " [OPTIONS]")) << r.out;
-    EXPECT_FALSE(Has(r.out, TWISTFIT_BINARY)) << "the build path in the help of " << cmd;
+    EXPECT_FALSE(Has(r.out, TwistfitBinary())) << "the build path in the help of " << cmd;
     EXPECT_FALSE(Has(r.out, "apps/twistfit")) << "the build path in the help of " << cmd;
   }
 }

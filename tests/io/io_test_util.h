@@ -1,4 +1,4 @@
-// Helpers for the io tests: temporary files and running the built CLI (TWISTFIT_BINARY).
+// Helpers for the io tests: temporary files and running the built CLI (twistfit_binary.h).
 #pragma once
 
 #include <sys/wait.h>
@@ -12,6 +12,8 @@
 #include <string>
 
 #include "twistfit/io/reader.h"
+
+#include "twistfit_binary.h"
 
 namespace twistfit::io::testing {
 
@@ -48,7 +50,7 @@ struct RunResult {
 inline RunResult RunTwistfit(const std::string& args) {
   static int counter = 0;
   const std::string base = TempDir() + "/run" + std::to_string(++counter);
-  const std::string cmd = std::string("'") + TWISTFIT_BINARY + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
+  const std::string cmd = std::string("'") + ::twistfit::testing::TwistfitBinary() + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
   const int st = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
