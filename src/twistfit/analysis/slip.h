@@ -80,7 +80,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // ToJson's return type only: the full header costs ~3 s of CPU in every TU
 
 #include "twistfit/analysis/torsion_fit.h"
 

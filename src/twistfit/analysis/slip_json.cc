@@ -1,6 +1,7 @@
 // The `slip` JSON report (../shared/docs/cli.md). Never NaN: an absent quantity is an absent key.
 #include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "twistfit/analysis/slip.h"
 

@@ -65,7 +65,7 @@
 #include <string_view>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>  // ToJson's return type only: the full header costs ~3 s of CPU in every TU
 
 #include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/common/names.h"
