@@ -1,6 +1,7 @@
 // twistfit convert FILE [--step N|NAME] [-o OUT.csv]: a tidy SI table (../shared/docs/cli.md "convert").
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -23,9 +24,10 @@ struct ConvertOptions {
   std::string delimiter, decimal;
 };
 
-void Cell(BlockWriter& out, const double* v, std::size_t i) {
-  out.Put(',');
-  if (v && !std::isnan(v[i])) out.PutDouble(v[i]);
+// ",value" (",": no channel, or a missing value).
+char* ConvertCell(char* w, const double* v, std::size_t i) {
+  *w++ = ',';
+  return v && !std::isnan(v[i]) ? FormatDecimalTo(w, v[i]) : w;  // (read values: mostly short decimals)
 }
 
 bool HasTorque(const io::Step& s) {
@@ -46,14 +48,18 @@ class CsvRows : public io::RowSink {
       torque_ = HasTorque(c.step);
     }
     if (!torque_) return;
-    for (std::size_t i = 0; i < c.rows; ++i) {
-      out_.Put(index_text_);
-      Cell(out_, c.time_s, i);
-      Cell(out_, c.angle_rad, i);
-      Cell(out_, c.angular_velocity_rad_s, i);
-      Cell(out_, c.torque_Nm, i);
-      Cell(out_, c.normal_force_N, i);
-      out_.Put('\n');
+    const std::size_t row_bytes = index_text_.size() + 5 * (kFormatDoubleChars + 1) + 1;
+    for (std::size_t i = 0; i < c.rows; ++i) {  // one row in place (format_writer.h Room / Done)
+      char* w = out_.Room(row_bytes);
+      std::memcpy(w, index_text_.data(), index_text_.size());
+      w += index_text_.size();
+      w = ConvertCell(w, c.time_s, i);
+      w = ConvertCell(w, c.angle_rad, i);
+      w = ConvertCell(w, c.angular_velocity_rad_s, i);
+      w = ConvertCell(w, c.torque_Nm, i);
+      w = ConvertCell(w, c.normal_force_N, i);
+      *w++ = '\n';
+      out_.Done(w);
     }
   }
 

@@ -1,8 +1,8 @@
 // Number printing (common/format.h): FormatHuman gives 6 significant digits and a short exponent
 // for messages; FormatDouble keeps the shortest round-trip form for machine output. The expected
 // strings are the ones issue 9 asked for (decimal rounding of the given doubles, by hand).
-// FormatDoubleTo (the in-place form behind predict and convert; Dragonbox digits) must be the
-// same characters as std::to_chars (libstdc++: Ryu, an independent implementation) and parse
+// FormatDoubleTo (the in-place form behind predict; Dragonbox digits) and FormatDecimalTo (behind
+// convert; its own route for decimals of up to 15 digits) must be the same characters as std::to_chars (libstdc++: Ryu, an independent implementation) and parse
 // back to the same bits, for random bit patterns of every exponent, reader-like short decimals,
 // model-like values and the layout's boundaries; and
 // BlockWriter (format_writer.h) must write exactly what was put, across many blocks, and leave no
@@ -97,35 +97,69 @@ TEST(FormatDoubleTo, PicksTheShorterOfFixedAndScientificFixedOnATie) {
   EXPECT_EQ(To(1.7976931348623157e308), "1.7976931348623157e+308");
 }
 
-// Random bit patterns of every exponent, short decimals as readers produce them (file value /
-// 10^k), model-like values of every decade, integers and the neighbours of powers of ten (where
-// the layout changes): the same text as std::to_chars, and that text parses back to the bits.
+std::string ToDecimal(double v) {
+  char buf[kFormatDoubleChars];
+  return std::string(buf, FormatDecimalTo(buf, v));
+}
+
+// The significant digits of a to_chars text padded with zeros to 17 ("-1.25e-05" ->
+// "12500000000000000"): the first digit and the 16 that format.cc converts in one vector.
+std::string PaddedDigits(const std::string& s) {
+  std::string d;
+  for (const char c : s) {
+    if (c == 'e') break;
+    if (c >= '0' && c <= '9' && !(d.empty() && c == '0')) d += c;
+  }
+  return d.empty() || d.size() > 17 ? "" : d + std::string(17 - d.size(), '0');
+}
+
+// Random bit patterns of every exponent (2M), short decimals as readers produce them (file value
+// / 10^k), model-like values of every decade, integers, every power of ten and its neighbours
+// (where the layout changes), subnormals, and halves (k + 0.5, k / 2^20: the shortest digits
+// end in 5): the same text as std::to_chars, for FormatDoubleTo and FormatDecimalTo, and that
+// text parses back to the bits. The 16 digits after the first come from one vector whose
+// divisions are multiplications by reciprocals, exact in their ranges (format.cc
+// SixteenDigits): every value of every 4-digit group is seen (asserted), which is every input
+// those steps can get. Fails with one reciprocal off by one, a %f/%e threshold moved by one,
+// a power of ten of FormatDecimalTo's table changed or its exponent range widened (all tried).
 TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
   std::mt19937_64 rng(20261215);
   std::uniform_real_distribution<double> unit(0, 1);
   std::vector<double> values;
-  for (int k = 0; k < 300000; ++k) {
+  for (int k = 0; k < 2000000; ++k) {
     const std::uint64_t bits = rng();
     double v;
     std::memcpy(&v, &bits, sizeof v);
     values.push_back(v);
   }
-  for (int k = 0; k < 200000; ++k) {
-    const double digits = std::round(unit(rng) * std::pow(10.0, 1 + k % 9));
+  for (int k = 0; k < 300000; ++k) {
+    const double digits = std::round(unit(rng) * std::pow(10.0, 1 + k % 15));
     values.push_back((k % 2 ? -1 : 1) * digits / std::pow(10.0, k % 23));
+    values.push_back(digits * std::pow(10.0, k % 30 - 15));
     values.push_back(unit(rng) * std::pow(10.0, k % 40 - 20));
   }
-  for (int p = -30; p <= 30; ++p) {
+  for (int p = -323; p <= 308; ++p) {
     const double t = std::pow(10.0, p);
     for (double v : {t, std::nextafter(t, 0.0), std::nextafter(t, 1e300), 9.5 * t, 99999.5 * t}) values.push_back(v);
   }
   for (std::int64_t i = -5000; i < 5000; ++i) values.push_back(static_cast<double>((std::int64_t{1} << 53) + 2 * i));
+  for (int k = 0; k < 20000; ++k) {
+    const std::uint64_t r = rng();
+    values.push_back(static_cast<double>(r >> 12) + 0.5);                  // k + 0.5 below 2^52
+    values.push_back(static_cast<double>(r >> 40) * 0x1p-20);              // multiples of 2^-20
+    const std::uint64_t sub = r >> 12;                                     // subnormals
+    double v;
+    std::memcpy(&v, &sub, sizeof v);
+    values.push_back(v);
+  }
   values.insert(values.end(), {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1e22, 1e23, 123456789012345680000.0,
                                std::numeric_limits<double>::max(), std::numeric_limits<double>::infinity(),
                                -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()});
+  std::vector<std::vector<bool>> groups(4, std::vector<bool>(10000, false));  // [group][value] seen
   int checked = 0;
   for (const double v : values) {
     const std::string s = To(v);
+    ASSERT_EQ(ToDecimal(v), s) << "bits of " << StdToChars(v);
     if (std::isnan(v)) {
       ASSERT_EQ(s, "nan");
       continue;
@@ -137,9 +171,13 @@ TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
     const auto res = std::from_chars(s.data(), s.data() + s.size(), back);
     ASSERT_TRUE(res.ec == std::errc() && res.ptr == s.data() + s.size()) << s;
     ASSERT_EQ(std::memcmp(&back, &v, sizeof v), 0) << s;
+    const std::string d = PaddedDigits(s);
+    for (std::size_t g = 0; g < 4 && !d.empty(); ++g) groups[g][static_cast<std::size_t>(std::stoi(d.substr(1 + 4 * g, 4)))] = true;
     ++checked;
   }
-  EXPECT_GT(checked, 700000);
+  EXPECT_GT(checked, 2900000);
+  for (std::size_t g = 0; g < 4; ++g)
+    for (std::size_t x = 0; x < 10000; ++x) ASSERT_TRUE(groups[g][x]) << "group " << g << " never held " << x;
   EXPECT_EQ(To(-std::numeric_limits<double>::infinity()), "-inf");
   EXPECT_EQ(To(-2.2250738585072014e-308), "-2.2250738585072014e-308");
 }

@@ -8,6 +8,10 @@
 #include <cstring>
 #include <string_view>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 // Dragonbox (Junekey Jeon, 2020) as shipped inside {fmt} (header-only here, so no shared
 // library): the shortest decimal significand and exponent that round-trip, the closest one when
 // several are shortest, ties to even: the digits std::to_chars(first, last, double) prints, at
@@ -40,6 +44,37 @@ int DigitCount(std::uint64_t d) {
   return guess + (d >= kPow10[guess]);
 }
 
+#if defined(__SSE2__)
+using Digits16 = __m128i;
+// hi, lo < 10^8 -> their 16 ASCII digits (hi's first) in one vector, both halves at once: each
+// step splits every lane into quotient and remainder of a power of ten and interleaves them,
+// 8-digit lanes -> 4 x 4 -> 8 x 2 -> 16 x 1 digits (the SSE2 form of W. Mula's method, as in
+// "itoa" by Milo Yip's benchmark). The divisions are multiplications by reciprocals that are
+// exact in these ranges: x/10^4 = (x * 0xd1b71759) >> 45 for x < 10^8, y/100 = (y * 5243) >> 19
+// for y < 10^4, z/10 = (z * 6554) >> 16 for z < 100 (all three checked exhaustively by
+// tests/common/test_format.cc, through every digit string the formatter prints).
+Digits16 SixteenDigits(std::uint64_t hi, std::uint64_t lo) {
+  const __m128i x = _mm_set_epi64x(static_cast<long long>(lo), static_cast<long long>(hi));
+  const __m128i q4 = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32(static_cast<int>(0xd1b71759u))), 45);
+  const __m128i r4 = _mm_sub_epi32(x, _mm_mul_epu32(q4, _mm_set1_epi32(10000)));
+  const __m128i v4 = _mm_or_si128(q4, _mm_slli_epi64(r4, 32));  // 4 x 32-bit lanes < 10^4
+  const __m128i q2 = _mm_srli_epi16(_mm_mulhi_epu16(v4, _mm_set1_epi16(5243)), 3);
+  const __m128i r2 = _mm_sub_epi16(v4, _mm_mullo_epi16(q2, _mm_set1_epi16(100)));
+  const __m128i v2 = _mm_or_si128(q2, _mm_slli_epi32(r2, 16));  // 8 x 16-bit lanes < 100
+  const __m128i q1 = _mm_mulhi_epu16(v2, _mm_set1_epi16(6554));
+  const __m128i r1 = _mm_sub_epi16(v2, _mm_mullo_epi16(q1, _mm_set1_epi16(10)));
+  const __m128i v1 = _mm_or_si128(q1, _mm_slli_epi16(r1, 8));  // 16 bytes, one digit each
+  return _mm_add_epi8(v1, _mm_set1_epi8('0'));
+}
+void Store16(char* p, Digits16 v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+// 1 + the digits of v up to its last one that is not '0' (v: the 16 after the first).
+int SignificantDigits(Digits16 v) {
+  const unsigned nonzero = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8('0')))) & 0xFFFFu;
+  return nonzero ? 33 - __builtin_clz(nonzero) : 1;
+}
+std::uint64_t Low8(Digits16 v) { return static_cast<std::uint64_t>(_mm_cvtsi128_si64(v)); }
+std::uint64_t High8(Digits16 v) { return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v))); }
+#else
 // Two numbers below 10^4 -> their 8 ASCII digits (hi first) in one 64-bit word, all four
 // pairs and all eight digits at once in 16-bit and 8-bit lanes (P. Khuong's method, as
 // described by D. Lemire, "Converting integers to fix-digit representations quickly", 2021):
@@ -54,97 +89,155 @@ std::uint64_t EightDigits(std::uint64_t hi, std::uint64_t lo) {
   tens += (hundreds - 10 * tens) << 8;
   return tens + 0x3030303030303030ull;
 }
+struct Digits16 {
+  std::uint64_t a, b;
+};
+Digits16 SixteenDigits(std::uint64_t hi, std::uint64_t lo) {
+  return {EightDigits(hi / 10000, hi % 10000), EightDigits(lo / 10000, lo % 10000)};
+}
+void Store16(char* p, Digits16 v) {
+  std::memcpy(p, &v.a, 8);
+  std::memcpy(p + 8, &v.b, 8);
+}
+std::uint64_t Low8(Digits16 v) { return v.a; }
+int SignificantDigits(Digits16 v) {
+  const std::uint64_t za = (v.a ^ 0x3030303030303030ull), zb = (v.b ^ 0x3030303030303030ull);
+  if (zb) return 17 - __builtin_clzll(zb) / 8;
+  return za ? 9 - __builtin_clzll(za) / 8 : 1;
+}
+std::uint64_t High8(Digits16 v) { return v.b; }
+#endif
 
 void Store8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
 
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
-// shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, n digits, no trailing zero.
-// The digits are scaled to exactly 17 (digits x 10^(17-n): the significant ones first, then
-// zeros; with n <= 9 the last eight are zeros without arithmetic) and kept in registers, the first one and two words of eight, which are stored where
-// the layout wants them: no reload of text just written (a store-to-load stall), and words may
-// run past the returned end (kFormatDoubleChars leaves room: those bytes are scratch).
+// shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, digits < 10^17 (trailing
+// zeros allowed: they are dropped here). The digits are scaled to exactly 17 (digits x
+// 10^(17-m): the significant ones first, then zeros), the first one apart and the other 16 in
+// one register (SixteenDigits), whose last non-'0' byte gives the n significant digits; they are
+// stored where the layout wants them in whole blocks: bytes may be written past the returned
+// end (kFormatDoubleChars leaves room: those bytes are scratch).
+// The choice, from the lengths n + 1 - e (%f below 1), n + 1 (%f with a point inside), e + 1
+// (%f of an integer) against n + (n > 1) + 4 (%e with a two-digit exponent; a three-digit one
+// only beyond 1e99 or below 1e-99, where %f is longer anyway):
+//   e < 0:           %f when -e <= 3 + (n > 1)
+//   0 <= e < n - 1:  %f always
+//   e >= n - 1:      %f when e <= n + (n > 1) + 3
 char* Layout(char* out, std::uint64_t digits, int q) {
-  const int n = DigitCount(digits);
-  const int e = n + q - 1;  // exponent of the scientific form
-  const int ae = e < 0 ? -e : e;
-  const int sci_len = n + (n > 1) + 2 + (ae >= 100 ? 3 : 2);
-  const int fixed_len = q >= 0 ? n + q : (e >= 0 ? n + 1 : n + 1 - e);
-  char c0;
-  std::uint64_t a, b;
-  if (n <= 9) {  // few digits (values read from files: "0.005", "20.0367"): one word, then zeros
-    const std::uint64_t d9 = digits * kPow10[9 - n];
-    c0 = static_cast<char>('0' + d9 / 100000000);
-    const std::uint64_t rest = d9 % 100000000;
-    a = EightDigits(rest / 10000, rest % 10000);
-    b = 0x3030303030303030ull;
-  } else {
-    const std::uint64_t d17 = digits * kPow10[17 - n];
-    c0 = static_cast<char>('0' + d17 / 10000000000000000ull);
-    const std::uint64_t rest = d17 % 10000000000000000ull;
-    const std::uint64_t hi = rest / 100000000, lo = rest % 100000000;
-    a = EightDigits(hi / 10000, hi % 10000);
-    b = EightDigits(lo / 10000, lo % 10000);
-  }
-  if (sci_len < fixed_len) {
-    out[0] = c0;
-    out[1] = '.';
-    Store8(out + 2, a);
-    Store8(out + 10, b);
-    out += n > 1 ? n + 1 : 1;
-    *out++ = 'e';
-    *out++ = e < 0 ? '-' : '+';
-    if (ae >= 100) {
-      *out++ = static_cast<char>('0' + ae / 100);
-      std::memcpy(out, kPairs + (ae % 100) * 2, 2);
-    } else {
-      std::memcpy(out, kPairs + ae * 2, 2);
+  const int m = DigitCount(digits);
+  const int e = m + q - 1;  // exponent of the scientific form
+  const std::uint64_t d17 = digits * kPow10[17 - m];
+  const std::uint64_t first = d17 / 10000000000000000ull;
+  const std::uint64_t rest = d17 - first * 10000000000000000ull;
+  const std::uint64_t hi = rest / 100000000;
+  const Digits16 v = SixteenDigits(hi, rest - hi * 100000000);
+  const int n = SignificantDigits(v);
+  const char c0 = static_cast<char>('0' + first);
+  const int more = n > 1;
+  if (e < 0) {
+    if (-e <= 3 + more) {  // 0.000ddd
+      Store8(out, 0x3030303030302E30ull);  // "0.000000"
+      out += 1 - e;
+      out[0] = c0;
+      Store16(out + 1, v);
+      return out + n;
     }
-    return out + 2;
-  }
-  if (q >= 0) {  // the digits and their zeros (n + q <= 16: only values below 2^53 get here)
+  } else if (e < n - 1) {  // the point after digit e + 1 (e <= 15): the digits, then the fraction again, shifted
     out[0] = c0;
-    Store8(out + 1, a);
-    Store8(out + 9, b);
-    return out + n + q;
-  }
-  if (e >= 0) {  // the point after digit e + 1 (e <= 15): the digits, then the fraction again, shifted
-    out[0] = c0;
-    Store8(out + 1, a);
-    Store8(out + 9, b);
+    Store16(out + 1, v);
     out[e + 1] = '.';
+    const std::uint64_t a = Low8(v), b = High8(v);
     const int j = 8 * e;  // bit offset of the fraction's first digit in (a, b)
     const std::uint64_t w0 = j == 0 ? a : j < 64 ? (a >> j) | (b << (64 - j)) : b >> (j - 64);
     const std::uint64_t w1 = j == 0 ? b : j < 64 ? b >> j : 0;
     Store8(out + e + 2, w0);
     Store8(out + e + 10, w1);
     return out + n + 1;
+  } else if (e <= n + more + 3) {  // the digits and their zeros (e <= 15: only values below 2^53 get here)
+    out[0] = c0;
+    Store16(out + 1, v);
+    return out + e + 1;
   }
-  // 0.000ddd (at most 3 zeros here: else %e is shorter)
-  const int zeros = -e - 1;
-  std::memcpy(out, "0.0000", 6);
-  out += 2 + zeros;
   out[0] = c0;
-  Store8(out + 1, a);
-  Store8(out + 9, b);
-  return out + n;
+  out[1] = '.';
+  Store16(out + 2, v);
+  out += more ? n + 1 : 1;
+  const int ae = e < 0 ? -e : e;
+  out[0] = 'e';
+  out[1] = e < 0 ? '-' : '+';
+  if (ae >= 100) {
+    out[2] = static_cast<char>('0' + ae / 100);
+    std::memcpy(out + 3, kPairs + (ae % 100) * 2, 2);
+    return out + 5;
+  }
+  std::memcpy(out + 2, kPairs + ae * 2, 2);
+  return out + 4;
+}
+
+constexpr double kExact10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// Is a (> 0, finite) the double of a decimal of at most 15 significant digits? Then that decimal
+// is the shortest that reads back as a: two different decimals of <= 15 digits are never the
+// same double (DBL_DIG = 15), so no shorter one does, and the digits are those to_chars prints.
+// The candidate: m = a x 10^j rounded, with j chosen so that m < 10^15; it is that decimal when
+// m x 10^-j, in one IEEE operation on exact operands (m < 2^53, |j| <= 22: Clinger's fast
+// path, correctly rounded), gives a back. Values read from files ("1004.64" uN.m / 10^6) pass;
+// most computed values (17 digits) do not, and cost a multiplication and a division more.
+bool FifteenDigits(double a, std::uint64_t* digits, int* q) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>(bits >> 52) - 1022;  // a < 2^e2 (0 for subnormals: refused below)
+  const int j = 15 - (((e2 * 1233) + 4095) >> 12);     // 15 - ceil(e2 log10 2) (1233/4096 ~ log10 2)
+  if (j < -22 || j > 22 || (bits >> 52) == 0) return false;
+  const double scaled = j >= 0 ? a * kExact10[j] : a / kExact10[-j];
+  const long long r = std::llrint(scaled);
+  if (r <= 0 || r >= 1000000000000000ll) return false;
+  const double back = j >= 0 ? static_cast<double>(r) / kExact10[j] : static_cast<double>(r) * kExact10[-j];
+  if (back != a) return false;
+  *digits = static_cast<std::uint64_t>(r);
+  *q = -j;
+  return true;
+}
+
+// Sign, the special values, and what Layout cannot do; false: `a` (= |v| > 0, below 2^53) is
+// left to the caller.
+[[gnu::always_inline]] inline bool Special(char*& out, double v, double& a) {
+  if (!std::isfinite(v)) {
+    const std::string_view name = std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf";
+    out = std::copy(name.begin(), name.end(), out);
+    return true;
+  }
+  if (std::signbit(v)) *out++ = '-';
+  a = std::fabs(v);
+  if (a == 0) {
+    *out++ = '0';
+    return true;
+  }
+  // At and above 2^53 std::to_chars prints the exact integer where %f wins (a few values with
+  // q > 0): leave those to it.
+  if (a >= 9007199254740992.0) {
+    out = std::to_chars(out, out + kFormatDoubleChars, a).ptr;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
 
-char* FormatDoubleTo(char* out, double v) {
-  if (!std::isfinite(v)) {
-    const std::string_view name = std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf";
-    return std::copy(name.begin(), name.end(), out);
-  }
-  if (std::signbit(v)) *out++ = '-';
-  const double a = std::fabs(v);
-  if (a == 0) {
-    *out = '0';
-    return out + 1;
-  }
-  // At and above 2^53 std::to_chars prints the exact integer where %f wins (a few values with
-  // q > 0): leave those to it.
-  if (a >= 9007199254740992.0) return std::to_chars(out, out + kFormatDoubleChars, a).ptr;
+char* FormatDecimalTo(char* out, double v) {
+  double a;
+  if (Special(out, v, a)) return out;
+  std::uint64_t digits;
+  int q;
+  if (FifteenDigits(a, &digits, &q)) return Layout(out, digits, q);
+  return FormatDoubleTo(out, a);
+}
+
+// (flatten: Dragonbox inlined here, no call and no register saves per number)
+[[gnu::flatten]] char* FormatDoubleTo(char* out, double v) {
+  double a;
+  if (Special(out, v, a)) return out;
   const auto d = fmt::detail::dragonbox::to_decimal(a);
   return Layout(out, d.significand, d.exponent);
 }

@@ -5,6 +5,9 @@
 // FormatDoubleTo(out, v) writes the same characters at `out` (kFormatDoubleChars bytes must be
 // free; no terminator) and returns the end: for output written in bulk (format_writer.h), with
 // no std::string per number.
+// FormatDecimalTo(out, v) writes the same characters as FormatDoubleTo, faster when v is the
+// double of a decimal of at most 15 significant digits (values read from files), slower (by a
+// multiplication and a division) when it is not (most computed values): for convert.
 // FormatHuman(v) rounds to 6 significant digits (printf "%.6g") and writes the exponent without
 // '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
 // 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
@@ -24,6 +27,7 @@ namespace twistfit {
 inline constexpr std::size_t kFormatDoubleChars = 48;
 
 char* FormatDoubleTo(char* out, double v);
+char* FormatDecimalTo(char* out, double v);
 std::string FormatDouble(double v);
 std::string FormatHuman(double v);
 std::string FormatSignificant(double v, int digits);

@@ -50,6 +50,13 @@ class BlockWriter {
     Reserve(kFormatDoubleChars);
     end_ = FormatDoubleTo(end_, v);
   }
+  // A row written in place: Room(n) returns where at least n bytes (n <= kBlockBytes) may be written;
+  // Done(end) keeps what was written up to `end`. One check per row instead of one per cell.
+  char* Room(std::size_t n) {
+    Reserve(n);
+    return end_;
+  }
+  void Done(char* end) { end_ = end; }
   void Commit();  // writes what is left; a file output is renamed into place
 
  private:
