@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdint>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -156,6 +157,66 @@ TEST(Stream, ConvertBadCellLateInTheFileLeavesNoOutput) {
   const std::string last = "1,20479.125,,,0.0120625,\n";
   ASSERT_EQ(kRows, 20480);
   EXPECT_EQ(g.out.substr(g.out.size() - last.size()), last);
+}
+
+// DeriveVelocity's contract (reader.h): at row i, the least-squares slope of angle on time over
+// the finite points of rows i-2..i+2 (clipped to the step), NaN with fewer than 2 points or no
+// spread in time. Written here as the plain loop over that definition; the reader's shortcut for
+// full windows of finite points (columns.cc Slope5) must give the same bits, whole and in
+// chunks, next to NaNs, runs of NaNs and the ends. Fails with the shortcut's sum in another order
+// or its window test off by one (both tried).
+std::vector<double> SlopeByDefinition(const std::vector<double>& t, const std::vector<double>& a) {
+  const std::size_t n = t.size();
+  std::vector<double> out(n, std::nan(""));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t lo = i >= 2 ? i - 2 : 0, hi = std::min(n - 1, i + 2);
+    double st = 0, sa = 0;
+    int m = 0;
+    for (std::size_t j = lo; j <= hi; ++j)
+      if (std::isfinite(t[j]) && std::isfinite(a[j])) st += t[j], sa += a[j], ++m;
+    if (m < 2) continue;
+    const double tm = st / m, am = sa / m;
+    double num = 0, den = 0;
+    for (std::size_t j = lo; j <= hi; ++j) {
+      if (!(std::isfinite(t[j]) && std::isfinite(a[j]))) continue;
+      num += (t[j] - tm) * (a[j] - am);
+      den += (t[j] - tm) * (t[j] - tm);
+    }
+    if (den > 0) out[i] = num / den;
+  }
+  return out;
+}
+
+TEST(DeriveVelocity, FullWindowShortcutHasTheBitsOfTheDefinition) {
+  std::uint64_t x = 42;
+  auto rnd = [&x] { x ^= x << 13, x ^= x >> 7, x ^= x << 17; return static_cast<double>(x >> 11) * 0x1p-53; };
+  const std::size_t n = 20000;
+  std::vector<double> t(n), a(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = 5.12e-4 * static_cast<double>(i) * (1 + 1e-3 * rnd());
+    a[i] = 0.05 * (1 - 1 / (1 + t[i])) + 1e-7 * rnd();
+  }
+  for (std::size_t i = 0; i < n; i += 97 + static_cast<std::size_t>(50 * rnd())) {  // NaNs alone and in runs
+    const std::size_t run = 1 + static_cast<std::size_t>(4 * rnd());
+    for (std::size_t j = i; j < std::min(n, i + run); ++j) (rnd() < 0.5 ? t : a)[j] = std::nan("");
+  }
+  t[1] = std::nan("");
+  a[n - 2] = std::nan("");
+  const std::vector<double> want = SlopeByDefinition(t, a);
+  const std::vector<double> whole = DeriveVelocity(t, a);
+  std::vector<double> chunked(n);
+  for (std::size_t from = 0; from < n;) {
+    const std::size_t to = std::min(n, from + 1 + static_cast<std::size_t>(300 * rnd()));
+    DeriveVelocity(t.data(), a.data(), n, from, to, chunked.data() + from);
+    from = to;
+  }
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(std::memcmp(&whole[i], &want[i], sizeof(double)), 0) << "row " << i << ": " << whole[i] << " vs " << want[i];
+    ASSERT_EQ(std::memcmp(&chunked[i], &want[i], sizeof(double)), 0) << "row " << i;
+    finite += std::isfinite(want[i]);
+  }
+  EXPECT_GT(finite, n * 9 / 10);
 }
 
 }  // namespace

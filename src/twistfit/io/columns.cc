@@ -1,6 +1,9 @@
 // Column names -> quantities, the step builder, the velocity derivative.
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "twistfit/common/error.h"
@@ -380,6 +383,22 @@ void StepBuilder::Emit(bool last) {
   buffered_ = keep;
 }
 
+namespace {
+// Channel buffers (MBs each when every step is kept) in 2 MiB pages where the kernel gives them
+// on request (transparent huge pages in "madvise" mode, Debian's default): one fault per 2 MiB
+// written instead of 512. Only the whole 2 MiB pages inside the buffer; a hint, errors ignored.
+void HugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t from = (a + kHuge - 1) & ~(kHuge - 1), to = (a + bytes) & ~(kHuge - 1);
+  if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+#else
+  (void)p, (void)bytes;
+#endif
+}
+}  // namespace
+
 void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint64_t line, bool last_line_hint) {
   if (fields.size() != nfields_) {
     bool ok = false;
@@ -467,7 +486,10 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     const std::size_t line_bytes = static_cast<std::size_t>(fields.back().data() + fields.back().size() - fields.front().data()) + 1;
     const std::size_t estimate = std::min<std::size_t>(size_hint_ / line_bytes + size_hint_ / line_bytes / 4 + 16, std::size_t{1} << 27);
     for (auto* ch : channel_)
-      if (ch) ch->reserve(estimate);
+      if (ch) {
+        ch->reserve(estimate);
+        HugePages(ch->data(), ch->capacity() * sizeof(double));
+      }
   }
   if (keep_ || any_missing) {  // (channel_[q] is set for the used quantities when keep_)
     for (int q = 0; q < kNumQuantities; ++q) {
@@ -521,9 +543,36 @@ std::vector<double> DeriveVelocity(const std::vector<double>& t, const std::vect
   return out;
 }
 
+namespace {
+// The slope of a full 5-point window of finite points: the general loop below with m = 5 and no
+// tests, the same operations in the same order (so the same bits), for the common row.
+[[gnu::always_inline]] inline double Slope5(const double* t, const double* a) {
+  const double st = 0.0 + t[0] + t[1] + t[2] + t[3] + t[4], sa = 0.0 + a[0] + a[1] + a[2] + a[3] + a[4];
+  const double tm = st / 5, am = sa / 5;
+  double num = 0, den = 0;
+  for (int j = 0; j < 5; ++j) {
+    const double dt = t[j] - tm;
+    num += dt * (a[j] - am);
+    den += dt * dt;
+  }
+  return den > 0 ? num / den : std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace
+
 void DeriveVelocity(const double* t, const double* angle, std::size_t n, std::size_t from, std::size_t to, double* out) {
   constexpr std::size_t kHalf = 2;
+  // Rows whose window lies inside [0, n) with every point finite take Slope5 (~4x fewer
+  // instructions: this was a sixth of reading every step of a file without a velocity column).
+  std::size_t bad = n;  // the last non-finite point before i + kHalf + 1 (n: none yet)
+  for (std::size_t j = from >= kHalf ? from - kHalf : 0; j < std::min(n, from + kHalf); ++j)
+    if (!(std::isfinite(t[j]) && std::isfinite(angle[j]))) bad = j;
   for (std::size_t i = from; i < to; ++i) {
+    const std::size_t ahead = i + kHalf;
+    if (ahead < n && !(std::isfinite(t[ahead]) && std::isfinite(angle[ahead]))) bad = ahead;
+    if (i >= kHalf && ahead < n && (bad == n || bad + kHalf < i)) {
+      out[i - from] = Slope5(t + i - kHalf, angle + i - kHalf);
+      continue;
+    }
     out[i - from] = std::numeric_limits<double>::quiet_NaN();
     const std::size_t lo = i >= kHalf ? i - kHalf : 0;
     const std::size_t hi = std::min(n - 1, i + kHalf);
