@@ -2,7 +2,7 @@
 // target is >= 200 MB/s). The benchmark writes its own synthetic file to /tmp once: raw-waveform
 // style stress-relaxation steps with the AR-G2 column set (Torque uN.m, Displacement rad,
 // Step time s, Temperature with the 32768 sentinel, Axial force N, Gap mm).
-// Environment: TWISTFIT_BENCH_IO_MB (file size, default 100). BM_FormatDoubleTo / BM_StdToChars:
+// Environment: TWISTFIT_BENCH_IO_MB (file size, default 100). BM_FormatDoubleTo / BM_FormatDecimalTo / BM_StdToChars:
 // the output side, per number (items per second; their ratio survives a loaded machine).
 #include <benchmark/benchmark.h>
 
@@ -88,8 +88,9 @@ void BM_TriosTextInspect(benchmark::State& state) {
   Run(state, o);
 }
 
-// Output formatting per number (common/format.h): FormatDoubleTo (Dragonbox digits) against
-// std::to_chars (libstdc++ 12), the same characters, on model-like doubles (17 significant
+// Output formatting per number (common/format.h): FormatDoubleTo (Dragonbox digits) and
+// FormatDecimalTo (decimals of <= 15 digits by Clinger's check) against std::to_chars
+// (libstdc++ 12), the same characters, on model-like doubles (17 significant
 // digits, every decade from 1e-8 to 1e8) and on reader-like short decimals (file value / 1e6).
 std::vector<double> FormatInputs(bool short_decimals) {
   std::vector<double> v(1 << 16);
@@ -101,14 +102,17 @@ std::vector<double> FormatInputs(bool short_decimals) {
   }
   return v;
 }
-template <bool kStd>
+// kHow: 0 FormatDoubleTo, 1 std::to_chars, 2 FormatDecimalTo (convert's route for read values).
+template <int kHow>
 void BM_Format(benchmark::State& state) {
   const std::vector<double> v = FormatInputs(state.range(0) != 0);
   char buf[64];
   std::size_t bytes = 0;
   for (auto _ : state) {
     for (const double d : v) {
-      char* end = kStd ? std::to_chars(buf, buf + sizeof buf, d).ptr : twistfit::FormatDoubleTo(buf, d);
+      char* end = kHow == 1   ? std::to_chars(buf, buf + sizeof buf, d).ptr
+                  : kHow == 2 ? twistfit::FormatDecimalTo(buf, d)
+                              : twistfit::FormatDoubleTo(buf, d);
       bytes += static_cast<std::size_t>(end - buf);
       benchmark::DoNotOptimize(buf);
     }
@@ -116,8 +120,9 @@ void BM_Format(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * v.size()));
   benchmark::DoNotOptimize(bytes);
 }
-BENCHMARK(BM_Format<false>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);
-BENCHMARK(BM_Format<true>)->Name("BM_StdToChars")->Arg(0)->Arg(1);
+BENCHMARK(BM_Format<0>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);
+BENCHMARK(BM_Format<2>)->Name("BM_FormatDecimalTo")->Arg(0)->Arg(1);
+BENCHMARK(BM_Format<1>)->Name("BM_StdToChars")->Arg(0)->Arg(1);
 
 BENCHMARK(BM_TriosTextAllSteps)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_TriosTextOneStep)->Unit(benchmark::kMillisecond)->MinTime(2.0);

@@ -98,6 +98,15 @@ bool FastDecimal(const char* p, const char* e, double* out);
   if (end < n) {  // an exponent, or more than the word holds
     const char* q = p + end;
     if ((*q | 0x20) != 'e') return FastDecimal(cell, e, out);
+    if (e - q == 4) {  // "e+dd" / "e-dd" (printf %e, to_chars) from one 4-byte word
+      std::uint32_t x4;
+      std::memcpy(&x4, q, 4);
+      const unsigned sign = (x4 >> 8) & 0xFF, d1 = ((x4 >> 16) & 0xFF) - '0', d2 = (x4 >> 24) - '0';
+      if ((sign == '+' || sign == '-') && d1 < 10 && d2 < 10) {
+        const long x = static_cast<long>(d1 * 10 + d2);
+        return ScaleExact(m, k + (sign == '-' ? -x : x), neg, out);
+      }
+    }
     ++q;
     const bool eneg = q != e && *q == '-';
     q += (q != e && (*q == '-' || *q == '+'));
