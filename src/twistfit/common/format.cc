@@ -51,8 +51,8 @@ using Digits16 = __m128i;
 // 8-digit lanes -> 4 x 4 -> 8 x 2 -> 16 x 1 digits (the SSE2 form of W. Mula's method, as in
 // "itoa" by Milo Yip's benchmark). The divisions are multiplications by reciprocals that are
 // exact in these ranges: x/10^4 = (x * 0xd1b71759) >> 45 for x < 10^8, y/100 = (y * 5243) >> 19
-// for y < 10^4, z/10 = (z * 6554) >> 16 for z < 100 (all three checked exhaustively by
-// tests/common/test_format.cc, through every digit string the formatter prints).
+// for y < 10^4, z/10 = (z * 6554) >> 16 for z < 100 (tests/common/test_format.cc compares the
+// bytes with std::to_chars and asserts that every value of every 4-digit lane was among them).
 Digits16 SixteenDigits(std::uint64_t hi, std::uint64_t lo) {
   const __m128i x = _mm_set_epi64x(static_cast<long long>(lo), static_cast<long long>(hi));
   const __m128i q4 = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32(static_cast<int>(0xd1b71759u))), 45);
