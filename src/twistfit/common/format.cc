@@ -55,14 +55,18 @@ using Digits16 = __m128i;
 // bytes with std::to_chars and asserts that every value of every 4-digit lane was among them).
 Digits16 SixteenDigits(std::uint64_t hi, std::uint64_t lo) {
   const __m128i x = _mm_set_epi64x(static_cast<long long>(lo), static_cast<long long>(hi));
+  // (hidden from the optimiser: GCC would turn the two multiplications by 100 and 10 into 10
+  // shifts and adds, where one pmullw each is shorter and no slower)
+  __m128i k100 = _mm_set1_epi16(100), k10 = _mm_set1_epi16(10);
+  asm("" : "+x"(k100), "+x"(k10));
   const __m128i q4 = _mm_srli_epi64(_mm_mul_epu32(x, _mm_set1_epi32(static_cast<int>(0xd1b71759u))), 45);
   const __m128i r4 = _mm_sub_epi32(x, _mm_mul_epu32(q4, _mm_set1_epi32(10000)));
   const __m128i v4 = _mm_or_si128(q4, _mm_slli_epi64(r4, 32));  // 4 x 32-bit lanes < 10^4
   const __m128i q2 = _mm_srli_epi16(_mm_mulhi_epu16(v4, _mm_set1_epi16(5243)), 3);
-  const __m128i r2 = _mm_sub_epi16(v4, _mm_mullo_epi16(q2, _mm_set1_epi16(100)));
+  const __m128i r2 = _mm_sub_epi16(v4, _mm_mullo_epi16(q2, k100));
   const __m128i v2 = _mm_or_si128(q2, _mm_slli_epi32(r2, 16));  // 8 x 16-bit lanes < 100
   const __m128i q1 = _mm_mulhi_epu16(v2, _mm_set1_epi16(6554));
-  const __m128i r1 = _mm_sub_epi16(v2, _mm_mullo_epi16(q1, _mm_set1_epi16(10)));
+  const __m128i r1 = _mm_sub_epi16(v2, _mm_mullo_epi16(q1, k10));
   const __m128i v1 = _mm_or_si128(q1, _mm_slli_epi16(r1, 8));  // 16 bytes, one digit each
   return _mm_add_epi8(v1, _mm_set1_epi8('0'));
 }
