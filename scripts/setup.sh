@@ -10,7 +10,8 @@ PACKAGES=(build-essential cmake ninja-build pkg-config libceres-dev libeigen3-de
           nlohmann-json3-dev libfmt-dev libsqlite3-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev gnuplot-nox python3 python3-mpmath
           python3-scipy python3-lmfit python3-matplotlib  # the Python route of scripts/python_route.py (issue 13)
           lammps  # lammps: the real client of `twistfit dem` (tests/dem/test_dem_lammps.cc)
-          libunwind-dev liblzma-dev)  # their archives: a fully static twistfit (cmake/StaticDeps.cmake); glog's deps anyway
+          libunwind-dev liblzma-dev  # their archives: a fully static twistfit (cmake/StaticDeps.cmake); glog's deps anyway
+          lld)  # links twistfit with its start-up code laid out together (apps/twistfit/CMakeLists.txt)
 have_mpmath=0
 python3 -c 'import mpmath, scipy, lmfit, matplotlib' 2>/dev/null && have_mpmath=1
 missing=()

@@ -70,7 +70,7 @@ if(TWISTFIT_SOLVING_SOURCES)
     add_dependencies(twistfit twistfit-solver)
     install(TARGETS twistfit-solver RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/twistfit)
   endif()
-  target_sources(${_solving} PRIVATE read_tests.cc ${TWISTFIT_SOLVING_SOURCES} fit_report.cc fit_plot.cc)
+  target_sources(${_solving} PRIVATE read_tests.cc ${TWISTFIT_SOLVING_SOURCES} fit_report.cc fit_plot.cc solver_stack.cc)
   target_link_libraries(${_solving} PRIVATE twistfit::analysis)
   target_compile_definitions(${_solving} PRIVATE TWISTFIT_SOLVER_EXE)
   if(TARGET twistfit::batch)
@@ -87,11 +87,30 @@ endif()
 # sections and keep code and read-only data in one segment (fewer mappings, fewer page faults:
 # fault-around does not cross one): the solver's `--version` 107 -> 87 page faults, 5.35 -> 4.63
 # ms; the front 59 -> 53 (load 13, paired).
+#
+# Linked by lld where it is installed (Debian lld; scripts/setup.sh): its --symbol-ordering-file
+# lays out the functions that start-up and the small commands run together, at the front of the
+# text (cmake/startup_order.txt, from scripts/startup_order.py), instead of spread over 12 MB in
+# link order, and --no-rosegment keeps read-only data and code in one segment as
+# -z noseparate-code does for GNU ld. `--version` 74 -> 55 page faults (with the deferred
+# initialisers below). Without lld, GNU ld and the link order.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld TWISTFIT_HAVE_LLD)
+set(_static_link_options -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
+if(TWISTFIT_HAVE_LLD)
+  set(_order ${PROJECT_SOURCE_DIR}/cmake/startup_order.txt)
+  list(APPEND _static_link_options -fuse-ld=lld -Wl,--no-rosegment -Wl,--symbol-ordering-file=${_order}
+       -Wl,--no-warn-symbol-ordering)
+endif()
 if(TWISTFIT_STATIC_DEPS_ACTIVE)
-  target_link_options(twistfit PRIVATE -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
-  if(TARGET twistfit-solver)
-    target_link_options(twistfit-solver PRIVATE -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
-  endif()
+  foreach(exe twistfit twistfit-solver)
+    if(TARGET ${exe})
+      target_link_options(${exe} PRIVATE ${_static_link_options})
+      if(TWISTFIT_HAVE_LLD)
+        set_property(TARGET ${exe} APPEND PROPERTY LINK_DEPENDS ${_order})
+      endif()
+    endif()
+  endforeach()
   if(NOT _solving)
     target_link_options(twistfit PRIVATE -static)
   elseif(NOT TWISTFIT_STATIC_RUNTIME_OK)  # no libunwind.a/liblzma.a: libmetis and libunwind.so stay
@@ -105,6 +124,12 @@ if(TWISTFIT_STATIC_DEPS_ACTIVE)
       target_link_options(twistfit-solver PRIVATE -static)
     endif()
     target_sources(${_solving} PRIVATE no_metis.cc)
+    # The solver stack's static initialisers run only for the commands that solve
+    # (cmake/solver_stack_init.ld, solver_stack.h): `--version` 99 -> 65 page faults.
+    set(_init_ld ${PROJECT_SOURCE_DIR}/cmake/solver_stack_init.ld)
+    target_link_options(${_solving} PRIVATE -Wl,-T,${_init_ld})
+    set_property(TARGET ${_solving} APPEND PROPERTY LINK_DEPENDS ${_init_ld})
+    set_property(GLOBAL PROPERTY TWISTFIT_SOLVER_INIT_DEFERRED ON)  # tests/cli (test_solver_stack_cli.cc)
     # glog and gflags come as -Wl,-Bstatic -lNAME -Wl,-Bdynamic: end the line static, so that the
     # compiler's own libraries (libstdc++, libm, libc) are the archives too.
     set_property(TARGET ${_solving} PROPERTY LINK_SEARCH_END_STATIC ON)

@@ -3,6 +3,7 @@
 // (../shared/docs/cli.md): 0 success, 1 the job ran but some of it failed, 2 bad usage or unreadable input.
 #include "commands.h"
 #include "dispatch.h"
+#include "solver_stack.h"
 #include "twistfit/common/heap.h"
 
 namespace {
@@ -10,10 +11,11 @@ namespace {
 using twistfit::cli::Command;
 
 // A command that solves: its setup where the solver stack is linked (twistfit by default, or
-// twistfit-solver), nullptr (exec the solver) in a separate front executable (commands.h;
+// twistfit-solver), after the solver stack's deferred static initialisers (solver_stack.h);
+// nullptr (exec the solver) in a separate front executable (commands.h;
 // apps/twistfit/CMakeLists.txt, TWISTFIT_SEPARATE_SOLVER).
 #ifdef TWISTFIT_SOLVER_EXE
-#define TWISTFIT_SOLVES(setup) setup
+#define TWISTFIT_SOLVES(setup) twistfit::cli::WithSolverStack<setup>
 #else
 #define TWISTFIT_SOLVES(setup) nullptr
 #endif

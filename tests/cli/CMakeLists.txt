@@ -2,8 +2,11 @@
 twistfit_add_test(test_predict_cli SOURCES test_predict_cli.cc LIBS twistfit::model)
 add_dependencies(test_predict_cli twistfit)
 if(TARGET twistfit::analysis)
-  twistfit_add_test(test_fit_cli SOURCES test_fit_cli.cc LIBS nlohmann_json::nlohmann_json)
+  # test_solver_stack_cli.cc: the solver stack's deferred initialisers (start-up, issue 14).
+  twistfit_add_test(test_fit_cli SOURCES test_fit_cli.cc test_solver_stack_cli.cc LIBS nlohmann_json::nlohmann_json)
   add_dependencies(test_fit_cli twistfit)
+  get_property(_deferred GLOBAL PROPERTY TWISTFIT_SOLVER_INIT_DEFERRED)
+  target_compile_definitions(test_fit_cli PRIVATE TWISTFIT_SOLVER_INIT_DEFERRED=$<BOOL:${_deferred}>)
 endif()
 if(TARGET twistfit::analysis)
   twistfit_add_test(test_fit_report_cli SOURCES test_fit_report_cli.cc LIBS nlohmann_json::nlohmann_json)
