@@ -8,8 +8,13 @@
 // The witness is libgomp's: with OMP_DISPLAY_ENV=true its initialiser (env.o, initialize_env)
 // prints "OPENMP DISPLAY ENVIRONMENT BEGIN" to stderr; libgomp.a is linked (ATLAS) wherever the
 // deferral is (the fully static executable, TWISTFIT_SOLVER_INIT_DEFERRED).
+// Also the fully static executable's exceptions (apps/twistfit/no_frame_registry.cc): it has the
+// .eh_frame_hdr table (PT_GNU_EH_FRAME) that the unwinder uses instead of libgcc's frame
+// registry, and an exception still ends in its message (CLI11's --help, an unreadable file).
+#include <elf.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 
 #include "fit_examples.h"
@@ -18,7 +23,7 @@
 namespace twistfit {
 namespace {
 
-using namespace twistfit::testing;  // RunBinary, kSlow
+using namespace twistfit::testing;  // RunBinary, RunTwistfit, ReadFile, kSlow
 
 const std::string kGompSays = "OPENMP DISPLAY ENVIRONMENT BEGIN";
 
@@ -42,6 +47,34 @@ TEST(SolverStackCli, OnlyTheCommandsThatSolveRunItsInitialisers) {
   const auto help = RunWithGompDisplay("help fit");
   EXPECT_EQ(help.exit_code, 0) << help.err;
   EXPECT_NE(help.err.find(kGompSays), std::string::npos) << "help fit did not run libgomp's initialiser: " << help.err;
+}
+
+TEST(SolverStackCli, TheStaticExecutableFindsExceptionsThroughItsEhFrameHdr) {
+#if !TWISTFIT_SOLVER_INIT_DEFERRED
+  GTEST_SKIP() << "not the fully static executable (cmake/StaticDeps.cmake)";
+#endif
+  const std::string elf = ReadFile(TWISTFIT_BINARY);
+  ASSERT_GE(elf.size(), sizeof(Elf64_Ehdr));
+  Elf64_Ehdr eh;
+  std::memcpy(&eh, elf.data(), sizeof eh);
+  ASSERT_EQ(std::memcmp(eh.e_ident, ELFMAG, SELFMAG), 0);
+  ASSERT_EQ(eh.e_ident[EI_CLASS], ELFCLASS64);
+  bool static_exe = true, eh_frame_hdr = false;
+  for (int i = 0; i < eh.e_phnum; ++i) {
+    Elf64_Phdr ph;
+    ASSERT_LE(eh.e_phoff + (i + 1) * sizeof ph, elf.size());
+    std::memcpy(&ph, elf.data() + eh.e_phoff + i * sizeof ph, sizeof ph);
+    static_exe = static_exe && ph.p_type != PT_INTERP;
+    eh_frame_hdr = eh_frame_hdr || ph.p_type == PT_GNU_EH_FRAME;
+  }
+  EXPECT_TRUE(static_exe) << "a dynamic loader is named: not the fully static executable";
+  EXPECT_TRUE(eh_frame_hdr) << "no PT_GNU_EH_FRAME: exceptions have no table to be found in";
+  const auto help = RunTwistfit("predict --help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("Usage: twistfit predict"), std::string::npos) << help.out;
+  const auto bad = RunTwistfit("fit /nonexistent/x.txt --a 5mm");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err, "twistfit: error: /nonexistent/x.txt: cannot open file: No such file or directory\n");
 }
 
 }  // namespace
