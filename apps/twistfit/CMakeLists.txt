@@ -51,7 +51,9 @@ endforeach()
 # the program around the model"): separate, `--version` 3.4 ms and a small `fit` 21.5 ms; one
 # executable, 5.0 and 16.8 ms (the second exec costs 2-4 ms on this VM). Small fits are what
 # start-up matters for, so one executable; scripts/test.sh builds the other way under ASan, so
-# that both stay tested.
+# that both stay tested. Since the solver stack's initialisers are deferred, the start-up code is
+# ordered and the frame registry is gone (below), one executable's `--version` takes 53 page faults
+# against the front's 39, and 0.62x of its former CPU time (README, "Start-up, third step").
 option(TWISTFIT_SEPARATE_SOLVER "fit, slip, batch and merge in twistfit-solver, exec'ed by twistfit" OFF)
 add_executable(twistfit main.cc)
 target_link_libraries(twistfit PRIVATE twistfit_cli twistfit_warnings)
@@ -92,8 +94,8 @@ endif()
 # lays out the functions that start-up and the small commands run together, at the front of the
 # text (cmake/startup_order.txt, from scripts/startup_order.py), instead of spread over 12 MB in
 # link order, and --no-rosegment keeps read-only data and code in one segment as
-# -z noseparate-code does for GNU ld. `--version` 74 -> 55 page faults (with the deferred
-# initialisers below). Without lld, GNU ld and the link order.
+# -z noseparate-code does for GNU ld. `--version` 65 -> 53 page faults (after the deferred
+# initialisers below: 99 -> 65). Without lld, GNU ld and the link order.
 include(CheckLinkerFlag)
 check_linker_flag(CXX -fuse-ld=lld TWISTFIT_HAVE_LLD)
 set(_static_link_options -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
@@ -132,7 +134,8 @@ if(TWISTFIT_STATIC_DEPS_ACTIVE)
     endif()
     target_sources(${_solving} PRIVATE no_metis.cc)
     # The solver stack's static initialisers run only for the commands that solve
-    # (cmake/solver_stack_init.ld, solver_stack.h): `--version` 99 -> 65 page faults.
+    # (cmake/solver_stack_init.ld, solver_stack.h): `--version` 99 -> 65 page faults, 311k -> 172k
+    # instructions.
     set(_init_ld ${PROJECT_SOURCE_DIR}/cmake/solver_stack_init.ld)
     target_link_options(${_solving} PRIVATE -Wl,-T,${_init_ld})
     set_property(TARGET ${_solving} APPEND PROPERTY LINK_DEPENDS ${_init_ld})

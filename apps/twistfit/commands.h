@@ -13,7 +13,8 @@
 // they live in a second executable, `twistfit-solver`, from the same main.cc and table; in the
 // front executable `twistfit` their row has setup == nullptr and dispatch execs the solver with
 // the same arguments (the table stays the one list of commands: `twistfit help` and "did you
-// mean" come from it). By default one executable has every setup.
+// mean" come from it). By default one executable has every setup, and those rows start the
+// solver stack's deferred static initialisers first (solver_stack.h, main.cc).
 #pragma once
 
 #include <string_view>
