@@ -120,6 +120,14 @@ if(TWISTFIT_STATIC_DEPS_ACTIVE)
       endif()
     endif()
   endforeach()
+  # lld resolves a symbol from the first archive on the line that defines it, wherever the
+  # reference comes from; GNU ld from the first one after the reference. ATLAS's LAPACK calls
+  # cblas_*, which GSL's libgslcblas.a (earlier on the line) defines too: GNU ld gave LAPACK
+  # ATLAS's libcblas.a, lld would give it GSL's reference BLAS. ATLAS's archive named first keeps
+  # GNU ld's choice (the archive members linked are then the same but for the gc'ed ones).
+  if(TWISTFIT_HAVE_LLD AND _solving AND TWISTFIT_A_cblas)
+    target_link_libraries(${_solving} PRIVATE ${TWISTFIT_A_cblas})
+  endif()
   if(NOT _solving)
     _twistfit_link_static(twistfit)
   elseif(NOT TWISTFIT_STATIC_RUNTIME_OK)  # no libunwind.a/liblzma.a: libmetis and libunwind.so stay
