@@ -11,6 +11,8 @@
 #include <filesystem>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 namespace twistfit::cli {
 namespace {
 
@@ -143,7 +145,7 @@ void ExecSolverQuietly(char** argv) {
     if (SolverPath(i, path)) ::execv(path, argv);
 }
 
-// A command whose setup is not in this executable (commands.h): the same argv, executed by
+// A command whose setup is not in this executable (command_table.h): the same argv, executed by
 // twistfit-solver. Returns only when it cannot be run: the message names the paths tried, exit 2.
 int ExecSolver(const Command& cmd, char** argv) {
   std::string why;

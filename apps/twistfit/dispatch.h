@@ -1,4 +1,4 @@
-// apps/twistfit/dispatch.h — from argv to one command of the table (commands.h).
+// apps/twistfit/dispatch.h — from argv to one command of the table (command_table.h).
 //
 // Contract of RunCommandLine (exit codes of ../shared/docs/cli.md):
 // - `twistfit` alone: the list of commands on stderr, exit 2 (a command is required);
@@ -10,7 +10,7 @@
 // - CLI11's parse errors become plain sentences naming the option ("--json was given 2 times;
 //   give it once"), exit 2; errors thrown by a command print "twistfit: error: WHAT", exit 2;
 //   otherwise the command's own exit code;
-// - a command whose row has no setup (commands.h: the solving commands, in the front executable)
+// - a command whose row has no setup (command_table.h: the solving commands, in the front executable)
 //   is run, `help CMD` included, by exec'ing twistfit-solver with the same argv (same process id,
 //   streams and exit code); if it cannot be run, a message naming the paths tried, exit 2.
 #pragma once
@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-#include "commands.h"
+#include "command_table.h"
 
 namespace twistfit::cli {
 

@@ -1,7 +1,7 @@
 // twistfit — contact parameters of fruit from rotational rheometer logs.
 // Thin main: the table of commands; dispatch.cc parses, runs one and maps errors to exit codes
 // (../shared/docs/cli.md): 0 success, 1 the job ran but some of it failed, 2 bad usage or unreadable input.
-#include "commands.h"
+#include "command_table.h"
 #include "dispatch.h"
 #include "solver_stack.h"
 #include "twistfit/common/heap.h"
@@ -12,7 +12,7 @@ using twistfit::cli::Command;
 
 // A command that solves: its setup where the solver stack is linked (twistfit by default, or
 // twistfit-solver), after the solver stack's deferred static initialisers (solver_stack.h);
-// nullptr (exec the solver) in a separate front executable (commands.h;
+// nullptr (exec the solver) in a separate front executable (command_table.h;
 // apps/twistfit/CMakeLists.txt, TWISTFIT_SEPARATE_SOLVER).
 #ifdef TWISTFIT_SOLVER_EXE
 #define TWISTFIT_SOLVES(setup) twistfit::cli::WithSolverStack<setup>

@@ -17,13 +17,15 @@
 // Thread-safe (std::call_once); called on the main thread before any thread exists anyway.
 #pragma once
 
-#include <CLI/CLI.hpp>
+namespace CLI {
+class App;  // CLI11: not included, so that solver_stack.cc does not construct CLI11's validators at start
+}
 
 namespace twistfit::cli {
 
 void StartSolverStack();
 
-// A setup of commands.h that first starts the solver stack.
+// A setup of command_table.h that first starts the solver stack.
 template <void (*Setup)(CLI::App*, int*)>
 void WithSolverStack(CLI::App* sub, int* exit_code) {
   StartSolverStack();
