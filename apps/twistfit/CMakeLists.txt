@@ -52,7 +52,7 @@ endforeach()
 # executable, 5.0 and 16.8 ms (the second exec costs 2-4 ms on this VM). Small fits are what
 # start-up matters for, so one executable; scripts/test.sh builds the other way under ASan, so
 # that both stay tested. Since the solver stack's initialisers are deferred, the start-up code is
-# ordered and the frame registry is gone (below), one executable's `--version` takes 53 page faults
+# ordered and the frame registry is gone (below), one executable's `--version` takes 50 page faults
 # against the front's 39, and 0.62x of its former CPU time (README, "Start-up, third step").
 option(TWISTFIT_SEPARATE_SOLVER "fit, slip, batch and merge in twistfit-solver, exec'ed by twistfit" OFF)
 add_executable(twistfit main.cc)
