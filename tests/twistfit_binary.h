@@ -19,4 +19,8 @@ inline const std::string& TwistfitBinary() {
   return path;
 }
 
+// False when $TWISTFIT_TEST_BINARY names another binary than this tree's: tests of how this
+// tree's binary was linked (static, deferred initialisers) then skip.
+inline bool TestingThisTreesBinary() { return TwistfitBinary() == TWISTFIT_BINARY; }
+
 }  // namespace twistfit::testing

@@ -51,7 +51,9 @@ endforeach()
 # the program around the model"): separate, `--version` 3.4 ms and a small `fit` 21.5 ms; one
 # executable, 5.0 and 16.8 ms (the second exec costs 2-4 ms on this VM). Small fits are what
 # start-up matters for, so one executable; scripts/test.sh builds the other way under ASan, so
-# that both stay tested.
+# that both stay tested. Since the solver stack's initialisers are deferred, the start-up code is
+# ordered and the frame registry is gone (below), one executable's `--version` takes 50 page faults
+# against the front's 39, and 0.62x of its former CPU time (README, "Start-up, third step").
 option(TWISTFIT_SEPARATE_SOLVER "fit, slip, batch and merge in twistfit-solver, exec'ed by twistfit" OFF)
 add_executable(twistfit main.cc)
 target_link_libraries(twistfit PRIVATE twistfit_cli twistfit_warnings)
@@ -70,7 +72,7 @@ if(TWISTFIT_SOLVING_SOURCES)
     add_dependencies(twistfit twistfit-solver)
     install(TARGETS twistfit-solver RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/twistfit)
   endif()
-  target_sources(${_solving} PRIVATE read_tests.cc ${TWISTFIT_SOLVING_SOURCES} fit_report.cc fit_plot.cc)
+  target_sources(${_solving} PRIVATE read_tests.cc ${TWISTFIT_SOLVING_SOURCES} fit_report.cc fit_plot.cc solver_stack.cc)
   target_link_libraries(${_solving} PRIVATE twistfit::analysis)
   target_compile_definitions(${_solving} PRIVATE TWISTFIT_SOLVER_EXE)
   if(TARGET twistfit::batch)
@@ -87,24 +89,65 @@ endif()
 # sections and keep code and read-only data in one segment (fewer mappings, fewer page faults:
 # fault-around does not cross one): the solver's `--version` 107 -> 87 page faults, 5.35 -> 4.63
 # ms; the front 59 -> 53 (load 13, paired).
+#
+# Linked by lld where it is installed (Debian lld; scripts/setup.sh): its --symbol-ordering-file
+# lays out the functions that start-up and the small commands run together, at the front of the
+# text (cmake/startup_order.txt, from scripts/startup_order.py), instead of spread over 12 MB in
+# link order, and --no-rosegment keeps read-only data and code in one segment as
+# -z noseparate-code does for GNU ld. `--version` 65 -> 53 page faults (after the deferred
+# initialisers below: 99 -> 65). Without lld, GNU ld and the link order.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld TWISTFIT_HAVE_LLD)
+set(_static_link_options -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
+if(TWISTFIT_HAVE_LLD)
+  set(_order ${PROJECT_SOURCE_DIR}/cmake/startup_order.txt)
+  list(APPEND _static_link_options -fuse-ld=lld -Wl,--no-rosegment -Wl,--symbol-ordering-file=${_order}
+       -Wl,--no-warn-symbol-ordering)
+endif()
+# A -static executable: exceptions found through .eh_frame_hdr, not libgcc's frame registry,
+# whose first use sorts every FDE (~10 ms at the first throw: no_frame_registry.cc).
+function(_twistfit_link_static exe)
+  target_link_options(${exe} PRIVATE -static -Wl,--eh-frame-hdr -Wl,--wrap=__register_frame_info
+                      -Wl,--wrap=__deregister_frame_info)
+  target_sources(${exe} PRIVATE no_frame_registry.cc)
+endfunction()
 if(TWISTFIT_STATIC_DEPS_ACTIVE)
-  target_link_options(twistfit PRIVATE -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
-  if(TARGET twistfit-solver)
-    target_link_options(twistfit-solver PRIVATE -Wl,--gc-sections -Wl,-z,noseparate-code -no-pie)
+  foreach(exe twistfit twistfit-solver)
+    if(TARGET ${exe})
+      target_link_options(${exe} PRIVATE ${_static_link_options})
+      if(TWISTFIT_HAVE_LLD)
+        set_property(TARGET ${exe} APPEND PROPERTY LINK_DEPENDS ${_order})
+      endif()
+    endif()
+  endforeach()
+  # lld resolves a symbol from the first archive on the line that defines it, wherever the
+  # reference comes from; GNU ld from the first one after the reference. ATLAS's LAPACK calls
+  # cblas_*, which GSL's libgslcblas.a (earlier on the line) defines too: GNU ld gave LAPACK
+  # ATLAS's libcblas.a, lld would give it GSL's reference BLAS. ATLAS's archive named first keeps
+  # GNU ld's choice (the archive members linked are then the same but for the gc'ed ones).
+  if(TWISTFIT_HAVE_LLD AND _solving AND TWISTFIT_A_cblas)
+    target_link_libraries(${_solving} PRIVATE ${TWISTFIT_A_cblas})
   endif()
   if(NOT _solving)
-    target_link_options(twistfit PRIVATE -static)
+    _twistfit_link_static(twistfit)
   elseif(NOT TWISTFIT_STATIC_RUNTIME_OK)  # no libunwind.a/liblzma.a: libmetis and libunwind.so stay
     target_link_options(${_solving} PRIVATE -static-libstdc++ -static-libgcc)
     if(TARGET twistfit-solver)
-      target_link_options(twistfit PRIVATE -static)
+      _twistfit_link_static(twistfit)
     endif()
   else()
-    target_link_options(twistfit PRIVATE -static)
+    _twistfit_link_static(twistfit)
     if(TARGET twistfit-solver)
-      target_link_options(twistfit-solver PRIVATE -static)
+      _twistfit_link_static(twistfit-solver)
     endif()
     target_sources(${_solving} PRIVATE no_metis.cc)
+    # The solver stack's static initialisers run only for the commands that solve
+    # (cmake/solver_stack_init.ld, solver_stack.h): `--version` 99 -> 65 page faults, 311k -> 172k
+    # instructions.
+    set(_init_ld ${PROJECT_SOURCE_DIR}/cmake/solver_stack_init.ld)
+    target_link_options(${_solving} PRIVATE -Wl,-T,${_init_ld})
+    set_property(TARGET ${_solving} APPEND PROPERTY LINK_DEPENDS ${_init_ld})
+    set_property(GLOBAL PROPERTY TWISTFIT_SOLVER_INIT_DEFERRED ON)  # tests/cli (test_solver_stack_cli.cc)
     # glog and gflags come as -Wl,-Bstatic -lNAME -Wl,-Bdynamic: end the line static, so that the
     # compiler's own libraries (libstdc++, libm, libc) are the archives too.
     set_property(TARGET ${_solving} PROPERTY LINK_SEARCH_END_STATIC ON)
