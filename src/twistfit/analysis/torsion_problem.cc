@@ -1,7 +1,9 @@
 #include "twistfit/analysis/torsion_problem.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <span>
 
 #include "twistfit/model/torsion.h"
@@ -23,6 +25,86 @@ double HertzRadius(const HertzTie& h, double P, double G) {
 // the fitted curve's evaluations ask): the same arithmetic in the same order either way, without
 // the per-point tests of J.
 namespace {
+// What is constant over a plain chunk: no Hertz tie (a is a parameter), one friction factor,
+// one branch origin and no turning point in the chunk: the common case (a ramp is one chunk
+// after another of it). SimpleChunk then runs the per-point arithmetic of EvalPoints below in
+// the same operations and order (the same bits), without its per-point tests, in loops the
+// compiler vectorises: residuals and the four gradient components into stack arrays, then one
+// loop per Jacobian column.
+struct ChunkConsts {
+  double mu, G, eta, a, fac, inv_fac_mu, inv_G, offset;
+  const std::array<double, 6>* ds;  // the origin's turning-point state, nullptr = virgin
+  const int* idx;
+  int i0, ioff;
+};
+
+template <bool kJ>
+bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const model::MasterPoint* mp,
+                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
+  constexpr std::size_t kMax = 128;
+  double d[4][kMax];
+  const double Mstar = k.ds ? (*k.ds)[0] : 0.0;
+  const double pm_mu = k.fac * k.mu, a = k.a, eta = k.eta;
+  // The master curve's values as plain arrays (MasterPoint is a 40-byte record).
+  double f[kMax], f1[kMax], f2[kMax];
+  for (std::size_t q = 0; q < len; ++q) f[q] = mp[q].f, f1[q] = mp[q].dfdx, f2[q] = mp[q].d2fdx2;
+  const double* __restrict Pp = b.P.data() + c0;
+  const double* __restrict wp = b.omega.data() + c0;
+  const double* __restrict yp = b.torque.data() + c0;
+  double* __restrict rp = r + row0;
+  double pr[kMax];  // the predictions, checked after the loop (which then vectorises)
+  for (std::size_t q = 0; q < len; ++q) {
+    const double P = Pp[q], omega = wp[q];
+    // MomentFromMaster (torsion.h) with p = {fac mu, G, eta, a}, written out.
+    const double a3 = a * a * a;
+    const double muPa = pm_mu * P * a;
+    const double ev = eta * omega * a3;
+    const double total = muPa * f[q] + ev * f1[q];
+    const double pred = k.offset + Mstar + total;
+    pr[q] = pred;
+    rp[q] = yp[q] - pred;
+    if constexpr (kJ) {
+      const double xf1 = x[q] * f1[q], xf2 = x[q] * f2[q];
+      d[0][q] = k.fac * (P * a * (f[q] - xf1) - ev * xf2 * k.inv_fac_mu);
+      d[1][q] = (muPa * xf1 + ev * xf2) * k.inv_G;
+      d[2][q] = omega * a3 * f1[q];
+      d[3][q] = pm_mu * P * (f[q] + 2 * xf1) + eta * omega * a * a * (3 * f1[q] + 2 * xf2);
+    }
+  }
+  // Any prediction not finite: its exponent bits all ones, the one exponent whose + 1 carries into
+  // bit 63 (and, add and or on 64-bit lanes: a form the SSE2 vectoriser takes, unlike a compare).
+  constexpr std::uint64_t kExp = 0x7ffULL << 52, kOne = 1ULL << 52;
+  std::uint64_t carry = 0;
+  for (std::size_t q = 0; q < len; ++q) carry |= (std::bit_cast<std::uint64_t>(pr[q]) & kExp) + kOne;
+  if (carry >> 63) return false;
+  if constexpr (kJ) {
+    for (int c = 0; c < 4; ++c) {
+      if (k.idx[c] < 0) continue;
+      const double add = k.ds ? (*k.ds)[1 + c] : 0;  // added even when 0: the same bits as EvalPoints
+      double* col = J + static_cast<std::size_t>(k.idx[c]) * rows + row0;
+      for (std::size_t q = 0; q < len; ++q) col[q] = -(d[c][q] + add);
+    }
+    if (k.i0 >= 0) {
+      const double v = k.ds ? -(*k.ds)[5] : 0;
+      double* col = J + static_cast<std::size_t>(k.i0) * rows + row0;
+      for (std::size_t q = 0; q < len; ++q) col[q] = v;
+    }
+    if (k.ioff >= 0) {
+      double* col = J + static_cast<std::size_t>(k.ioff) * rows + row0;
+      for (std::size_t q = 0; q < len; ++q) col[q] = -1;
+    }
+  }
+  return true;
+}
+
+// Whether [c0, c0 + len) is a plain chunk (ChunkConsts).
+bool PlainChunk(const TestSeries& b, std::size_t c0, std::size_t len, std::size_t next_turn) {
+  if (next_turn < b.turns.size() && b.turns[next_turn].point < c0 + len) return false;
+  for (std::size_t i = c0 + 1; i < c0 + len; ++i)
+    if (b.fac[i] != b.fac[c0] || b.origin[i] != b.origin[c0]) return false;
+  return true;
+}
+
 template <bool kJ>
 bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, std::size_t rows) {
   const std::vector<TestSeries>* series = self.series;
@@ -63,6 +145,19 @@ bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, 
     model::MasterPoint mp[kChunk];
     for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
       const std::size_t len = std::min(kChunk, n - c0);
+      if (!hertz && PlainChunk(b, c0, len, next_turn)) {  // the same x as below, in a loop that vectorises
+        const double fac = b.fac[c0], Ga = G * v[3], imf = pick(inv_mu_fac, fac, inv_mu / fac);
+        const double* __restrict db = b.dbeta.data() + c0;
+        const double* __restrict ip = b.inv_P.data() + c0;
+        for (std::size_t q = 0; q < len; ++q) x[q] = Ga * (v[3] * db[q]) * (imf * ip[q]);
+        model::EvaluateMaster(ev, std::span<const double>(x, len), std::span<model::MasterPoint>(mp, len));
+        const int o = b.origin[c0];
+        const ChunkConsts k{mu, G, eta, v[3], fac, pick(inv_fac_mu, fac, 1 / (fac * mu)), inv_G, offset,
+                            o >= 0 ? &turn[o] : nullptr, idx, i0, ioff};
+        if (!SimpleChunk<kJ>(b, c0, len, x, mp, k, r, J, row, rows)) return false;
+        row += len;
+        continue;
+      }
       for (std::size_t q = 0; q < len; ++q) {
         const std::size_t i = c0 + q;
         a[q] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];
