@@ -1,8 +1,13 @@
 // twistfit/common/heap.h — process-wide heap policy for programs that run many fits.
 //
 // KeepFreedMemory(): tells glibc's malloc to keep freed memory in the process instead of handing
-// the top of the heap back to the kernel after every large free (M_TRIM_THRESHOLD 64 MiB,
-// M_TOP_PAD 16 MiB, M_MMAP_THRESHOLD 32 MiB, the largest glibc allows). A fit allocates and frees
+// the top of the heap back to the kernel after every large free (M_TRIM_THRESHOLD 128 MiB,
+// M_TOP_PAD 64 MiB, M_MMAP_THRESHOLD 32 MiB, the largest glibc allows), and advises the 64 MiB it
+// reserves at once for transparent huge pages (madvise MADV_HUGEPAGE; nothing is touched, so a
+// small command pays one brk and one madvise). A 100k-point fit's ~25 MB working set in a fresh
+// process then costs ~500 page faults instead of ~5700: 2 MiB faults instead of 4 KiB ones, on a
+// VM where one fault costs ~10 us (the fit ran in 55-60 instead of 120-130 ms CPU, 2 loaded
+// cores; peak RSS 35 instead of 29 MB: the heap grows in 2 MiB pages). A fit allocates and frees
 // a working set of about 0.3 kB per data point; with the default policy glibc trims it away at
 // the end of a fit and the next fit faults it back in page by page. Measured with
 // bench_torsion_fit (viscoelastic Wald fits one after another, 2-vCPU VM): 197 / 368 / 879 us

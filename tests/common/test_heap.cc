@@ -1,0 +1,68 @@
+// Protects common/heap.h, the heap policy of twistfit's main: after KeepFreedMemory() a large
+// free stays in the process (the next fit does not fault its working set back in page by page),
+// and the heap's reserve is advised for transparent huge pages (a 100k-point fit in a fresh
+// process: ~5700 page faults without, ~500 with). glibc only, and not under a sanitizer (its
+// allocator replaces glibc's heap); skipped where the kernel has no transparent huge pages.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "twistfit/common/heap.h"
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#include <unistd.h>
+#define TWISTFIT_TEST_HEAP 1
+#endif
+
+namespace twistfit {
+namespace {
+
+#ifdef TWISTFIT_TEST_HEAP
+bool KernelHasHugePages() {
+  std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string line;
+  return std::getline(in, line) && line.find("[never]") == std::string::npos;
+}
+
+// Bytes of [heap] mappings whose VmFlags carry "hg" (MADV_HUGEPAGE), from /proc/self/smaps.
+std::uint64_t AdvisedHeapBytes() {
+  std::ifstream in("/proc/self/smaps");
+  std::string line;
+  std::uint64_t total = 0, size = 0;
+  bool heap = false;
+  while (std::getline(in, line)) {
+    if (line.find(" [heap]") != std::string::npos) {
+      const auto dash = line.find('-'), space = line.find(' ');
+      size = std::stoull(line.substr(dash + 1, space - dash - 1), nullptr, 16) - std::stoull(line.substr(0, dash), nullptr, 16);
+      heap = true;
+    } else if (line.rfind("VmFlags:", 0) == 0) {
+      if (heap && (line + " ").find(" hg ") != std::string::npos) total += size;
+      heap = false;
+    }
+  }
+  return total;
+}
+#endif
+
+TEST(Heap, KeepsFreedMemoryAndAdvisesHugePages) {
+#ifndef TWISTFIT_TEST_HEAP
+  GTEST_SKIP() << "glibc's heap only (not under a sanitizer)";
+#else
+  KeepFreedMemory();
+  // 8 MiB, below M_MMAP_THRESHOLD: from the heap. With glibc's default M_TRIM_THRESHOLD (128 kB)
+  // its free hands the top of the heap back to the kernel (sbrk(0) falls).
+  void* p = std::malloc(std::size_t{8} << 20);
+  asm volatile("" : : "r"(p) : "memory");
+  const auto top = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  std::free(p);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(sbrk(0)), top) << "the free was trimmed: the heap policy is not in force";
+  if (!KernelHasHugePages()) GTEST_SKIP() << "no transparent huge pages in this kernel";
+  EXPECT_GE(AdvisedHeapBytes(), std::uint64_t{32} << 20) << "the heap's reserve is not advised for huge pages";
+#endif
+}
+
+}  // namespace
+}  // namespace twistfit
