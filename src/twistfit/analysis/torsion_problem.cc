@@ -39,8 +39,10 @@ struct ChunkConsts {
 };
 
 template <bool kJ>
-bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const model::MasterPoint* mp,
-                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
+inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, std::size_t c0, std::size_t len,
+                                                           const double* x, const model::MasterPoint* mp,
+                                                           const ChunkConsts& k, double* r, double* J,
+                                                           std::size_t row0, std::size_t rows) {
   constexpr std::size_t kMax = 128;
   double d[4][kMax];
   const double Mstar = k.ds ? (*k.ds)[0] : 0.0;
@@ -95,6 +97,36 @@ bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const dou
     }
   }
   return true;
+}
+
+// The body compiled for the portable baseline (SSE2: two points a vector) and, where the CPU has
+// it, for AVX2 (four; run-time dispatch, as the fast master curve's batch loop). AVX2 only, not
+// FMA: no contraction, so both give the same bits.
+template <bool kJ>
+bool SimpleChunkPortable(const TestSeries& b, std::size_t c0, std::size_t len, const double* x,
+                         const model::MasterPoint* mp, const ChunkConsts& k, double* r, double* J, std::size_t row0,
+                         std::size_t rows) {
+  return SimpleChunkBody<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+}
+#if defined(__x86_64__) || defined(__i386__)
+#define TWISTFIT_CHUNK_AVX2 1
+template <bool kJ>
+__attribute__((target("avx2"))) bool SimpleChunkAvx2(const TestSeries& b, std::size_t c0, std::size_t len,
+                                                     const double* x, const model::MasterPoint* mp,
+                                                     const ChunkConsts& k, double* r, double* J, std::size_t row0,
+                                                     std::size_t rows) {
+  return SimpleChunkBody<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+}
+#endif
+
+template <bool kJ>
+bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const model::MasterPoint* mp,
+                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
+#ifdef TWISTFIT_CHUNK_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2");  // once per process (thread-safe static)
+  if (avx2) return SimpleChunkAvx2<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+#endif
+  return SimpleChunkPortable<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
 }
 
 // Whether [c0, c0 + len) is a plain chunk (ChunkConsts).
