@@ -72,6 +72,8 @@ echo "reading, all steps kept (bench_io) ..." >&2
 ALL_MBS=$(gb bench_io 'BM_TriosTextAllSteps' | awk '{ printf "%.0f", $2 / 1e6 }')
 echo "1000-point Wald fit (bench_torsion_fit) ..." >&2
 WALD_US=$(gb bench_torsion_fit 'torsion_fit/wald$' | awk '{ printf "%.0f", $1 * 1e3 }')
+# The same with the heap policy of twistfit's main (common/heap.h): what `twistfit batch` pays.
+WALD_KEEP_US=$(TWISTFIT_BENCH_KEEP_HEAP=1 gb bench_torsion_fit 'torsion_fit/wald$' | awk '{ printf "%.0f", $1 * 1e3 }')
 echo "1000-point fit, default options (bench_torsion_fit) ..." >&2
 DEFAULT_US=$(gb bench_torsion_fit 'torsion_fit/default$' | awk '{ printf "%.0f", $1 * 1e3 }')
 echo "100k-point fit in-process (bench_fit_file) ..." >&2
@@ -93,7 +95,7 @@ CPU time of the process (perf task-clock) or in-process CPU time (Google Benchma
 | inspect, same file | $INSP_MBS MB/s, $INSP_RSS MiB | >= 500 MB/s, <= 32 MiB |
 | reading with every step kept (bench_io, in-process) | $ALL_MBS MB/s | >= 250 MB/s |
 | \`twistfit --version\` (\`/bin/true\`: $TRUE_MS ms) | $VER ms, $VER_FLT page faults | <= 3 ms |
-| 1000-point fit, one solve + Wald, in-process (bench_torsion_fit torsion_fit/wald) | $WALD_US us | <= 150 us |
+| 1000-point fit, one solve + Wald, in-process (bench_torsion_fit torsion_fit/wald: glibc's default heap; twistfit's heap policy) | $WALD_US us; $WALD_KEEP_US us | <= 150 us |
 | 1000-point fit, default options (model auto, restarts, Wald + check; torsion_fit/default, issue 8) | $DEFAULT_US us | <= 1 ms |
 | 100k-point fit beyond reading: fresh process / in-process | $FIT_FRESH / $FIT_IN ms = ${FIT_RATIO}x | <= 1.3x |
 EOF
