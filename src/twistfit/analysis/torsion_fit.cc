@@ -1,9 +1,11 @@
 #include "twistfit/analysis/torsion_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <functional>
 #include <limits>
 #include <ostream>
@@ -157,12 +159,39 @@ Attempt ChooseModel(const Fitter& f, model::Evaluator ev, bool static_ramp, Tors
   return chosen;
 }
 
+// SummarizeTwists of the chosen fit, walked again only when the fit changed (a series or profile
+// refit replaced it): FitTorsion asks three times, and a walk is ~45 instructions a point.
+class ChosenTwists {
+ public:
+  ChosenTwists(const std::vector<TestSeries>& series, const std::optional<HertzTie>& hertz)
+      : series_(series), hertz_(hertz) {}
+  const TwistSummary& operator()(const Attempt& at) {
+    std::vector<double> values;
+    for (const auto& p : at.res.parameters) values.push_back(p.value);
+    if (!have_ || values != values_ || at.layout.index != index_) {
+      summary_ = SummarizeTwists(at, series_, hertz_);
+      values_ = std::move(values);
+      index_ = at.layout.index;
+      have_ = true;
+    }
+    return summary_;
+  }
+
+ private:
+  const std::vector<TestSeries>& series_;
+  const std::optional<HertzTie>& hertz_;
+  bool have_ = false;
+  std::vector<double> values_;
+  std::array<std::vector<int>, 4> index_;
+  TwistSummary summary_;
+};
+
 // The series where it is as good as the exact curve (only when the user did not choose).
-void ChooseEvaluator(const Fitter& f, Attempt& chosen, TorsionFitResult& out) {
+void ChooseEvaluator(const Fitter& f, ChosenTwists& twists_of, Attempt& chosen, TorsionFitResult& out) {
   const TorsionFitOptions& o = f.o;
   if (o.evaluator || !chosen.res.usable()) return;
   // x <= 33/128 everywhere <=> the series' stick radius exists; only then compare the curves.
-  const bool valid = SummarizeTwists(chosen, f.branches, o.hertz).beyond_series == 0;  // none beyond
+  const bool valid = twists_of(chosen).beyond_series == 0;  // none beyond
   double dev = 0;
   if (valid) {
     const auto rf = f.Predictions(chosen, model::Evaluator::kFast);
@@ -357,9 +386,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
     out.model_reason += "; torque zero offset held at " + FormatHuman(o.torque_offset_value) + " N.m (--torque-offset)";
   out.evaluator = ev;
 
-  ChooseEvaluator(fitter, chosen, out);
+  ChosenTwists twists_of(branches, o.hertz);
+  ChooseEvaluator(fitter, twists_of, chosen, out);
 
-  const bool near_stick = chosen.res.usable() && SummarizeTwists(chosen, branches, o.hertz).x_max < kSlipReachedX;
+  const bool near_stick = chosen.res.usable() && twists_of(chosen).x_max < kSlipReachedX;
   CheckIntervals(o, branches, near_stick, [&](bool profile) {
     fitter.engine.interval_method = profile ? fit::IntervalMethod::kProfile : o.engine.interval_method;
     return fitter.Run(out.model_name == "viscoelastic", out.evaluator);
@@ -383,7 +413,7 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   FittedCurve(fitter, chosen, out);
   Derive(branches, chosen, o, out);
 
-  const TwistSummary twists = SummarizeTwists(chosen, branches, o.hertz);
+  const TwistSummary twists = twists_of(chosen);
   JudgeResult(twists, branches, noise, out);
   if (check.untrusted && out.status == TorsionStatus::kOk) out.status = TorsionStatus::kInconsistentData;
   if (o.evaluator == model::Evaluator::kSeries) {  // the user's choice, outside its validity (predict warns alike)
