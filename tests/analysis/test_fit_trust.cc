@@ -71,6 +71,8 @@ TEST(ModelFreeNoise, MatchesTheClosedFormOfAr1Noise) {
     EXPECT_NEAR(np.sd_lag1, std::sqrt(LagFactor(1, rho)), 0.03 * std::sqrt(LagFactor(1, rho))) << rho;
     EXPECT_NEAR(np.sd_lag2, std::sqrt(LagFactor(2, rho)), 0.03 * std::sqrt(LagFactor(2, rho))) << rho;
     EXPECT_NEAR(np.rho, rho, 0.05) << rho;
+    // ModelFreeScatter is the lag-1 scatter alone (BuildSeries's angle check): the same value.
+    EXPECT_EQ(ModelFreeScatter({{beta.data(), y.data(), y.size()}}), np.sd_lag1) << rho;
   }
   // g_1(0.9) = 1 + 0.9^2/3 - 4 (0.9)/3 = 0.07 (by hand).
   EXPECT_NEAR(LagFactor(1, 0.9), 1 + 0.81 / 3 - 1.2, 1e-15);

@@ -16,7 +16,7 @@ namespace {
 double AngleScatter(const std::vector<double>& beta) {
   std::vector<double> index(beta.size());
   for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
-  return ModelFreeNoise({{index.data(), beta.data(), beta.size()}}).sd_lag1;
+  return ModelFreeScatter({{index.data(), beta.data(), beta.size()}});
 }
 
 // Positions (in `beta`) of the confirmed turning points: the extreme of a run, once the twist has

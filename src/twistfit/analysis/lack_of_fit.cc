@@ -52,6 +52,8 @@ double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h
 }
 }  // namespace
 
+double ModelFreeScatter(const std::vector<BranchSeries>& branches) { return PseudoResidualSd(branches, 1); }
+
 NoiseProfile ModelFreeNoise(const std::vector<BranchSeries>& branches) {
   NoiseProfile np;
   np.sd_lag1 = PseudoResidualSd(branches, 1);

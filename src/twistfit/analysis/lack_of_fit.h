@@ -66,6 +66,9 @@ struct NoiseProfile {
 
 // Pooled over branches (median over all pseudo-residuals).
 NoiseProfile ModelFreeNoise(const std::vector<BranchSeries>& branches);
+// ModelFreeNoise(branches).sd_lag1 alone (the same value), without the lag-2 scatter and the
+// fit of rho: for a caller that needs only the scatter (BuildSeries's angle check).
+double ModelFreeScatter(const std::vector<BranchSeries>& branches);
 
 struct LackOfFit {
   NoiseProfile noise;
