@@ -257,13 +257,17 @@ TEST_F(Batch, BadManifestsAreExitTwoWithTheirLine) {
   EXPECT_NE(r.err.find("cannot use as the output directory"), std::string::npos) << r.err;
 }
 
+// Fresh rows (handed over as computed, result.h AsStored) against reused ones (parsed from the
+// store): the files of a first run, kept aside, byte for byte against a rerun into the same --out.
 TEST_F(Batch, DeterministicAcrossJobsAndReusesTheStore) {
   ASSERT_EQ(Batch_("--out '" + (dir / "o_j1").string() + "' --jobs 1").exit_code, 1);
+  fs::copy(dir / "o_j1", dir / "o_j1_fresh", fs::copy_options::recursive);
   ASSERT_EQ(Batch_("--out '" + (dir / "o_j3").string() + "' --jobs 3").exit_code, 1);
   ExpectSameOutputs(dir / "o_j1", dir / "o_j3", true);
   const RunResult again = Batch_("--out '" + (dir / "o_j1").string() + "' --jobs 2 --timing");
   EXPECT_EQ(again.exit_code, 1);
   EXPECT_NE(again.err.find("(0 run, 14 reused)"), std::string::npos) << again.err;
+  ExpectSameOutputs(dir / "o_j1", dir / "o_j1_fresh", true);
   ExpectSameOutputs(dir / "o_j1", dir / "o_j3", true);
 }
 

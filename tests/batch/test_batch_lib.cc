@@ -10,10 +10,19 @@
 // - the streamed summaries (SummaryStream): rows handed over in a scrambled order come out in
 //   manifest order, byte-identical to the same rows handed over in order, with the group mean
 //   of mu equal to the closed form (mu_k = 0.2 + k/1000, group k % 2); more rows waiting than
-//   the window holds make the stream give up (complete() false) and Abandon() leaves no file.
+//   the window holds make the stream give up (complete() false) and Abandon() leaves no file;
+//   finishing a stream short of its rows throws and leaves no file;
+// - a fresh result handed over as AsStored(r) (the batch's fast path) equals the result read back
+//   from the store, ParseSummaryText(SummaryText(r)): field by field, doubles bit for bit, on
+//   awkward values (NaN, infinities, -0, subnormals, DBL_MAX, an interval without a value, long
+//   messages with quotes, control characters, NUL and non-ASCII text, extreme counts), and the
+//   three summary files written from either are byte-identical.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -218,6 +227,110 @@ TEST(Summary, StreamWritesManifestOrderWhateverTheArrivalOrder) {
     o.Abandon();
   }
   EXPECT_TRUE(fs::is_empty(overflow)) << "an abandoned stream leaves no file";
+  const fs::path short_of = base / "short";  // rows missing at the end: no files, not a short table
+  fs::create_directories(short_of);
+  {
+    SummaryStream s(short_of.string(), 3);
+    s.Add(0, StreamRow(0), StreamResult(0)), s.Add(1, StreamRow(1), StreamResult(1));
+    EXPECT_FALSE(s.complete());
+    EXPECT_THROW(s.Finish(), std::logic_error);
+  }
+  EXPECT_TRUE(fs::is_empty(short_of)) << "an unfinished stream leaves no file";
+  fs::remove_all(base);
+}
+
+// Awkward results for the two ways to a summary row: result k of kAwkward.
+constexpr std::size_t kAwkward = 12;
+SampleResult AwkwardResult(std::size_t k) {
+  using L = std::numeric_limits<double>;
+  const double v[] = {L::quiet_NaN(), L::infinity(), -L::infinity(), L::max(), -L::max(), L::min(), L::denorm_min(),
+                      L::min() - L::denorm_min(), -0.0, 0.0, 0.1, 1.0 / 3, 1e23, 9007199254740994.0, -2.5e-310, 0.27};
+  constexpr std::size_t nv = std::size(v);
+  SampleResult r;
+  const char* statuses[] = {"ok", "poor_fit", "not_converged", "at_bound"};
+  r.status = statuses[k % 4];
+  std::string long_text;
+  for (int i = 0; i < 1000; ++i) long_text += "µN·m \"quoted\" back\\slash, tab\t 中文 🍎 \u2028 ";
+  const std::string messages[] = {"", long_text, std::string("nul\0inside", 11), "\x01\x1f\x7f ctrl\r\n", "Ünïcödé ✓"};
+  r.message = messages[k % std::size(messages)];
+  r.model = k % 3 == 0 ? "viscoelastic" : (k % 3 == 1 ? "" : "élastique");
+  for (std::size_t q = 0; q < kQuantities.size(); ++q) {
+    const std::size_t i = (3 * k + 5 * q) % nv;
+    Estimate& e = r.estimates[q];
+    if ((k + q) % 5 != 4) e.value = v[i];  // every fifth: an interval and se without a value
+    if ((k + q) % 3 != 2) e.lo = v[(i + 1) % nv];
+    if ((k + q) % 4 != 3) e.hi = v[(i + 2) % nv];
+    if ((k + q) % 2 == 0) e.se = v[(i + 7) % nv];
+  }
+  const double sses[] = {L::quiet_NaN(), L::infinity(), -0.0, L::denorm_min(), 1e23, 0.1};
+  if (k % 7 != 6) r.sse = sses[k % std::size(sses)];
+  const std::optional<std::int64_t> ns[] = {std::nullopt, 0, -1, 300, std::numeric_limits<std::int64_t>::max(),
+                                            std::numeric_limits<std::int64_t>::min()};
+  r.n = ns[k % std::size(ns)];
+  r.report = "{\"k\":" + std::to_string(k) + "}";
+  r.curve.beta_rad = {0.0, 0.1}, r.curve.torque_Nm = {0.0, 1e-3}, r.curve.fitted_Nm = {0.0, 1e-3};
+  return r;
+}
+
+void ExpectSameNumber(const std::optional<double>& a, const std::optional<double>& b, const std::string& what) {
+  ASSERT_EQ(a.has_value(), b.has_value()) << what;
+  if (a) EXPECT_EQ(std::bit_cast<std::uint64_t>(*a), std::bit_cast<std::uint64_t>(*b)) << what << ": " << *a << " vs " << *b;
+}
+
+TEST(Summary, FreshRowEqualsTheStoredRow) {
+  std::size_t dropped = 0, subnormal = 0, negative_zero = 0;
+  for (std::size_t k = 0; k < kAwkward; ++k) {
+    const SampleResult r = AwkwardResult(k);
+    const SampleResult fresh = AsStored(r), stored = ParseSummaryText(SummaryText(r));
+    const std::string at = "result " + std::to_string(k);
+    EXPECT_EQ(fresh.status, stored.status) << at;
+    EXPECT_EQ(fresh.message, stored.message) << at;
+    EXPECT_EQ(fresh.model, stored.model) << at;
+    EXPECT_EQ(fresh.n, stored.n) << at;
+    ExpectSameNumber(fresh.sse, stored.sse, at + " sse");
+    for (std::size_t q = 0; q < kQuantities.size(); ++q) {
+      const Estimate &f = fresh.estimates[q], &s = stored.estimates[q], &o = r.estimates[q];
+      const std::string what = at + " " + kQuantities[q];
+      ExpectSameNumber(f.value, s.value, what + " value");
+      ExpectSameNumber(f.lo, s.lo, what + " lo");
+      ExpectSameNumber(f.hi, s.hi, what + " hi");
+      ExpectSameNumber(f.se, s.se, what + " se");
+      for (const auto* x : {&o.value, &o.lo, &o.hi, &o.se}) {
+        if (*x) subnormal += std::fpclassify(**x) == FP_SUBNORMAL, negative_zero += **x == 0 && std::signbit(**x);
+      }
+      dropped += (o.value.has_value() != s.value.has_value()) + (o.lo.has_value() != s.lo.has_value()) +
+                 (o.hi.has_value() != s.hi.has_value()) + (o.se.has_value() != s.se.has_value());
+    }
+    EXPECT_TRUE(fresh.report.empty() && fresh.curve.beta_rad.empty()) << at << ": not part of the stored text";
+  }
+  // The cases are awkward indeed: the round trip drops numbers, and keeps -0 and subnormals.
+  EXPECT_GT(dropped, 10u);
+  EXPECT_GT(subnormal, 5u);
+  EXPECT_GT(negative_zero, 2u);
+
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / ("twistfit_fresh_" + std::to_string(::getpid()));
+  const fs::path a = base / "fresh", b = base / "stored";
+  fs::create_directories(a), fs::create_directories(b);
+  {
+    SummaryStream fresh(a.string(), kAwkward), stored(b.string(), kAwkward);
+    for (std::size_t k = 0; k < kAwkward; ++k) {
+      SampleRow row;
+      row.idx = k, row.sample = "pomme №" + std::to_string(k) + " 🍏", row.group = k % 2 ? "grüne" : "rouge, \"mûre\"";
+      row.file = "données/" + std::to_string(k) + ".txt", row.has_result = true;
+      const SampleResult r = AwkwardResult(k);
+      row.report = r.report, row.summary = SummaryText(r);
+      fresh.Add(k, row, AsStored(r));
+      stored.Add(k, row, ParseSummaryText(row.summary));
+    }
+    ASSERT_TRUE(fresh.complete() && stored.complete());
+    fresh.Finish(), stored.Finish();
+  }
+  for (const char* f : kOutputFiles) {
+    const std::string x = Slurp(a / f);
+    EXPECT_GT(x.size(), 100u) << f;
+    EXPECT_EQ(x, Slurp(b / f)) << f;
+  }
   fs::remove_all(base);
 }
 

@@ -1,5 +1,6 @@
 #include "twistfit/batch/result.h"
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -59,6 +60,28 @@ SampleResult ParseSummaryText(std::string_view text) {
   if (const auto it = j.find("n"); it != j.end() && it->is_number_integer()) r.n = it->get<std::int64_t>();
   r.model = j.value("model", "");
   return r;
+}
+
+namespace {
+
+std::optional<double> Finite(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? v : std::nullopt;
+}
+
+}  // namespace
+
+SampleResult AsStored(const SampleResult& r) {
+  SampleResult s;
+  s.status = r.status;
+  s.message = r.message;
+  for (std::size_t k = 0; k < kQuantities.size(); ++k) {
+    const Estimate& e = r.estimates[k];
+    if (e.value) s.estimates[k] = {Finite(e.value), Finite(e.lo), Finite(e.hi), Finite(e.se)};
+  }
+  s.sse = Finite(r.sse);
+  s.n = r.n;
+  s.model = r.model;
+  return s;
 }
 
 std::string CurveBlob(const Curve& c) {

@@ -55,6 +55,15 @@ struct SampleResult {
 std::string SummaryText(const SampleResult& r);
 // Inverse of SummaryText (throws std::runtime_error on a malformed text: a damaged store).
 SampleResult ParseSummaryText(std::string_view text);
+// The result exactly as the store gives it back, ParseSummaryText(SummaryText(r)), without the
+// text: what SummaryText cannot carry is dropped as the round trip drops it. JSON has no NaN or
+// infinity (nlohmann writes null, read back as absent), so a non-finite number becomes absent;
+// a quantity without a value is written without its interval and se; report, curve and timings
+// are not part of the text. Every finite double comes back with the same bits (shortest
+// round-trip digits), -0 and subnormals included; strings (valid UTF-8) unchanged. The batch
+// hands a fresh result over in this form, a reused one as parsed: the same rows either way
+// (tests/batch/test_batch_lib.cc, Summary.FreshRowEqualsTheStoredRow).
+SampleResult AsStored(const SampleResult& r);
 
 // Curve as a BLOB of doubles (native byte order: the store is not meant to move between
 // architectures) and back.

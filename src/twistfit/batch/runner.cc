@@ -69,15 +69,18 @@ void Finish(Shared& sh, bool failed, bool reused, const RunStats& local) {
   if (sh.options.on_progress) sh.options.on_progress(sh.progress);
 }
 
-// Hands sample pos's stored text to on_result (RunOptions), timed as output.
-void Report(Shared& sh, std::size_t pos, std::string summary, std::string report, RunStats& t) {
+// Hands sample pos's result to on_result (RunOptions), timed as output. make() gives the result as
+// the store gives it back: parsed from the stored text for a reused one, AsStored for a fresh
+// one (its text was just written: parsing it back would give the same values, result.h).
+template <class Make>
+void Report(Shared& sh, std::size_t pos, std::string summary, std::string report, RunStats& t, const Make& make) {
   if (!sh.options.on_result) return;
   const auto c = Clock::now();
   const SampleSpec& s = sh.samples[pos];
   SampleRow row;
   row.idx = s.index, row.sample = s.sample, row.group = s.group, row.file = s.file;
   row.has_result = true, row.summary = std::move(summary), row.report = std::move(report);
-  sh.options.on_result(pos, row, ParseSummaryText(row.summary));
+  sh.options.on_result(pos, row, make(row));
   t.output_s = Since(c);
 }
 
@@ -102,7 +105,8 @@ void Work(Shared& sh) {
       t.store_s = Since(c);
       if (stored) {
         const bool failed = stored->status != kStatusOk;
-        Report(sh, i, std::move(stored->summary), std::move(stored->report), t);
+        Report(sh, i, std::move(stored->summary), std::move(stored->report), t,
+               [](const SampleRow& row) { return ParseSummaryText(row.summary); });
         Finish(sh, failed, true, t);
         continue;
       }
@@ -123,7 +127,7 @@ void Work(Shared& sh) {
     std::string summary = SummaryText(r);
     sh.store.Put(s.index, key, hash, s.file, std::string(sh.command.name()), options, r, summary);
     t.store_s += Since(c);
-    Report(sh, i, std::move(summary), std::move(r.report), t);
+    Report(sh, i, std::move(summary), std::move(r.report), t, [&r](const SampleRow&) { return AsStored(r); });
     Finish(sh, r.status != kStatusOk, false, t);
   }
 }

@@ -31,8 +31,9 @@ struct RunOptions {
   ProgressFn on_progress;
   // Called once per sample when its result is in the store (from the worker threads, concurrently,
   // in any order): pos = its position in `samples`, row = its manifest fields with the stored text,
-  // r = ParseSummaryText(row.summary), the result exactly as the store gives it back. The batch
-  // streams its summaries through it (summary.h, SummaryStream).
+  // r = the result exactly as the store gives it back: ParseSummaryText(row.summary) for a reused
+  // result, AsStored(result) for a fresh one (the same values without parsing back the text just
+  // written: result.h). The batch streams its summaries through it (summary.h, SummaryStream).
   using ResultFn = std::function<void(std::size_t pos, const SampleRow& row, const SampleResult& r)>;
   ResultFn on_result;
 };

@@ -166,6 +166,13 @@ void Store::BeginLocked() {
   txn_start_ = std::chrono::steady_clock::now();
 }
 
+// A failed write leaves its transaction open (a failed COMMIT too): every row of the open group
+// is dropped, and a rerun computes them again. Errors of the ROLLBACK itself are left alone.
+void Store::RollbackLocked() {
+  in_txn_ = false;
+  sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
 void Store::Flush() {
   std::lock_guard<std::mutex> lock(mu_);
   CommitLocked();
@@ -204,7 +211,7 @@ void Store::Flusher() {
       CommitLocked();
     } catch (const StoreError& e) {  // the next Put or Flush reports it
       deferred_error_ = e.what();
-      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      RollbackLocked();
     }
   };
   while (!stop_) {
@@ -250,7 +257,7 @@ void Store::BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples
     PutInfo(db_, info);
     Exec("COMMIT");
   } catch (...) {
-    Exec("ROLLBACK");
+    RollbackLocked();
     throw;
   }
 }
@@ -300,10 +307,17 @@ void Store::Put(std::size_t idx, const std::string& key, const std::string& cont
     st.attach.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
     if (std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) CommitLocked();
   } catch (...) {
-    in_txn_ = false;
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);  // the whole open group: its rows are recomputed
+    RollbackLocked();
     throw;
   }
+}
+
+std::size_t Store::SampleCount() {
+  std::lock_guard<std::mutex> lock(mu_);
+  CommitLocked();
+  Stmt s(db_, "SELECT count(*) FROM samples");
+  s.Step();
+  return std::size_t(s.Int(0));
 }
 
 void Store::ForEachSample(const std::function<void(const SampleRow&)>& f) {
@@ -343,7 +357,7 @@ void Store::MergeFrom(const RunInfo& merged, const std::vector<std::string>& sha
       Exec("INSERT INTO samples SELECT * FROM shard.samples");
       Exec("COMMIT");
     } catch (...) {
-      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      RollbackLocked();
       sqlite3_exec(db_, "DETACH DATABASE shard", nullptr, nullptr, nullptr);
       throw;
     }

@@ -97,6 +97,8 @@ class Store {
   // checkpoints between two transactions, holding the mutex for the last few pages.
   static constexpr int kRestartPages = 4096;  // 16 MB
 
+  // The number of samples (of the last BeginRun or MergeFrom).
+  std::size_t SampleCount();
   // Every sample in manifest order, with its result's text.
   void ForEachSample(const std::function<void(const SampleRow&)>& f);
   // The curve of every sample of `group` whose status is ok, in manifest order.
@@ -110,6 +112,7 @@ class Store {
   void Exec(const char* sql);
   void BeginLocked();   // opens the group's transaction unless open (mu_ held); starts the flusher
   void CommitLocked();  // commits the open transaction, if any (mu_ held)
+  void RollbackLocked();  // drops the open transaction after a failed write (mu_ held)
   void Flusher();       // the background thread's loop
   void Checkpoint();    // a PASSIVE checkpoint on ckpt_db_ (the flusher, mu_ not held)
   static int WalHook(void* store, sqlite3*, const char*, int pages);  // after each commit (mu_ held)

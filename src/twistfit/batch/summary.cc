@@ -201,6 +201,9 @@ SummaryCounts SummaryStream::Finish() {
   Impl& m = *impl_;
   std::lock_guard<std::mutex> lock(m.mu);
   if (!m.failed.empty()) throw std::runtime_error(m.failed);
+  if (m.next != m.total)
+    throw std::logic_error(m.out_dir + ": the summaries were finished with " + std::to_string(m.next) + " of " +
+                           std::to_string(m.total) + " rows");
   bool second = false;
   for (const Group& g : m.groups)
     for (const auto& a : g.acc) second = second || a.needs_second_pass();
@@ -229,7 +232,7 @@ SummaryCounts SummaryStream::Finish() {
 }
 
 SummaryCounts WriteSummaries(Store& store, const std::string& out_dir) {
-  SummaryStream stream(out_dir, 0);
+  SummaryStream stream(out_dir, store.SampleCount());
   std::size_t pos = 0;
   store.ForEachSample([&](const SampleRow& row) { stream.Add(pos++, row, ResultOf(row)); });
   return stream.Finish();

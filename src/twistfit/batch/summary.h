@@ -16,8 +16,9 @@
 // Two ways to the same bytes: WriteSummaries() reads the store after the run (merge, and a batch
 // whose stream fell back); a batch streams them while it runs (SummaryStream: the rows are
 // written as the manifest-order prefix of finished samples grows, so only groups.csv is left
-// for after the last fit). Both feed the same SummaryStream with the result as read back from
-// the store (ParseSummaryText of the stored text), in manifest order, so their files are equal.
+// for after the last fit). Both feed the same SummaryStream with the result as the store gives it
+// back (ParseSummaryText of the stored text, or AsStored of a fresh result: result.h), in manifest
+// order, so their files are equal.
 #pragma once
 
 #include <array>
@@ -52,7 +53,8 @@ class SummaryStream {
   SummaryStream(const SummaryStream&) = delete;
   SummaryStream& operator=(const SummaryStream&) = delete;
   // Sample number pos (0-based, manifest order of this run) with its manifest fields, its stored
-  // report (row.report) and r, its result as the store gives it back (ParseSummaryText). Thread-safe.
+  // report (row.report) and r, its result as the store gives it back (ParseSummaryText or
+  // AsStored, result.h). Thread-safe.
   void Add(std::size_t pos, const SampleRow& row, const SampleResult& r);
   // Every position came and every row was written.
   bool complete();
