@@ -1,4 +1,5 @@
 // twistfit batch — many samples in one process, into a results store (../shared/docs/cli.md, "batch").
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -85,14 +86,14 @@ std::string PrepareOut(const std::string& out) {
   return (fs::path(out) / "results.sqlite").string();
 }
 
-void PrintTiming(const batch::RunStats& s, double output_s) {
+void PrintTiming(const batch::RunStats& s, double output_s, double close_s) {
   const double n = double(std::max<std::size_t>(1, s.run));
   std::fprintf(stderr,
-               "timing: %zu samples (%zu run, %zu reused), %d jobs, wall %.3f s (+ output %.3f s)\n"
-               "  thread-seconds: read %.4f, hash %.4f, parse %.4f, fit %.4f, store %.4f, summaries %.4f\n"
+               "timing: %zu samples (%zu run, %zu reused), %d jobs, wall %.3f s (+ output %.3f s, + store close %.3f s)\n"
+               "  thread-seconds: read %.4f, hash %.4f, parse %.4f, fit %.4f, store %.4f, summaries %.4f, store writer %.4f\n"
                "  per sample run: parse %.1f us, fit %.1f us, store %.1f us, summaries %.1f us\n",
-               s.total, s.run, s.reused, s.jobs, s.wall_s, output_s, s.read_s, s.hash_s, s.parse_s, s.fit_s, s.store_s,
-               s.output_s, 1e6 * s.parse_s / n, 1e6 * s.fit_s / n, 1e6 * s.store_s / n, 1e6 * s.output_s / n);
+               s.total, s.run, s.reused, s.jobs, s.wall_s, output_s, close_s, s.read_s, s.hash_s, s.parse_s, s.fit_s, s.store_s,
+               s.output_s, s.writer_s, 1e6 * s.parse_s / n, 1e6 * s.fit_s / n, 1e6 * s.store_s / n, 1e6 * s.output_s / n);
 }
 
 int RunBatch(const BatchCliOptions& c) {
@@ -105,7 +106,8 @@ int RunBatch(const BatchCliOptions& c) {
   if (!dir && !fs::exists(c.input)) throw InputError({c.input, 0, 0}, "no such manifest or directory");
   const batch::Manifest m = dir ? batch::ScanDirectory(c.input, c.group_by, c.out) : batch::ReadManifest(c.input, *cmd);
   CheckRows(m, *cmd, defaults);
-  batch::Store store(PrepareOut(c.out));
+  auto store_owner = std::make_unique<batch::Store>(PrepareOut(c.out));  // closed (and timed) before the timing line
+  batch::Store& store = *store_owner;
   const std::vector<batch::SampleSpec> mine = batch::Shard(m.samples, k, n);
   store.BeginRun({std::string(cmd->name()), batch::ManifestId(m.samples, std::string(cmd->name()), defaults), k, n,
                   m.samples.size()},
@@ -121,7 +123,10 @@ int RunBatch(const BatchCliOptions& c) {
   if (ro.on_progress) EndProgressBar();
   double output_s = 0;
   const int rc = FinishBatch(store, c.out, !c.no_plots, &output_s, &stream);
-  if (c.timing) PrintTiming(stats, output_s);
+  const auto close = std::chrono::steady_clock::now();
+  store_owner.reset();  // the last commit's checkpoint and the syncs (store.h, Checkpoints)
+  const double close_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - close).count();
+  if (c.timing) PrintTiming(stats, output_s, close_s);
   return rc;
 }
 

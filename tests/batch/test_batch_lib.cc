@@ -274,7 +274,9 @@ SampleResult AwkwardResult(std::size_t k) {
 
 void ExpectSameNumber(const std::optional<double>& a, const std::optional<double>& b, const std::string& what) {
   ASSERT_EQ(a.has_value(), b.has_value()) << what;
-  if (a) EXPECT_EQ(std::bit_cast<std::uint64_t>(*a), std::bit_cast<std::uint64_t>(*b)) << what << ": " << *a << " vs " << *b;
+  if (a) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(*a), std::bit_cast<std::uint64_t>(*b)) << what << ": " << *a << " vs " << *b;
+  }
 }
 
 TEST(Summary, FreshRowEqualsTheStoredRow) {

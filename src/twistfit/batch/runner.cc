@@ -163,6 +163,7 @@ RunStats RunSamples(const std::vector<SampleSpec>& samples, const SampleCommand&
   const auto flush = Clock::now();
   store.Flush();  // the last group of results (store.h, Group commit)
   sh.stats.store_s += Since(flush);
+  sh.stats.writer_s = store.WriterSeconds();
   sh.stats.total = samples.size();
   sh.stats.jobs = jobs;
   sh.stats.wall_s = Since(sh.start);

@@ -43,6 +43,7 @@ struct RunStats {
   std::size_t total = 0, run = 0, reused = 0, failed = 0;
   int jobs = 1;
   double read_s = 0, hash_s = 0, parse_s = 0, fit_s = 0, store_s = 0, output_s = 0, wall_s = 0;  // output_s: on_result
+  double writer_s = 0;  // the store's writer thread (Store::WriterSeconds); store_s: the fitting threads' part
 };
 
 RunStats RunSamples(const std::vector<SampleSpec>& samples, const SampleCommand& command, const OptionSet& defaults,

@@ -81,16 +81,26 @@ void PutInfo(sqlite3* db, const RunInfo& info) {
 
 }  // namespace
 
-// The statements every sample uses, prepared once.
+// The statements every sample uses, prepared once: the look-up on its own connection (the
+// fitting threads), the writes on the writer's.
 struct Store::Statements {
-  explicit Statements(sqlite3* db)
-      : lookup(db, "SELECT status, summary, report FROM results WHERE key = ?1"),
+  Statements(sqlite3* db, sqlite3* look_db)
+      : lookup(look_db, "SELECT status, summary, report FROM results WHERE key = ?1"),
         attach(db, "UPDATE samples SET result_key = ?1 WHERE idx = ?2"),
         insert(db, "INSERT OR REPLACE INTO results(key, command, content_hash, file, options, status, message, summary, "
                    "report, curve) VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)"),
         begin(db, "BEGIN IMMEDIATE"),
         commit(db, "COMMIT") {}
   Stmt lookup, attach, insert, begin, commit;
+};
+
+// A queued write: a result with the sample it belongs to, or (attach_only) a sample whose result
+// was found stored.
+struct Store::Row {
+  std::size_t idx = 0;
+  std::string key;
+  bool attach_only = false;
+  std::string content_hash, file, command, options, status, message, summary, report, curve;
 };
 
 std::string ResultKey(const std::string& command, const std::string& content_hash, const std::string& file,
@@ -122,11 +132,15 @@ Store::Store(const std::string& path) : path_(path) {
       throw StoreError(path + ": a results store of another schema (" + *schema + "; this twistfit writes " +
                        kResultSchema + "); use a new --out");
     if (!schema) SetMeta(db_, "schema", kResultSchema);
-    st_ = std::make_unique<Statements>(db_);
+    if (sqlite3_open_v2(path.c_str(), &look_db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK)
+      throw StoreError(look_db_ ? sqlite3_errmsg(look_db_) : "out of memory");
+    sqlite3_busy_timeout(look_db_, 10000);
+    st_ = std::make_unique<Statements>(db_, look_db_);
     sqlite3_wal_hook(db_, &Store::WalHook, this);  // replaces SQLite's autocheckpoint (store.h, Checkpoints)
   } catch (const StoreError& e) {
+    sqlite3_close(look_db_);
     sqlite3_close(db_);
-    db_ = nullptr;
+    db_ = look_db_ = nullptr;
     const std::string what = e.what();
     throw StoreError(what.find(path) == 0 ? what : path + ": not a usable results store (" + what + ")");
   }
@@ -134,22 +148,25 @@ Store::Store(const std::string& path) : path_(path) {
 
 Store::~Store() {
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    std::lock_guard<std::mutex> q(q_mu_);
     stop_ = true;
+  }
+  q_wake_.notify_all();
+  if (writer_.joinable()) writer_.join();  // it writes what is queued first
+  {
+    std::lock_guard<std::mutex> lock(mu_);
     try {
       CommitLocked();
     } catch (const StoreError&) {  // a full disk at the very end: the rows are recomputed by a rerun
+      RollbackLocked();
     }
   }
-  wake_.notify_all();
-  if (flusher_.joinable()) flusher_.join();
-  sqlite3_close(ckpt_db_);  // before db_: the last connection to close checkpoints the rest
   st_.reset();  // statements first: sqlite3_close refuses a connection with live statements
-  sqlite3_close(db_);
+  sqlite3_close(look_db_);
+  sqlite3_close(db_);  // the last connection: it checkpoints the rest of the log and removes it
 }
 
 void Store::CommitLocked() {
-  if (!deferred_error_.empty()) throw StoreError(deferred_error_);
   if (!in_txn_) return;
   in_txn_ = false;
   st_->commit.Reset();
@@ -157,13 +174,10 @@ void Store::CommitLocked() {
 }
 
 void Store::BeginLocked() {
-  if (!deferred_error_.empty()) throw StoreError(deferred_error_);
-  if (!flusher_.joinable()) flusher_ = std::thread([this] { Flusher(); });
   if (in_txn_) return;
   st_->begin.Reset();
   st_->begin.Step();
   in_txn_ = true;
-  txn_start_ = std::chrono::steady_clock::now();
 }
 
 // A failed write leaves its transaction open (a failed COMMIT too): every row of the open group
@@ -173,64 +187,100 @@ void Store::RollbackLocked() {
   sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
-void Store::Flush() {
-  std::lock_guard<std::mutex> lock(mu_);
+void Store::Drain() {
+  std::unique_lock<std::mutex> q(q_mu_);
+  flush_ = true;
+  q_wake_.notify_one();
+  q_done_.wait(q, [this] { return (queue_.empty() && !busy_) || !error_.empty(); });
+  flush_ = false;
+  if (!error_.empty()) throw StoreError(error_);
+}
+
+std::unique_lock<std::mutex> Store::Quiet() {
+  Drain();
+  std::unique_lock<std::mutex> lock(mu_);
   CommitLocked();
+  return lock;
+}
+
+void Store::Flush() { Quiet(); }
+
+double Store::WriterSeconds() {
+  std::lock_guard<std::mutex> q(q_mu_);
+  return writer_s_;
 }
 
 int Store::WalHook(void* store, sqlite3*, const char*, int pages) {
-  auto* self = static_cast<Store*>(store);
-  self->wal_pages_ = pages;
-  if (pages >= kCheckpointPages && !self->checkpoint_wanted_ && self->flusher_.joinable()) {
-    self->checkpoint_wanted_ = true;
-    self->wake_.notify_all();
-  }
+  static_cast<Store*>(store)->wal_pages_ = pages;
   return SQLITE_OK;
 }
 
-// Errors are left alone: the log then grows until a later checkpoint or the close copies it.
-void Store::Checkpoint() {
-  if (!ckpt_db_) {
-    // A read first: a connection learns that the file is in WAL mode (and opens the log) only then.
-    if (sqlite3_open_v2(path_.c_str(), &ckpt_db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX, nullptr) != SQLITE_OK ||
-        sqlite3_exec(ckpt_db_, "PRAGMA schema_version", nullptr, nullptr, nullptr) != SQLITE_OK) {
-      sqlite3_close(ckpt_db_);
-      ckpt_db_ = nullptr;
-      return;
-    }
-  }
-  sqlite3_wal_checkpoint_v2(ckpt_db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+void Store::Enqueue(Row row) {
+  std::unique_lock<std::mutex> q(q_mu_);
+  if (!writer_.joinable()) writer_ = std::thread([this] { Writer(); });
+  q_done_.wait(q, [this] { return queue_.size() < kMaxQueued || !error_.empty(); });
+  if (!error_.empty()) throw StoreError(error_);
+  queue_.push_back(std::move(row));
+  if (queue_.size() == kWakeRows) q_wake_.notify_one();  // else the writer's timer: one wake-up per group
 }
 
-// Commits a transaction that has been open for kCommitInterval when no Put() came to do it, and
-// checkpoints the log when WalHook asks.
-void Store::Flusher() {
-  std::unique_lock<std::mutex> lock(mu_);
-  const auto commit = [this] {
-    try {
-      CommitLocked();
-    } catch (const StoreError& e) {  // the next Put or Flush reports it
-      deferred_error_ = e.what();
-      RollbackLocked();
+// Writes `rows` as one transaction, then, when the log holds kCheckpointPages, copies the log
+// into the database and starts it over (RESTART: it waits for a look-up in progress, microseconds).
+// Errors of the checkpoint are left alone: the log grows until a later one.
+void Store::WriteLocked(const std::vector<Row>& rows) {
+  BeginLocked();
+  Statements& st = *st_;
+  for (const Row& r : rows) {
+    if (!r.attach_only) {
+      Stmt& ins = st.insert;
+      ins.Reset();
+      ins.Bind(1, r.key).Bind(2, r.command).Bind(3, r.content_hash).Bind(4, r.file).Bind(5, r.options).Bind(6, r.status);
+      ins.Bind(7, r.message).Bind(8, r.summary).Bind(9, r.report).BindBlob(10, r.curve).Step();
     }
-  };
-  while (!stop_) {
-    if (checkpoint_wanted_) {
-      if (wal_pages_ >= kRestartPages) {
-        // Between transactions, with the log copied up to its end, the next write starts the log
-        // file over: without this a run that never pauses would grow it to the size of the run.
-        commit();
-        Checkpoint();
-      } else {
-        lock.unlock();
-        Checkpoint();
-        lock.lock();
-      }
-      checkpoint_wanted_ = false;
+    st.attach.Reset();
+    st.attach.Bind(1, r.key).Bind(2, std::int64_t(r.idx)).Step();
+  }
+  CommitLocked();
+  if (wal_pages_ >= kCheckpointPages) sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_RESTART, nullptr, nullptr);
+}
+
+// The writer thread: every kCommitInterval (sooner when kWakeRows rows wait, or Drain asks) it
+// takes every queued row and writes them (mu_ held, the queue free for the fitting threads
+// meanwhile). A failed write is kept in error_ (Enqueue, Drain and the readers throw it) and
+// drops the queue: the batch stops (exit 2).
+void Store::Writer() {
+  using Clock = std::chrono::steady_clock;
+  std::unique_lock<std::mutex> q(q_mu_);
+  std::vector<Row> rows;
+  while (true) {
+    q_wake_.wait_for(q, kCommitInterval,
+                     [this] { return stop_ || (!queue_.empty() && (flush_ || queue_.size() >= kWakeRows)); });
+    if (queue_.empty()) {
+      if (stop_) return;
       continue;
     }
-    if (in_txn_ && std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) commit();
-    wake_.wait_for(lock, in_txn_ ? kCommitInterval - (std::chrono::steady_clock::now() - txn_start_) : kCommitInterval);
+    rows.clear();
+    rows.swap(queue_);
+    busy_ = true;
+    q.unlock();
+    q_done_.notify_all();
+    const auto t0 = Clock::now();
+    std::string err;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      try {
+        WriteLocked(rows);
+      } catch (const StoreError& e) {
+        err = e.what();
+        RollbackLocked();
+      }
+    }
+    const double dt = std::chrono::duration<double>(Clock::now() - t0).count();
+    q.lock();
+    writer_s_ += dt;
+    busy_ = false;
+    if (!err.empty() && error_.empty()) error_ = err, queue_.clear();
+    q_done_.notify_all();
   }
 }
 
@@ -244,8 +294,7 @@ void Store::Exec(const char* sql) {
 }
 
 void Store::BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples) {
-  std::lock_guard<std::mutex> lock(mu_);
-  CommitLocked();
+  const auto lock = Quiet();
   Exec("BEGIN IMMEDIATE");
   try {
     Exec("DELETE FROM samples");
@@ -263,7 +312,7 @@ void Store::BeginRun(const RunInfo& info, const std::vector<SampleSpec>& samples
 }
 
 std::optional<RunInfo> Store::Info() {
-  std::lock_guard<std::mutex> lock(mu_);
+  const auto lock = Quiet();
   const auto command = GetMeta(db_, "command");
   if (!command) return std::nullopt;
   RunInfo info;
@@ -277,52 +326,38 @@ std::optional<RunInfo> Store::Info() {
 }
 
 std::optional<Store::Stored> Store::AttachIfStored(std::size_t idx, const std::string& key) {
-  std::lock_guard<std::mutex> lock(mu_);
-  Stmt& q = st_->lookup;
-  q.Reset();
-  q.Bind(1, key);
-  if (!q.Step()) return std::nullopt;
-  Stored stored{q.Text(0), q.Text(1), q.Text(2)};
-  q.Reset();
-  BeginLocked();  // grouped with the other writes (a rerun reusing every result: one commit per 50 ms)
-  Stmt& a = st_->attach;
-  a.Reset();
-  a.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
+  std::optional<Stored> stored;
+  {
+    std::lock_guard<std::mutex> look(look_mu_);
+    Stmt& q = st_->lookup;
+    q.Reset();
+    q.Bind(1, key);
+    if (q.Step()) stored = Stored{q.Text(0), q.Text(1), q.Text(2)};
+    q.Reset();  // ends the read: a reader left open would keep the log from starting over
+  }
+  if (!stored) return std::nullopt;
+  Row row;
+  row.idx = idx, row.key = key, row.attach_only = true;
+  Enqueue(std::move(row));
   return stored;
 }
 
 void Store::Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
                 const std::string& command, const std::string& options, const SampleResult& r,
                 const std::string& summary) {
-  const std::string curve = CurveBlob(r.curve);
-  std::lock_guard<std::mutex> lock(mu_);
-  Statements& st = *st_;
-  BeginLocked();
-  try {
-    Stmt& ins = st.insert;
-    ins.Reset();
-    ins.Bind(1, key).Bind(2, command).Bind(3, content_hash).Bind(4, file).Bind(5, options).Bind(6, r.status);
-    ins.Bind(7, r.message).Bind(8, summary).Bind(9, r.report).BindBlob(10, curve).Step();
-    st.attach.Reset();
-    st.attach.Bind(1, key).Bind(2, std::int64_t(idx)).Step();
-    if (std::chrono::steady_clock::now() - txn_start_ >= kCommitInterval) CommitLocked();
-  } catch (...) {
-    RollbackLocked();
-    throw;
-  }
+  Enqueue(Row{idx, key, false, content_hash, file, command, options, r.status, r.message, summary, r.report,
+              CurveBlob(r.curve)});
 }
 
 std::size_t Store::SampleCount() {
-  std::lock_guard<std::mutex> lock(mu_);
-  CommitLocked();
+  const auto lock = Quiet();
   Stmt s(db_, "SELECT count(*) FROM samples");
   s.Step();
   return std::size_t(s.Int(0));
 }
 
 void Store::ForEachSample(const std::function<void(const SampleRow&)>& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  CommitLocked();
+  const auto lock = Quiet();
   Stmt s(db_, "SELECT s.idx, s.sample, s.grp, s.file, r.key, r.summary, r.report FROM samples s "
               "LEFT JOIN results r ON r.key = s.result_key ORDER BY s.idx");
   SampleRow row;
@@ -337,8 +372,7 @@ void Store::ForEachSample(const std::function<void(const SampleRow&)>& f) {
 
 void Store::ForEachCurve(const std::string& group,
                          const std::function<void(const std::string& sample, const Curve&)>& f) {
-  std::lock_guard<std::mutex> lock(mu_);
-  CommitLocked();
+  const auto lock = Quiet();
   Stmt s(db_, "SELECT s.sample, r.curve FROM samples s JOIN results r ON r.key = s.result_key "
               "WHERE s.grp = ?1 AND r.status = 'ok' ORDER BY s.idx");
   s.Bind(1, group);
@@ -346,8 +380,7 @@ void Store::ForEachCurve(const std::string& group,
 }
 
 void Store::MergeFrom(const RunInfo& merged, const std::vector<std::string>& shard_stores) {
-  std::lock_guard<std::mutex> lock(mu_);
-  CommitLocked();
+  const auto lock = Quiet();
   Exec("DELETE FROM samples");
   for (const std::string& other : shard_stores) {
     Stmt(db_, "ATTACH DATABASE ?1 AS shard").Bind(1, other).Step();

@@ -11,20 +11,24 @@
 //   meta(name PRIMARY KEY, value) — schema, command, manifest id, shard "K/N", total samples.
 // Durability: journal_mode=WAL, synchronous=NORMAL: a committed row survives the process being
 // killed at any moment (SIGKILL); only a power loss may drop the last commits.
-// Group commit: Put() adds its row to an open transaction, committed at most kCommitInterval
-// after its first row (by the next Put, or by a background thread when no Put comes), at Flush()
-// and on destruction. So a finished sample is on disk within about 50 ms (when no Put comes and
-// the background thread is in a checkpoint, after it: a few ms more); a SIGKILL loses at
-// most the rows of the last 50 ms, which a rerun computes again (results are pure functions of
-// the key, so the outputs stay byte-identical). One commit per sample cost ~0.5 ms under load,
-// as much as a fit; one per 50 ms is noise. One Store object is shared by the runner's threads (a
-// mutex serialises the calls); two processes writing one store at once are not supported (SQLite
-// would serialise them, the samples table would not).
-// Checkpoints: the fitting threads never copy the log into the database. Once the log holds
-// kCheckpointPages pages, the background thread does it (a PASSIVE checkpoint on a second
-// connection, outside the mutex: the fits and commits go on meanwhile), so closing the store
-// after a run copies and syncs only the last few pages (it had copied the whole run's log,
-// ~10 MB for 1000 samples, with two fsyncs, on the critical path).
+// One writer: Put() and AttachIfStored() only queue their rows (at most kMaxQueued wait: memory
+// stays flat); a writer thread, started by the first of them, writes them on the store's
+// connection. So the fitting threads never wait for SQLite's writes, commits or checkpoints,
+// nor for each other's (they did, behind one mutex); look-ups run on a second connection, in
+// parallel with the writer. A look-up does not see rows still queued or in the open group: a
+// result that comes up twice in one run may be computed twice (same key, same result).
+// Group commit: every kCommitInterval (sooner when kWakeRows rows wait, and at Flush() and on
+// destruction) the writer takes every queued row and commits them as one transaction. So a
+// finished sample is on disk within about 50 ms (plus a write or checkpoint in progress: a few
+// ms; the fitting threads wake the writer once per group, not once per row); a SIGKILL loses at most the rows of the last 50 ms, which a rerun
+// computes again (results are pure functions of the key, so the outputs stay byte-identical).
+// One commit per sample cost ~0.5 ms under load, as much as a fit; one per 50 ms is noise.
+// Two processes writing one store at once are not supported (SQLite would serialise them, the
+// samples table would not).
+// Checkpoints: after a commit that leaves kCheckpointPages pages in the log, the writer copies the
+// log into the database and starts it over (a RESTART checkpoint): the log stays near 1 MB, so
+// closing the store copies, syncs and removes little (the log had grown to the whole run,
+// ~10 MB for 1000 samples, and its removal alone cost ~10 ms at the end of a run).
 // Errors: StoreError (an unusable DIR: not SQLite, another schema, a full disk) -> exit 2.
 #pragma once
 
@@ -83,19 +87,20 @@ class Store {
     std::string status, summary, report;
   };
   std::optional<Stored> AttachIfStored(std::size_t idx, const std::string& key);
-  // Stores a result (summary = SummaryText(r), made by the caller outside the store's lock) and
-  // attaches it to sample idx (one transaction with its neighbours in time, committed within
-  // kCommitInterval: see Group commit above).
+  // Stores a result (summary = SummaryText(r), made by the caller) and attaches it to sample idx:
+  // queued for the writer, committed with its neighbours in time within kCommitInterval (see Group
+  // commit above). Throws the writer's StoreError, if it had one.
   void Put(std::size_t idx, const std::string& key, const std::string& content_hash, const std::string& file,
            const std::string& command, const std::string& options, const SampleResult& r, const std::string& summary);
-  // Commits what Put() left open (RunSamples calls it at the end; every reader calls it first).
+  // Waits for the queued rows and commits them (RunSamples calls it at the end; every reader
+  // calls it first). Throws the writer's StoreError, if it had one.
   void Flush();
+  // Seconds the writer thread spent writing, committing and checkpointing (the --timing breakdown).
+  double WriterSeconds();
   static constexpr std::chrono::milliseconds kCommitInterval{50};
   static constexpr int kCheckpointPages = 256;  // 1 MB of log
-  // The log keeps growing while commits follow each other (each checkpoint copies only the new
-  // pages, but a log restarts only when nothing is open): at this size the background thread
-  // checkpoints between two transactions, holding the mutex for the last few pages.
-  static constexpr int kRestartPages = 4096;  // 16 MB
+  static constexpr std::size_t kWakeRows = 64;    // queued rows that wake the writer before its timer
+  static constexpr std::size_t kMaxQueued = 256;  // rows of ~10 KB
 
   // The number of samples (of the last BeginRun or MergeFrom).
   std::size_t SampleCount();
@@ -109,25 +114,33 @@ class Store {
   void MergeFrom(const RunInfo& merged, const std::vector<std::string>& shard_stores);
 
  private:
-  void Exec(const char* sql);
-  void BeginLocked();   // opens the group's transaction unless open (mu_ held); starts the flusher
-  void CommitLocked();  // commits the open transaction, if any (mu_ held)
-  void RollbackLocked();  // drops the open transaction after a failed write (mu_ held)
-  void Flusher();       // the background thread's loop
-  void Checkpoint();    // a PASSIVE checkpoint on ckpt_db_ (the flusher, mu_ not held)
-  static int WalHook(void* store, sqlite3*, const char*, int pages);  // after each commit (mu_ held)
+  struct Row;
   struct Statements;
-  sqlite3* db_ = nullptr;
+  void Exec(const char* sql);
+  void Enqueue(Row row);  // for the writer; waits while kMaxQueued rows wait
+  void Drain();           // waits until the writer has written every queued row (mu_ not held)
+  std::unique_lock<std::mutex> Quiet();  // Drain, then mu_ held and the open group committed
+  void Writer();          // the writer thread's loop
+  void WriteLocked(const std::vector<Row>& rows);  // one transaction, then a checkpoint when due (mu_ held)
+  void BeginLocked();     // opens the group's transaction unless open (mu_ held)
+  void CommitLocked();    // commits the open transaction, if any (mu_ held)
+  void RollbackLocked();  // drops the open transaction after a failed write (mu_ held)
+  static int WalHook(void* store, sqlite3*, const char*, int pages);  // after each commit (mu_ held)
+
+  sqlite3* db_ = nullptr;       // the writes (the writer thread during a run) and the readers; mu_
+  sqlite3* look_db_ = nullptr;  // AttachIfStored's look-ups; look_mu_
   std::unique_ptr<Statements> st_;
   std::string path_;
-  std::mutex mu_;
-  bool in_txn_ = false, stop_ = false, checkpoint_wanted_ = false;
-  int wal_pages_ = 0;  // pages in the log after the last commit (WalHook)
-  sqlite3* ckpt_db_ = nullptr;  // the flusher's own connection, for checkpoints
-  std::string deferred_error_;  // a commit of the flusher that failed: thrown by the next call
-  std::chrono::steady_clock::time_point txn_start_;
-  std::condition_variable wake_;
-  std::thread flusher_;  // started by the first Put
+  std::mutex mu_, look_mu_;
+  bool in_txn_ = false;  // mu_
+  int wal_pages_ = 0;    // pages in the log after the last commit (WalHook); mu_
+  std::mutex q_mu_;  // guards the rest
+  std::condition_variable q_wake_, q_done_;  // the writer: rows came / rows taken or written
+  std::vector<Row> queue_;
+  bool busy_ = false, stop_ = false, flush_ = false;
+  std::string error_;  // the writer's failure, thrown by every later call
+  double writer_s_ = 0;
+  std::thread writer_;
 };
 
 // The key of a result (see the table above).
