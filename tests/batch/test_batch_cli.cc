@@ -9,6 +9,8 @@
 // - determinism across --jobs (byte-identical files, plots included) and reuse of the store;
 // - resumption after SIGKILL at two moments of a run (held there by FIFO samples, no timing race):
 //   byte-identical to an uninterrupted run, only the missing samples fitted again;
+// - a store that fails to write (a trigger standing for a full disk): exit 2 with its reason, the
+//   previous files untouched, no temporary file left;
 // - --shard K/N + merge equal to the unsharded run, and merge's refusals;
 // - directory input with the group rules;
 // - `--command slip`: mu per sample from the full-slip torque, the same number `twistfit slip`
@@ -355,6 +357,33 @@ TEST_F(Batch, ResumesAfterSigkillByteIdentical) {
   EXPECT_EQ(done.exit_code, 1) << done.err;
   EXPECT_NE(done.err.find("16 samples (2 run, 14 reused)"), std::string::npos) << "only gate b and the last sample are fitted: " << done.err;
   ExpectSameOutputs(ref, out, false);
+}
+
+// The store's writer thread failing (here a trigger that refuses every new result, standing for a
+// full disk) stops the batch with exit 2 and the store's reason, from the fitting threads that
+// queue rows behind it or from the final flush; the previous run's files are left as they were
+// and no temporary file is left behind.
+TEST_F(Batch, AStoreThatCannotWriteStopsTheBatchWithExitTwo) {
+  const fs::path out = dir / "o_store_fails";
+  ASSERT_EQ(Batch_("--out '" + out.string() + "' --no-plots").exit_code, 1);
+  std::map<std::string, std::string> before;
+  for (const char* f : kOutputs) before[f] = Slurp(out / f);
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open((out / "results.sqlite").c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, "DELETE FROM results; CREATE TRIGGER refuse BEFORE INSERT ON results "
+                            "BEGIN SELECT RAISE(ABORT, 'disk full (test)'); END;",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK)
+      << sqlite3_errmsg(h);
+  sqlite3_close(h);
+  for (const char* jobs : {"1", "2"}) {
+    const RunResult r = Batch_("--out '" + out.string() + "' --no-plots --jobs " + jobs);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("disk full (test)"), std::string::npos) << r.err;
+    for (const char* f : kOutputs) EXPECT_EQ(Slurp(out / f), before[f]) << f << " was changed by the failed run";
+    for (const auto& e : fs::directory_iterator(out))
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path() << " left behind";
+  }
 }
 
 TEST_F(Batch, ShardsMergedEqualTheUnshardedRun) {
