@@ -5,7 +5,8 @@
 //   standard errors s, where tau^2 = sd^2 - s^2 exactly, and tau = 0 when the spread is below
 //   the measurement error; the random-effects mean equals the plain mean for equal weights;
 // - the manifest's errors: file:line:col for an unknown column, no file column, a sample named
-//   twice, a ragged row; quoted cells; paths relative to the manifest;
+//   twice, a ragged row, bytes that are not UTF-8 (RFC 3629's ill-formed cases); quoted cells;
+//   paths relative to the manifest;
 // - CSV cells quoted as RFC 4180 says;
 // - the streamed summaries (SummaryStream): rows handed over in a scrambled order come out in
 //   manifest order, byte-identical to the same rows handed over in order, with the group mean
@@ -131,6 +132,20 @@ TEST(Manifest, ErrorsNameFileLineAndColumn) {
   EXPECT_EQ(ErrorOf(dup).rfind(dup + ":6:1: sample \"x\" is named twice", 0), 0u) << ErrorOf(dup);
   const std::string ragged = d.Write("r.csv", "sample,file\nx,a.txt,5mm\n");
   EXPECT_EQ(ErrorOf(ragged).rfind(ragged + ":2:3: expected 2 cells", 0), 0u) << ErrorOf(ragged);
+  // Not UTF-8 (RFC 3629 table 3): cp1252 "é", an overlong "/", a surrogate, a sequence cut short
+  // at the end, past U+10FFFF; the column is the byte's place in its line.
+  const std::pair<std::string, std::string> bad[] = {
+      {"sample,file\nx,a.txt\nSt\xE9phane,b.txt\n", ":3:3: expected UTF-8 text, found the byte 0xE9"},
+      {"sample,file\n\xC0\xAF,a.txt\n", ":2:1: expected UTF-8 text, found the byte 0xC0"},
+      {"sample,file\nx,\xED\xA0\x80.txt\n", ":2:3: expected UTF-8 text, found the byte 0xED"},
+      {"sample,file\nx,a.txt\xE2\x82", ":2:8: expected UTF-8 text, found the byte 0xE2"},
+      {"sample,file\nx,\xF4\x90\x80\x80\n", ":2:3: expected UTF-8 text, found the byte 0xF4"}};
+  for (const auto& [text, error] : bad) {
+    const std::string p = d.Write("b.csv", text);
+    EXPECT_EQ(ErrorOf(p).rfind(p + error, 0), 0u) << ErrorOf(p);
+  }
+  const std::string good = d.Write("g.csv", "\xEF\xBB\xBFsample,file\npomme \xE2\x84\x96" "1 \xF0\x9F\x8D\x8F,\xED\x9F\xBF.txt\n");
+  EXPECT_EQ(ErrorOf(good), "no error") << "a BOM, U+2116, U+1F34F and U+D7FF are UTF-8";
 }
 
 TEST(Manifest, QuotedCellsOptionsAndRelativePaths) {

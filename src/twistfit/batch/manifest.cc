@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "twistfit/batch/sha256.h"
 #include "twistfit/common/error.h"
@@ -74,6 +76,39 @@ std::vector<Row> SplitRows(const std::string& text, const std::string& path) {
   return rows;
 }
 
+// Where `s` stops being UTF-8 (npos: it all is). Strict (RFC 3629: no overlong forms, no
+// surrogates, nothing past U+10FFFF), as the JSON writer of summary.jsonl and of the store is:
+// a name it refuses must be refused here, with its line, not halfway through a batch.
+std::size_t FirstNonUtf8(std::string_view s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned c = p[i];
+    std::size_t len = 1;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4) len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    else return i;
+    if (i + len > s.size()) return i;
+    for (std::size_t k = 1; k < len; ++k)
+      if (p[i + k] < (k == 1 ? lo : 0x80) || p[i + k] > (k == 1 ? hi : 0xBF)) return i;
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+void CheckUtf8(const std::string& text, const std::string& path) {
+  const std::size_t bad = FirstNonUtf8(text);
+  if (bad == std::string_view::npos) return;
+  const std::size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+  const std::size_t from = line_start == std::string::npos || bad == 0 ? 0 : line_start + 1;
+  char byte[8];
+  std::snprintf(byte, sizeof byte, "0x%02X", unsigned(static_cast<unsigned char>(text[bad])));
+  throw InputError({path, 1 + std::uint64_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(bad), '\n')), bad - from + 1},
+                   std::string("expected UTF-8 text, found the byte ") + byte + " (save the manifest as UTF-8)");
+}
+
 bool IsOption(const SampleCommand& command, const std::string& name) {
   for (const auto& o : command.options())
     if (o.name == name) return true;
@@ -97,7 +132,9 @@ std::string ReadText(const std::string& path) {
 }  // namespace
 
 Manifest ReadManifest(const std::string& path, const SampleCommand& command) {
-  const std::vector<Row> rows = SplitRows(ReadText(path), path);
+  const std::string text = ReadText(path);
+  CheckUtf8(text, path);
+  const std::vector<Row> rows = SplitRows(text, path);
   if (rows.empty()) throw InputError({path, 0, 0}, "expected a header row (sample,file,...), found an empty manifest");
   const Row& header = rows[0];
   int sample_col = -1, file_col = -1, group_col = -1;
@@ -168,8 +205,12 @@ Manifest ScanDirectory(const std::string& dir, const std::string& rule, const st
     }
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (it->is_regular_file() && (ext == ".txt" || ext == ".csv" || ext == ".tsv" || ext == ".dat"))
-      files.push_back(fs::relative(p, root).generic_string());
+    if (it->is_regular_file() && (ext == ".txt" || ext == ".csv" || ext == ".tsv" || ext == ".dat")) {
+      std::string rel = fs::relative(p, root).generic_string();
+      if (FirstNonUtf8(rel) != std::string_view::npos)  // the sample and group names come from it
+        throw InputError({p.string(), 0, 0}, "expected a file name in UTF-8 (it names the sample); rename it or use a manifest");
+      files.push_back(std::move(rel));
+    }
   }
   if (ec) throw InputError({dir, 0, 0}, "cannot read the directory: " + ec.message());
   std::sort(files.begin(), files.end());

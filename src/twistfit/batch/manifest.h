@@ -7,7 +7,7 @@
 // relative to the manifest's directory (or absolute). Errors (InputError, exit 2) name the
 // manifest, the line and the column: an unknown column, a missing `sample`/`file` column, a
 // repeated column, a row with more cells than the header, an empty sample or file, a sample
-// named twice.
+// named twice, bytes that are not UTF-8 (the column then is the byte's place in the line).
 //
 // DIRECTORY (ScanDirectory): every regular file below DIR whose extension is .txt, .csv, .tsv
 // or .dat (case-insensitive), in byte order of the relative path, skipping names that start with
@@ -17,6 +17,7 @@
 //              DIR have no group;
 //   "prefix" — the file name up to its first '_' (gala_s01.txt -> "gala"; none without '_');
 //   "none"   — no groups.
+// A file name that is not UTF-8 is an InputError naming the file (exit 2).
 #pragma once
 
 #include <cstdint>
