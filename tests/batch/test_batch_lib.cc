@@ -17,7 +17,8 @@
 //   from the store, ParseSummaryText(SummaryText(r)): field by field, doubles bit for bit, on
 //   awkward values (NaN, infinities, -0, subnormals, DBL_MAX, an interval without a value, long
 //   messages with quotes, control characters, NUL and non-ASCII text, extreme counts), and the
-//   three summary files written from either are byte-identical.
+//   three summary files written from either are byte-identical; a text that is not UTF-8 is
+//   refused by SummaryText.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -320,6 +321,9 @@ TEST(Summary, FreshRowEqualsTheStoredRow) {
     }
     EXPECT_TRUE(fresh.report.empty() && fresh.curve.beta_rad.empty()) << at << ": not part of the stored text";
   }
+  SampleResult not_utf8;  // refused as nlohmann's writer refused it, not stored as a damaged record
+  not_utf8.message = "St\xE9phane";
+  EXPECT_THROW(SummaryText(not_utf8), std::runtime_error);
   // The cases are awkward indeed: the round trip drops numbers, and keeps -0 and subnormals.
   EXPECT_GT(dropped, 10u);
   EXPECT_GT(subnormal, 5u);

@@ -76,28 +76,6 @@ std::vector<Row> SplitRows(const std::string& text, const std::string& path) {
   return rows;
 }
 
-// Where `s` stops being UTF-8 (npos: it all is). Strict (RFC 3629: no overlong forms, no
-// surrogates, nothing past U+10FFFF), as the JSON writer of summary.jsonl and of the store is:
-// a name it refuses must be refused here, with its line, not halfway through a batch.
-std::size_t FirstNonUtf8(std::string_view s) {
-  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
-  for (std::size_t i = 0; i < s.size();) {
-    const unsigned c = p[i];
-    std::size_t len = 1;
-    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
-    if (c < 0x80) len = 1;
-    else if (c >= 0xC2 && c <= 0xDF) len = 2;
-    else if (c >= 0xE0 && c <= 0xEF) len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
-    else if (c >= 0xF0 && c <= 0xF4) len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
-    else return i;
-    if (i + len > s.size()) return i;
-    for (std::size_t k = 1; k < len; ++k)
-      if (p[i + k] < (k == 1 ? lo : 0x80) || p[i + k] > (k == 1 ? hi : 0xBF)) return i;
-    i += len;
-  }
-  return std::string_view::npos;
-}
-
 void CheckUtf8(const std::string& text, const std::string& path) {
   const std::size_t bad = FirstNonUtf8(text);
   if (bad == std::string_view::npos) return;

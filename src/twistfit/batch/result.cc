@@ -1,19 +1,19 @@
 #include "twistfit/batch/result.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "twistfit/common/format.h"
+
 namespace twistfit::batch {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-void PutOpt(Json& j, const char* key, const std::optional<double>& v) {
-  if (v) j[key] = *v;
-}
 
 std::optional<double> GetOpt(const Json& j, const char* key) {
   const auto it = j.find(key);
@@ -21,28 +21,102 @@ std::optional<double> GetOpt(const Json& j, const char* key) {
   return it->get<double>();
 }
 
+// A JSON string (RFC 8259: '"', '\\' and the control characters escaped, the rest as it is).
+void PutString(std::string& out, std::string_view s) {
+  if (FirstNonUtf8(s) != std::string_view::npos)
+    throw std::runtime_error("results store: a text that is not UTF-8 cannot be stored: " + std::string(s.substr(0, 80)));
+  out += '"';
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out += '\\', out += ch;
+    } else if (c < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04x", unsigned(c));
+      out += esc;
+    } else {
+      out += ch;
+    }
+  }
+  out += '"';
+}
+
+// A JSON number that reads back as the same double (shortest round-trip digits, always with a
+// '.' or an exponent: "-0" would read back as the integer 0); null when not finite (JSON has no
+// NaN or infinity), which reads back as absent.
+void PutNumber(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[kFormatDoubleChars];
+  char* const end = FormatDoubleTo(buf, v);
+  out.append(buf, end);
+  if (std::find_if(buf, end, [](char c) { return c == '.' || c == 'e'; }) == end) out += ".0";
+}
+
+void PutField(std::string& out, const char* key, const std::optional<double>& v, bool& first) {
+  if (!v) return;
+  if (!first) out += ',';
+  first = false;
+  out += '"', out += key, out += "\":";
+  PutNumber(out, *v);
+}
+
 }  // namespace
 
+std::size_t FirstNonUtf8(std::string_view s) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned c = p[i];
+    std::size_t len = 1;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4) len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    else return i;
+    if (i + len > s.size()) return i;
+    for (std::size_t k = 1; k < len; ++k)
+      if (p[i + k] < (k == 1 ? lo : 0x80) || p[i + k] > (k == 1 ? hi : 0xBF)) return i;
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+
+// Written directly (it was an nlohmann::ordered_json tree and its dump: 3.7 % of a sample's
+// instructions); ParseSummaryText reads it with nlohmann's parser.
 std::string SummaryText(const SampleResult& r) {
-  Json j;
-  j["status"] = r.status;
-  j["message"] = r.message;
-  Json q = Json::object();
+  std::string out;
+  out.reserve(600);
+  out += "{\"status\":";
+  PutString(out, r.status);
+  out += ",\"message\":";
+  PutString(out, r.message);
+  out += ",\"estimates\":{";
+  bool first_q = true;
   for (std::size_t k = 0; k < kQuantities.size(); ++k) {
     const Estimate& e = r.estimates[k];
     if (!e.value) continue;
-    Json x;
-    PutOpt(x, "value", e.value);
-    PutOpt(x, "lo", e.lo);
-    PutOpt(x, "hi", e.hi);
-    PutOpt(x, "se", e.se);
-    q[kQuantities[k]] = x;
+    if (!first_q) out += ',';
+    first_q = false;
+    out += '"', out += kQuantities[k], out += "\":{";
+    bool first = true;
+    PutField(out, "value", e.value, first);
+    PutField(out, "lo", e.lo, first);
+    PutField(out, "hi", e.hi, first);
+    PutField(out, "se", e.se, first);
+    out += '}';
   }
-  j["estimates"] = q;
-  PutOpt(j, "sse", r.sse);
-  if (r.n) j["n"] = *r.n;
-  j["model"] = r.model;
-  return j.dump();
+  out += '}';
+  bool first = false;
+  PutField(out, "sse", r.sse, first);
+  if (r.n) out += ",\"n\":", out += std::to_string(*r.n);
+  out += ",\"model\":";
+  PutString(out, r.model);
+  out += '}';
+  return out;
 }
 
 SampleResult ParseSummaryText(std::string_view text) {

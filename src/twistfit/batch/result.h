@@ -51,7 +51,8 @@ struct SampleResult {
   double read_s = 0, work_s = 0;
 };
 
-// Compact JSON of status, message, estimates, sse, n, model (no report, no curve).
+// Compact JSON of status, message, estimates, sse, n, model (no report, no curve). Throws
+// std::runtime_error for a text that is not UTF-8 (FirstNonUtf8).
 std::string SummaryText(const SampleResult& r);
 // Inverse of SummaryText (throws std::runtime_error on a malformed text: a damaged store).
 SampleResult ParseSummaryText(std::string_view text);
@@ -64,6 +65,11 @@ SampleResult ParseSummaryText(std::string_view text);
 // hands a fresh result over in this form, a reused one as parsed: the same rows either way
 // (tests/batch/test_batch_lib.cc, Summary.FreshRowEqualsTheStoredRow).
 SampleResult AsStored(const SampleResult& r);
+
+// Where `s` stops being UTF-8 (npos: it all is). Strict (RFC 3629: no overlong forms, no
+// surrogates, nothing past U+10FFFF), as JSON's writers are: the manifest is checked with it, so
+// that a name is refused with its line, not halfway through a batch.
+std::size_t FirstNonUtf8(std::string_view s);
 
 // Curve as a BLOB of doubles (native byte order: the store is not meant to move between
 // architectures) and back.
