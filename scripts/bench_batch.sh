@@ -3,8 +3,9 @@
 # fit of each with a given, default starts, Wald intervals), run by `twistfit batch` with 1 and 2
 # jobs into a fresh --out; then the same batch again (every result reused from the store), and
 # the peak memory at several batch sizes. Prints a table: wall time, speed-up, per-sample thread
-# time of each phase (read, hash, parse, fit, store, the summaries streamed by the fitting
-# threads) and the output left after the last fit, peak RSS; and, as the
+# time of each phase (read, hash, parse, fit, store: the fitting threads' part, writer: the
+# store's writer thread, the summaries streamed by the fitting threads), the output left after
+# the last fit and the store's close, peak RSS; and, as the
 # ceiling of a second job on this machine, two independent --jobs 1 processes on the two halves.
 # Usage: scripts/bench_batch.sh [BUILD_DIR]   (N=1000 POINTS=300 SIZES="250 1000 2000" by default)
 # Not a test: nothing passes or fails. The files go to ${TMPDIR:-/tmp}/twistfit_bench_batch.
@@ -64,17 +65,20 @@ run() {
 }
 phase() { grep -o "$1 [0-9.]* us" "$WORK/timing.txt" | awk '{print $2}'; }
 output_s() { grep -o "output [0-9.]* s" "$WORK/timing.txt" | awk '{print $2}'; }
+close_s() { grep -o "store close [0-9.]* s" "$WORK/timing.txt" | awk '{print $3}'; }
+# thread-seconds of one phase ($1: hash, writer) per sample in us
+per_sample() { awk -v n="$N" -v k="$1" '/thread-seconds/ { for (i = 1; i <= NF; ++i) if ($i == k) print 1e6 * $(i + 1) / n }' "$WORK/timing.txt"; }
 
 echo "== twistfit batch: $N samples x $POINTS points, viscoelastic, a given, Wald ($(nproc) CPUs, load $(cut -d' ' -f1 /proc/loadavg)) =="
-printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9s %9s\n" "run" "wall s" "speedup" "parse us" "fit us" "store us" "hash us" "summ us" "output s" "RSS MB"
+printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n" "run" "wall s" "speedup" "parse us" "fit us" "store us" "writer us" "hash us" "summ us" "output s" "close s" "RSS MB"
 wall1=""
 for jobs in 1 2; do
   rm -rf "$WORK/out"
   read -r wall rss < <(run "$jobs" "$N" "$WORK/out" --no-plots)
   [ -z "$wall1" ] && wall1=$wall
-  hash_us=$(awk -v n="$N" '/thread-seconds/ { for (i = 1; i <= NF; ++i) if ($i == "hash") print 1e6 * $(i + 1) / n }' "$WORK/timing.txt")
-  printf "  %-28s %8s %8.2f %9s %9s %9s %9.1f %9s %9s %9.1f\n" "fresh, --jobs $jobs" "$wall" "$(echo "$wall1 / $wall" | bc -l)" \
-    "$(phase parse)" "$(phase fit)" "$(phase store)" "$hash_us" "$(phase summaries)" "$(output_s)" "$(echo "$rss / 1024" | bc -l)"
+  printf "  %-28s %8s %8.2f %9s %9s %9s %9.1f %9.1f %9s %9s %9s %9.1f\n" "fresh, --jobs $jobs" "$wall" "$(echo "$wall1 / $wall" | bc -l)" \
+    "$(phase parse)" "$(phase fit)" "$(phase store)" "$(per_sample writer)" "$(per_sample hash)" "$(phase summaries)" \
+    "$(output_s)" "$(close_s)" "$(echo "$rss / 1024" | bc -l)"
 done
 # The machine's own ceiling for two jobs: two independent processes, --jobs 1 each on half the
 # samples (--shard 1/2, 2/2: no shared store, no shared output), started together; wall time
@@ -90,11 +94,11 @@ wall=$(echo "$(date +%s.%N) - $t0" | bc -l)
 printf "  %-28s %8.2f %8.2f\n" "2 processes x --jobs 1, 1/2" "$wall" "$(echo "$wall1 / $wall" | bc -l)"
 rm -rf "$WORK/sh1" "$WORK/sh2"
 read -r wall rss < <(run 2 "$N" "$WORK/out" --no-plots)
-printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9s %9.1f\n" "rerun, all reused, --jobs 2" "$wall" "-" "-" "-" "-" "-" "-" "$(output_s)" \
-  "$(echo "$rss / 1024" | bc -l)"
+printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9.1f\n" "rerun, all reused, --jobs 2" "$wall" "-" "-" "-" "-" "-" "-" "-" \
+  "$(output_s)" "$(close_s)" "$(echo "$rss / 1024" | bc -l)"
 read -r wall rss < <(run 2 "$N" "$WORK/out")
-printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9s %9.1f\n" "rerun + 4 group plots" "$wall" "-" "-" "-" "-" "-" "-" "$(output_s)" \
-  "$(echo "$rss / 1024" | bc -l)"
+printf "  %-28s %8s %8s %9s %9s %9s %9s %9s %9s %9s %9s %9.1f\n" "rerun + 4 group plots" "$wall" "-" "-" "-" "-" "-" "-" "-" \
+  "$(output_s)" "$(close_s)" "$(echo "$rss / 1024" | bc -l)"
 echo "== peak memory against the number of samples (--jobs 2, fresh) =="
 for size in $SIZES; do
   rm -rf "$WORK/out_$size"
