@@ -15,13 +15,14 @@
 // stays flat); a writer thread, started by the first of them, writes them on the store's
 // connection. So the fitting threads never wait for SQLite's writes, commits or checkpoints,
 // nor for each other's (they did, behind one mutex); look-ups run on a second connection, in
-// parallel with the writer. A look-up does not see rows still queued or in the open group: a
-// result that comes up twice in one run may be computed twice (same key, same result).
+// parallel with the writer. A look-up does not see rows still queued: a result that comes up
+// twice in one run may be computed twice (same key, same result).
 // Group commit: every kCommitInterval (sooner when kWakeRows rows wait, and at Flush() and on
-// destruction) the writer takes every queued row and commits them as one transaction. So a
-// finished sample is on disk within about 50 ms (plus a write or checkpoint in progress: a few
-// ms; the fitting threads wake the writer once per group, not once per row); a SIGKILL loses at most the rows of the last 50 ms, which a rerun
-// computes again (results are pure functions of the key, so the outputs stay byte-identical).
+// destruction) the writer takes every queued row and commits them as one transaction (the
+// fitting threads wake it once per group, not once per row). So a finished sample is on disk
+// within about 50 ms (plus a write or checkpoint in progress: a few ms); a SIGKILL loses at most
+// the rows of the last 50 ms, which a rerun computes again (results are pure functions of the
+// key, so the outputs stay byte-identical).
 // One commit per sample cost ~0.5 ms under load, as much as a fit; one per 50 ms is noise.
 // Two processes writing one store at once are not supported (SQLite would serialise them, the
 // samples table would not).
