@@ -11,6 +11,7 @@ set(TWISTFIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The projec
 add_library(twistfit_test_pch OBJECT pch_anchor.cc)
 target_link_libraries(twistfit_test_pch PRIVATE GTest::gtest nlohmann_json::nlohmann_json twistfit_warnings twistfit_flags)
 target_compile_options(twistfit_test_pch PRIVATE -O1)
+set_target_properties(twistfit_test_pch PROPERTIES TWISTFIT_TEST_CODE ON)  # -O0 under the sanitizers (../CMakeLists.txt)
 target_compile_definitions(twistfit_test_pch PRIVATE
   TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
   TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -20,9 +21,19 @@ target_precompile_headers(twistfit_test_pch PRIVATE
   <algorithm> <cmath> <cstdio> <cstdlib> <filesystem> <fstream> <map> <numbers> <random>
   <sstream> <string> <vector>)
 
-# twistfit_add_test(NAME SOURCES... LIBS lib...)
+# CLI tests (the flag CLI of twistfit_add_test) only start the built binary and read what it writes:
+# they carry the ctest label `cli` and find the binary through tests/twistfit_binary.h. The
+# sanitizer build of scripts/test.sh turns them off (TWISTFIT_CLI_TESTS=OFF) and runs the release
+# build's ones against its own binary instead (TWISTFIT_TEST_BINARY), which saves compiling and
+# linking ~20 test drivers a second time; every test still runs against the instrumented binary.
+option(TWISTFIT_CLI_TESTS "Build the tests that drive the twistfit binary" ON)
+
+# twistfit_add_test(NAME [CLI] SOURCES... LIBS lib...)
 function(twistfit_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "CLI" "" "SOURCES;LIBS" ${ARGN})
+  if(T_CLI AND NOT TWISTFIT_CLI_TESTS)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main twistfit_warnings twistfit_flags)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -30,12 +41,18 @@ function(twistfit_add_test name)
   # expansions are where the build spends its time, not where the tests do (the libraries under
   # test keep the build's flags). Measured: test_slip_cli.cc 8.6 s -> 6.7 s of CPU.
   target_compile_options(${name} PRIVATE -O1)
+  set_target_properties(${name} PROPERTIES TWISTFIT_TEST_CODE ON)
   target_precompile_headers(${name} REUSE_FROM twistfit_test_pch)
   target_compile_definitions(${name} PRIVATE
     TWISTFIT_SHARED_DIR="${TWISTFIT_SHARED_DIR}"
     TWISTFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TWISTFIT_BINARY="$<TARGET_FILE:twistfit>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(T_CLI)
+    add_dependencies(${name} twistfit)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS cli)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 foreach(d common model io fit analysis batch cli dem)
