@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "twistfit/batch/sha256.h"
 #include "twistfit/common/error.h"
@@ -74,6 +76,17 @@ std::vector<Row> SplitRows(const std::string& text, const std::string& path) {
   return rows;
 }
 
+void CheckUtf8(const std::string& text, const std::string& path) {
+  const std::size_t bad = FirstNonUtf8(text);
+  if (bad == std::string_view::npos) return;
+  const std::size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+  const std::size_t from = line_start == std::string::npos || bad == 0 ? 0 : line_start + 1;
+  char byte[8];
+  std::snprintf(byte, sizeof byte, "0x%02X", unsigned(static_cast<unsigned char>(text[bad])));
+  throw InputError({path, 1 + std::uint64_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(bad), '\n')), bad - from + 1},
+                   std::string("expected UTF-8 text, found the byte ") + byte + " (save the manifest as UTF-8)");
+}
+
 bool IsOption(const SampleCommand& command, const std::string& name) {
   for (const auto& o : command.options())
     if (o.name == name) return true;
@@ -97,7 +110,9 @@ std::string ReadText(const std::string& path) {
 }  // namespace
 
 Manifest ReadManifest(const std::string& path, const SampleCommand& command) {
-  const std::vector<Row> rows = SplitRows(ReadText(path), path);
+  const std::string text = ReadText(path);
+  CheckUtf8(text, path);
+  const std::vector<Row> rows = SplitRows(text, path);
   if (rows.empty()) throw InputError({path, 0, 0}, "expected a header row (sample,file,...), found an empty manifest");
   const Row& header = rows[0];
   int sample_col = -1, file_col = -1, group_col = -1;
@@ -168,8 +183,12 @@ Manifest ScanDirectory(const std::string& dir, const std::string& rule, const st
     }
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (it->is_regular_file() && (ext == ".txt" || ext == ".csv" || ext == ".tsv" || ext == ".dat"))
-      files.push_back(fs::relative(p, root).generic_string());
+    if (it->is_regular_file() && (ext == ".txt" || ext == ".csv" || ext == ".tsv" || ext == ".dat")) {
+      std::string rel = fs::relative(p, root).generic_string();
+      if (FirstNonUtf8(rel) != std::string_view::npos)  // the sample and group names come from it
+        throw InputError({p.string(), 0, 0}, "expected a file name in UTF-8 (it names the sample); rename it or use a manifest");
+      files.push_back(std::move(rel));
+    }
   }
   if (ec) throw InputError({dir, 0, 0}, "cannot read the directory: " + ec.message());
   std::sort(files.begin(), files.end());

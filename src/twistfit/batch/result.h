@@ -51,10 +51,25 @@ struct SampleResult {
   double read_s = 0, work_s = 0;
 };
 
-// Compact JSON of status, message, estimates, sse, n, model (no report, no curve).
+// Compact JSON of status, message, estimates, sse, n, model (no report, no curve). Throws
+// std::runtime_error for a text that is not UTF-8 (FirstNonUtf8).
 std::string SummaryText(const SampleResult& r);
 // Inverse of SummaryText (throws std::runtime_error on a malformed text: a damaged store).
 SampleResult ParseSummaryText(std::string_view text);
+// The result exactly as the store gives it back, ParseSummaryText(SummaryText(r)), without the
+// text: what SummaryText cannot carry is dropped as the round trip drops it. JSON has no NaN or
+// infinity (nlohmann writes null, read back as absent), so a non-finite number becomes absent;
+// a quantity without a value is written without its interval and se; report, curve and timings
+// are not part of the text. Every finite double comes back with the same bits (shortest
+// round-trip digits), -0 and subnormals included; strings (valid UTF-8) unchanged. The batch
+// hands a fresh result over in this form, a reused one as parsed: the same rows either way
+// (tests/batch/test_batch_lib.cc, Summary.FreshRowEqualsTheStoredRow).
+SampleResult AsStored(const SampleResult& r);
+
+// Where `s` stops being UTF-8 (npos: it all is). Strict (RFC 3629: no overlong forms, no
+// surrogates, nothing past U+10FFFF), as JSON's writers are: the manifest is checked with it, so
+// that a name is refused with its line, not halfway through a batch.
+std::size_t FirstNonUtf8(std::string_view s);
 
 // Curve as a BLOB of doubles (native byte order: the store is not meant to move between
 // architectures) and back.
