@@ -346,6 +346,9 @@ void StepBuilder::SelectColumns(std::uint64_t units_line, bool symbols, const st
   std::vector<double>* chans[kNumQuantities] = {&step_.torque_Nm, &step_.angle_rad, &step_.angular_velocity_rad_s,
                                                 &step_.normal_force_N, &step_.time_s};
   for (int q = 0; q < kNumQuantities; ++q) channel_[q] = used_field_[q] >= 0 && keep_ ? chans[q] : nullptr;
+  nused_ = 0;
+  for (int q = 0; q < kNumQuantities; ++q)
+    if (used_field_[q] >= 0) used_q_[nused_++] = q;
   const int a = static_cast<int>(Quantity::kAngle), t = static_cast<int>(Quantity::kTime),
             w = static_cast<int>(Quantity::kAngularVelocity);
   derive_ = used_field_[w] < 0 && used_field_[a] >= 0 && used_field_[t] >= 0;
@@ -434,10 +437,10 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     if (!(x <= r.max)) r.max = x;
   };
   bool any_missing = false;
-  for (int q = 0; q < kNumQuantities; ++q) {
+  any_used = nused_ > 0;
+  for (int u = 0; u < nused_; ++u) {  // the used quantities only, in the order of Quantity
+    const int q = used_q_[u];
     const int f = used_field_[q];
-    if (f < 0) continue;
-    any_used = true;
     const std::string_view cell = static_cast<std::size_t>(f) < ncells ? cells[static_cast<std::size_t>(f)] : std::string_view();
     double v = 0;
     // (the common cell in line, without a call: number_scan.h)
@@ -491,9 +494,11 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
         HugePages(ch->data(), ch->capacity() * sizeof(double));
       }
   }
-  if (keep_ || any_missing) {  // (channel_[q] is set for the used quantities when keep_)
-    for (int q = 0; q < kNumQuantities; ++q) {
-      if (used_field_[q] < 0) continue;
+  if (keep_ && !any_missing) {  // the common row: every used cell a value (channel_[q] is set for them)
+    for (int u = 0; u < nused_; ++u) channel_[used_q_[u]]->push_back(values[used_q_[u]]);
+  } else if (any_missing) {
+    for (int u = 0; u < nused_; ++u) {
+      const int q = used_q_[u];
       if (std::isnan(values[q])) {
         ++missing_[q];
         if (missing_lines_.size() < 5 && (missing_lines_.empty() || missing_lines_.back() != line)) missing_lines_.push_back(line);

@@ -98,6 +98,8 @@ class StepBuilder {
   std::size_t size_hint_ = 0;
   std::size_t nfields_ = 0;
   int used_field_[kNumQuantities] = {-1, -1, -1, -1, -1};
+  int used_q_[kNumQuantities] = {};  // the quantities with a column, in order; nused_ of them
+  int nused_ = 0;
   double scale_[kNumQuantities] = {1, 1, 1, 1, 1};
   double divisor_[kNumQuantities] = {0, 0, 0, 0, 0};  // scale = 1/divisor exactly (1e-3, 1e-6): divide instead
   std::vector<double>* channel_[kNumQuantities] = {};

@@ -46,6 +46,7 @@ namespace twistfit::io::internal {
 
 constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                              1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+constexpr std::uint64_t kPow10Int[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
 constexpr std::uint64_t kHigh = 0x8080808080808080ull;
 
 // The bytes of y (= word ^ '0' in every byte) that are no digit, y >= 10, by their high bit:
@@ -69,7 +70,9 @@ bool FastDecimal(const char* p, const char* e, double* out);
 
 // The common cell: [-]digits[.digits][(e|E)[+-]d[d[d]]] whose significand (with its point)
 // lies in the first 8 bytes after the sign ("1004.64", "0.2", "1.000000e-03"), handled from one
-// word: m < 10^8 is exact, so with |k| <= 22 this is Clinger's correctly rounded value.
+// word, or whose point lies there and whose fraction goes on into the next 8 bytes
+// ("0.000102153"), from two: m < 10^15 is exact, so with |k| <= 22 this is Clinger's correctly
+// rounded value.
 // Anything else goes to FastDecimal (a longer significand, a longer exponent) or returns false.
 [[gnu::always_inline]] inline bool ScanDecimal(const char* p, const char* e, double* out) {
   const char* const cell = p;
@@ -90,6 +93,14 @@ bool FastDecimal(const char* p, const char* e, double* out);
     const std::uint64_t below = (std::uint64_t{1} << (8 * i1)) - 1;
     m = DigitsValue((y & below) | ((y >> 8) & ~below), static_cast<int>(end - 1));
     k = -static_cast<long>(end - 1 - i1);
+    if (end == 8 && n > 8) {  // the fraction goes on ("0.000102153"): up to 8 more digits from a second word
+      const std::uint64_t y2 = CellWord(p + 8, e) ^ 0x3030303030303030ull;
+      const std::uint64_t nondigit2 = NonDigits(y2);
+      const std::size_t d2 = nondigit2 ? static_cast<std::size_t>(__builtin_ctzll(nondigit2)) / 8 : 8;
+      m = m * kPow10Int[d2] + DigitsValue(y2, static_cast<int>(d2));  // < 10^7 x 10^8 + 10^8: below 2^53
+      k -= static_cast<long>(d2);
+      end += d2;
+    }
   } else {
     end = i1;
     if (end == 0) return false;  // no digit
