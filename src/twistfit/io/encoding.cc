@@ -184,6 +184,20 @@ const char* FindLineEnd(const char* p, const char* e) {
 }
 }  // namespace
 
+// Maps the next 4 MiB of the file in one call instead of a fault every 64 KiB (fault-around):
+// on this VM a fault costs the reader more than the kernel's share shows. A hint (kernels
+// before 5.14 refuse it): errors are ignored, the pages then fault in as before.
+void LineSource::PopulateAhead() {
+  static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const auto addr = reinterpret_cast<std::uintptr_t>(text_.data());
+  const std::size_t to = std::min(text_.size(), std::max(populated_, pos_) + (std::size_t{4} << 20));
+  const std::uintptr_t from = (addr + std::max(populated_, pos_)) / page * page;
+#ifdef MADV_POPULATE_READ
+  if (addr + to > from) ::madvise(reinterpret_cast<void*>(from), addr + to - from, MADV_POPULATE_READ);
+#endif
+  populated_ = to;
+}
+
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const char* base = text_.data();
@@ -218,6 +232,7 @@ bool LineSource::Next(std::string_view* line) {
     if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_DONTNEED);
     released_ = pos_;
   }
+  if (release_ && pos_ + (std::size_t{2} << 20) > populated_ && populated_ < n) PopulateAhead();
   std::string_view raw(base + pos_, end - pos_);
   pos_ = next;
   if (cp1252_) {

@@ -62,12 +62,14 @@ class LineSource {
   bool AtEnd() const;
 
  private:
+  void PopulateAhead();
   std::string_view text_;   // UTF-8 or cp1252 text (after the BOM / after transcoding)
   std::string owned_;       // UTF-16 transcoded to UTF-8
   std::string scratch_;     // one cp1252 line transcoded
   bool cp1252_ = false;
   bool release_ = false;
   std::size_t released_ = 0;  // bytes of text_ already handed back
+  std::size_t populated_ = 0;  // bytes of text_ whose pages were mapped ahead (MADV_POPULATE_READ)
   std::size_t pos_ = 0;
   std::uint64_t line_no_ = 0;
   int seen_lf_ = 0, seen_crlf_ = 0, seen_cr_ = 0;
