@@ -24,10 +24,13 @@ struct ConvertOptions {
   std::string delimiter, decimal;
 };
 
-// ",value" (",": no channel, or a missing value).
-char* ConvertCell(char* w, const double* v, std::size_t i) {
+// ",value" (",": no channel, or a missing value). Read values are mostly short decimals
+// (FormatDecimalTo); a computed one (the derived velocity) would only fail its 15-digit check
+// first: both give std::to_chars' bytes (common/format.h).
+char* ConvertCell(char* w, const double* v, std::size_t i, bool computed = false) {
   *w++ = ',';
-  return v && !std::isnan(v[i]) ? FormatDecimalTo(w, v[i]) : w;  // (read values: mostly short decimals)
+  if (!v || std::isnan(v[i])) return w;
+  return computed ? FormatDoubleTo(w, v[i]) : FormatDecimalTo(w, v[i]);
 }
 
 bool HasTorque(const io::Step& s) {
@@ -49,13 +52,14 @@ class CsvRows : public io::RowSink {
     }
     if (!torque_) return;
     const std::size_t row_bytes = index_text_.size() + 5 * (kFormatDoubleChars + 1) + 1;
+    const bool derived = c.step.angular_velocity_derived;
     for (std::size_t i = 0; i < c.rows; ++i) {  // one row in place (format_writer.h Room / Done)
       char* w = out_.Room(row_bytes);
       std::memcpy(w, index_text_.data(), index_text_.size());
       w += index_text_.size();
       w = ConvertCell(w, c.time_s, i);
       w = ConvertCell(w, c.angle_rad, i);
-      w = ConvertCell(w, c.angular_velocity_rad_s, i);
+      w = ConvertCell(w, c.angular_velocity_rad_s, i, derived);
       w = ConvertCell(w, c.torque_Nm, i);
       w = ConvertCell(w, c.normal_force_N, i);
       *w++ = '\n';
