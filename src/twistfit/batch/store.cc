@@ -152,38 +152,15 @@ Store::~Store() {
     stop_ = true;
   }
   q_wake_.notify_all();
-  if (writer_.joinable()) writer_.join();  // it writes what is queued first
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    try {
-      CommitLocked();
-    } catch (const StoreError&) {  // a full disk at the very end: the rows are recomputed by a rerun
-      RollbackLocked();
-    }
-  }
+  if (writer_.joinable()) writer_.join();  // it writes what is queued first, each group committed
   st_.reset();  // statements first: sqlite3_close refuses a connection with live statements
   sqlite3_close(look_db_);
   sqlite3_close(db_);  // the last connection: it checkpoints the rest of the log and removes it
 }
 
-void Store::CommitLocked() {
-  if (!in_txn_) return;
-  in_txn_ = false;
-  st_->commit.Reset();
-  st_->commit.Step();
-}
-
-void Store::BeginLocked() {
-  if (in_txn_) return;
-  st_->begin.Reset();
-  st_->begin.Step();
-  in_txn_ = true;
-}
-
 // A failed write leaves its transaction open (a failed COMMIT too): every row of the open group
 // is dropped, and a rerun computes them again. Errors of the ROLLBACK itself are left alone.
 void Store::RollbackLocked() {
-  in_txn_ = false;
   sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
@@ -198,9 +175,7 @@ void Store::Drain() {
 
 std::unique_lock<std::mutex> Store::Quiet() {
   Drain();
-  std::unique_lock<std::mutex> lock(mu_);
-  CommitLocked();
-  return lock;
+  return std::unique_lock<std::mutex>(mu_);
 }
 
 void Store::Flush() { Quiet(); }
@@ -228,8 +203,9 @@ void Store::Enqueue(Row row) {
 // into the database and starts it over (RESTART: it waits for a look-up in progress, microseconds).
 // Errors of the checkpoint are left alone: the log grows until a later one.
 void Store::WriteLocked(const std::vector<Row>& rows) {
-  BeginLocked();
   Statements& st = *st_;
+  st.begin.Reset();
+  st.begin.Step();
   for (const Row& r : rows) {
     if (!r.attach_only) {
       Stmt& ins = st.insert;
@@ -240,7 +216,8 @@ void Store::WriteLocked(const std::vector<Row>& rows) {
     st.attach.Reset();
     st.attach.Bind(1, r.key).Bind(2, std::int64_t(r.idx)).Step();
   }
-  CommitLocked();
+  st.commit.Reset();
+  st.commit.Step();
   if (wal_pages_ >= kCheckpointPages) sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_RESTART, nullptr, nullptr);
 }
 

@@ -120,11 +120,9 @@ class Store {
   void Exec(const char* sql);
   void Enqueue(Row row);  // for the writer; waits while kMaxQueued rows wait
   void Drain();           // waits until the writer has written every queued row (mu_ not held)
-  std::unique_lock<std::mutex> Quiet();  // Drain, then mu_ held and the open group committed
+  std::unique_lock<std::mutex> Quiet();  // Drain, then mu_ held (every group is committed by then)
   void Writer();          // the writer thread's loop
   void WriteLocked(const std::vector<Row>& rows);  // one transaction, then a checkpoint when due (mu_ held)
-  void BeginLocked();     // opens the group's transaction unless open (mu_ held)
-  void CommitLocked();    // commits the open transaction, if any (mu_ held)
   void RollbackLocked();  // drops the open transaction after a failed write (mu_ held)
   static int WalHook(void* store, sqlite3*, const char*, int pages);  // after each commit (mu_ held)
 
@@ -133,7 +131,6 @@ class Store {
   std::unique_ptr<Statements> st_;
   std::string path_;
   std::mutex mu_, look_mu_;
-  bool in_txn_ = false;  // mu_
   int wal_pages_ = 0;    // pages in the log after the last commit (WalHook); mu_
   std::mutex q_mu_;  // guards the rest
   std::condition_variable q_wake_, q_done_;  // the writer: rows came / rows taken or written
