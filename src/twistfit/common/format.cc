@@ -23,6 +23,8 @@
 #define FMT_USE_FULL_CACHE_DRAGONBOX 1
 #include <fmt/format.h>
 
+#include "twistfit/common/exact_pow10.h"
+
 namespace twistfit {
 namespace {
 
@@ -178,9 +180,6 @@ char* Layout(char* out, std::uint64_t digits, int q) {
   return out + 4;
 }
 
-constexpr double kExact10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
 // Is a (> 0, finite) the double of a decimal of at most 15 significant digits? Then that decimal
 // is the shortest that reads back as a: two different decimals of <= 15 digits are never the
 // same double (DBL_DIG = 15), so no shorter one does, and the digits are those to_chars prints.
@@ -194,10 +193,11 @@ bool FifteenDigits(double a, std::uint64_t* digits, int* q) {
   const int e2 = static_cast<int>(bits >> 52) - 1022;  // a < 2^e2 (0 for subnormals: refused below)
   const int j = 15 - (((e2 * 1233) + 4095) >> 12);     // 15 - ceil(e2 log10 2) (1233/4096 ~ log10 2)
   if (j < -22 || j > 22 || (bits >> 52) == 0) return false;
-  const double scaled = j >= 0 ? a * kExact10[j] : a / kExact10[-j];
+  const double scaled = j >= 0 ? a * kExactPow10[j] : a / kExactPow10[-j];
   const long long r = std::llrint(scaled);
   if (r <= 0 || r >= 1000000000000000ll) return false;
-  const double back = j >= 0 ? static_cast<double>(r) / kExact10[j] : static_cast<double>(r) * kExact10[-j];
+  double back;
+  ScaleExact(static_cast<std::uint64_t>(r), -j, false, &back);  // |j| <= 22, r < 2^53: always done
   if (back != a) return false;
   *digits = static_cast<std::uint64_t>(r);
   *q = -j;

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "twistfit/common/exact_pow10.h"
+
 namespace twistfit::io::internal {
 
 // Up to the first 8 bytes of [p, e) in one little-endian word, zeros past e: never a byte
@@ -44,8 +46,6 @@ namespace twistfit::io::internal {
 }
 
 
-constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                             1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 constexpr std::uint64_t kPow10Int[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
 constexpr std::uint64_t kHigh = 0x8080808080808080ull;
 
@@ -53,17 +53,7 @@ constexpr std::uint64_t kHigh = 0x8080808080808080ull;
 // (y | 0x80) - 10 keeps the high bit exactly then (no borrow crosses bytes), or y's own is set.
 [[gnu::always_inline]] inline std::uint64_t NonDigits(std::uint64_t y) { return (((y | kHigh) - 0x0A0A0A0A0A0A0A0Aull) | y) & kHigh; }
 
-// Clinger's step: (neg ? -1 : 1) m 10^k for m <= 2^53 (an exact double) and |k| <= 22 (10^|k|
-// exact) in one correctly rounded IEEE operation; false outside that range (m = 0: any k).
-[[gnu::always_inline]] inline bool ScaleExact(std::uint64_t m, long k, bool neg, double* out) {
-  double v = static_cast<double>(m);
-  if (m != 0) {
-    if (k < -22 || k > 22) return false;
-    v = k < 0 ? v / kPow10[-k] : v * kPow10[k];
-  }
-  *out = neg ? -v : v;
-  return true;
-}
+using ::twistfit::ScaleExact;  // Clinger's step (common/exact_pow10.h)
 
 // Clinger's fast path for any plain decimal cell (number.cc; FastDecimal's contract there).
 bool FastDecimal(const char* p, const char* e, double* out);
