@@ -5,9 +5,9 @@
 
 #if defined(__GLIBC__)
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 #endif
+#include <sys/mman.h>
 
 namespace twistfit {
 
@@ -15,7 +15,6 @@ namespace twistfit {
 namespace {
 
 constexpr std::size_t kTopPad = std::size_t{64} << 20;     // the heap grows by this beyond a request
-constexpr std::size_t kHugePage = std::size_t{2} << 20;    // x86-64 and arm64 (4 KiB base pages)
 constexpr std::size_t kMmapThreshold = std::size_t{32} << 20;  // the largest glibc allows
 
 // Grow the heap once, by a request 1 MiB larger than its free top plus M_TOP_PAD, without touching
@@ -33,13 +32,23 @@ void AdviseHugeHeap() {
   std::free(p);
   if (before == static_cast<std::uintptr_t>(-1) || after <= before) return;
   // The first MiB and the header of the top behind it are touched (4 KiB pages): skip them.
-  const std::uintptr_t lo = (before + (std::size_t{1} << 20) + 2 * 4096 + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t hi = after & ~(kHugePage - 1);
-  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // advice: errors ignored
+  const std::uintptr_t lo = before + (std::size_t{1} << 20) + 2 * 4096;
+  if (after > lo) AdviseHugePages(reinterpret_cast<void*>(lo), after - lo);
 }
 
 }  // namespace
 #endif
+
+void AdviseHugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;  // x86-64 and arm64 (4 KiB base pages)
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t from = (a + kHuge - 1) & ~(kHuge - 1), to = (a + bytes) & ~(kHuge - 1);
+  if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
+#else
+  (void)p, (void)bytes;
+#endif
+}
 
 void KeepFreedMemory() {
 #if defined(__GLIBC__)

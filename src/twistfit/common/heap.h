@@ -17,10 +17,19 @@
 // main does; benchmarks do when TWISTFIT_BENCH_KEEP_HEAP=1). The libraries never call it. A
 // no-op where the C library is not glibc. Thread-safe in the sense of mallopt (call it before
 // starting threads).
+//
+// AdviseHugePages(p, bytes): asks the kernel for transparent huge pages (madvise MADV_HUGEPAGE,
+// honoured in the "madvise" mode, Debian's default) for the whole 2 MiB pages inside
+// [p, p + bytes): one fault per 2 MiB written instead of 512. A hint: errors are ignored, and it
+// does nothing where MADV_HUGEPAGE is not defined. Used by KeepFreedMemory and for large buffers
+// (the reader's channels, io/columns.cc).
 #pragma once
+
+#include <cstddef>
 
 namespace twistfit {
 
 void KeepFreedMemory();
+void AdviseHugePages(void* p, std::size_t bytes);
 
 }  // namespace twistfit

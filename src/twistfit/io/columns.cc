@@ -1,12 +1,11 @@
 // Column names -> quantities, the step builder, the velocity derivative.
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 
 #include "twistfit/common/error.h"
+#include "twistfit/common/heap.h"
 #include "twistfit/io/internal.h"
 #include "twistfit/io/number.h"
 #include "twistfit/io/number_scan.h"
@@ -386,22 +385,6 @@ void StepBuilder::Emit(bool last) {
   buffered_ = keep;
 }
 
-namespace {
-// Channel buffers (MBs each when every step is kept) in 2 MiB pages where the kernel gives them
-// on request (transparent huge pages in "madvise" mode, Debian's default): one fault per 2 MiB
-// written instead of 512. Only the whole 2 MiB pages inside the buffer; a hint, errors ignored.
-void HugePages(void* p, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const auto a = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t from = (a + kHuge - 1) & ~(kHuge - 1), to = (a + bytes) & ~(kHuge - 1);
-  if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
-#else
-  (void)p, (void)bytes;
-#endif
-}
-}  // namespace
-
 void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint64_t line, bool last_line_hint) {
   if (fields.size() != nfields_) {
     bool ok = false;
@@ -491,7 +474,8 @@ void StepBuilder::AddRow(const std::vector<std::string_view>& fields, std::uint6
     for (auto* ch : channel_)
       if (ch) {
         ch->reserve(estimate);
-        HugePages(ch->data(), ch->capacity() * sizeof(double));
+        // (MBs each when every step is kept: in 2 MiB pages where the kernel gives them)
+        AdviseHugePages(ch->data(), ch->capacity() * sizeof(double));
       }
   }
   if (keep_ && !any_missing) {  // the common row: every used cell a value (channel_[q] is set for them)
