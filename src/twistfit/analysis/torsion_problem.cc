@@ -46,7 +46,7 @@ inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, 
   constexpr std::size_t kMax = 128;
   double d[4][kMax];
   const double Mstar = k.ds ? (*k.ds)[0] : 0.0;
-  const double pm_mu = k.fac * k.mu, a = k.a, eta = k.eta;
+  const model::Params p{k.fac * k.mu, k.G, k.eta, k.a};
   // The master curve's values as plain arrays (MasterPoint is a 40-byte record).
   double f[kMax], f1[kMax], f2[kMax];
   for (std::size_t q = 0; q < len; ++q) f[q] = mp[q].f, f1[q] = mp[q].dfdx, f2[q] = mp[q].d2fdx2;
@@ -56,22 +56,14 @@ inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, 
   double* __restrict rp = r + row0;
   double pr[kMax];  // the predictions, checked after the loop (which then vectorises)
   for (std::size_t q = 0; q < len; ++q) {
-    const double P = Pp[q], omega = wp[q];
-    // MomentFromMaster (torsion.h) with p = {fac mu, G, eta, a}, written out.
-    const double a3 = a * a * a;
-    const double muPa = pm_mu * P * a;
-    const double ev = eta * omega * a3;
-    const double total = muPa * f[q] + ev * f1[q];
-    const double pred = k.offset + Mstar + total;
+    model::MasterPoint m;
+    m.f = f[q], m.dfdx = f1[q], m.d2fdx2 = f2[q];
+    model::MomentGradient g;
+    const model::Moment mo = model::MomentFromMaster(p, Pp[q], x[q], wp[q], m, kJ ? &g : nullptr, k.inv_fac_mu, k.inv_G);
+    const double pred = k.offset + Mstar + mo.total;
     pr[q] = pred;
     rp[q] = yp[q] - pred;
-    if constexpr (kJ) {
-      const double xf1 = x[q] * f1[q], xf2 = x[q] * f2[q];
-      d[0][q] = k.fac * (P * a * (f[q] - xf1) - ev * xf2 * k.inv_fac_mu);
-      d[1][q] = (muPa * xf1 + ev * xf2) * k.inv_G;
-      d[2][q] = omega * a3 * f1[q];
-      d[3][q] = pm_mu * P * (f[q] + 2 * xf1) + eta * omega * a * a * (3 * f1[q] + 2 * xf2);
-    }
+    if constexpr (kJ) d[0][q] = k.fac * g.d_mu, d[1][q] = g.d_G, d[2][q] = g.d_eta, d[3][q] = g.d_a;
   }
   // Any prediction not finite: its exponent bits all ones, the one exponent whose + 1 carries into
   // bit 63 (and, add and or on 64-bit lanes: a form the SSE2 vectoriser takes, unlike a compare).
