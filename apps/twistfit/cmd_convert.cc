@@ -24,15 +24,6 @@ struct ConvertOptions {
   std::string delimiter, decimal;
 };
 
-// ",value" (",": no channel, or a missing value). Read values are mostly short decimals
-// (FormatDecimalTo); a computed one (the derived velocity) would only fail its 15-digit check
-// first: both give std::to_chars' bytes (common/format.h).
-char* ConvertCell(char* w, const double* v, std::size_t i, bool computed = false) {
-  *w++ = ',';
-  if (!v || std::isnan(v[i])) return w;
-  return computed ? FormatDoubleTo(w, v[i]) : FormatDecimalTo(w, v[i]);
-}
-
 bool HasTorque(const io::Step& s) {
   for (const auto& c : s.columns)
     if (c.used && c.quantity == io::Quantity::kTorque) return true;
@@ -52,16 +43,17 @@ class CsvRows : public io::RowSink {
     }
     if (!torque_) return;
     const std::size_t row_bytes = index_text_.size() + 5 * (kFormatDoubleChars + 1) + 1;
-    const bool derived = c.step.angular_velocity_derived;
+    // Read values are mostly short decimals (FormatDecimalTo); a derived velocity is computed and
+    // printed as one (FormatDoubleTo) instead of failing the 15-digit check first: the same bytes
+    // (common/format.h). A missing channel or value is an empty cell.
+    const unsigned computed = c.step.angular_velocity_derived ? 1u << 2 : 0u;
+    const double* channels[] = {c.time_s, c.angle_rad, c.angular_velocity_rad_s, c.torque_Nm, c.normal_force_N};
     for (std::size_t i = 0; i < c.rows; ++i) {  // one row in place (format_writer.h Room / Done)
+      double cells[5];
+      for (std::size_t k = 0; k < 5; ++k) cells[k] = channels[k] ? channels[k][i] : NAN;
       char* w = out_.Room(row_bytes);
       std::memcpy(w, index_text_.data(), index_text_.size());
-      w += index_text_.size();
-      w = ConvertCell(w, c.time_s, i);
-      w = ConvertCell(w, c.angle_rad, i);
-      w = ConvertCell(w, c.angular_velocity_rad_s, i, derived);
-      w = ConvertCell(w, c.torque_Nm, i);
-      w = ConvertCell(w, c.normal_force_N, i);
+      w = FormatDecimalCellsTo(w + index_text_.size(), cells, 5, memo_, computed);
       *w++ = '\n';
       out_.Done(w);
     }
@@ -72,6 +64,7 @@ class CsvRows : public io::RowSink {
   int index_ = 0;
   std::string index_text_;
   bool torque_ = false;
+  RowMemo memo_;  // a constant rate or force, a missing channel: copied from the row before
 };
 
 // --step named a step without a torque column: say which columns it has and which steps have torque.

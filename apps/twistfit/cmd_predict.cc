@@ -97,25 +97,17 @@ int RunPredict(const PredictOptions& o) {
   // Rows stream out in blocks (format_writer.h): memory does not grow with the grid.
   BlockWriter out(o.output);
   out.Put("beta_rad,omega_rad_s,torque_Nm,torque_elastic_Nm,torque_viscous_Nm,stiffness_Nm_per_rad,stick_ratio\n");
-  char omega_text[kFormatDoubleChars + 1];  // the same in every row: formatted once
-  const std::string_view omega_cell(omega_text, static_cast<std::size_t>(FormatDoubleTo(omega_text, omega) - omega_text));
   constexpr std::size_t kRowBytes = 7 * (kFormatDoubleChars + 1);  // 7 cells, their commas, the newline
   static_assert(kRowBytes <= BlockWriter::kBlockBytes);
+  RowMemo memo;  // omega (and a saturated torque, ...) repeats from the row before: copied, not formatted
   std::size_t invalid = 0;
   double first_invalid = NAN;
   for (std::size_t i = 0; i < beta.n; ++i) {
     const double b = beta.at(i);
     const model::Moment m = model::TwistMoment(p, P, b, omega, ev);
     if (!m.valid && invalid++ == 0) first_invalid = b;
-    char* w = out.Room(kRowBytes);
-    w = FormatDoubleTo(w, b);
-    *w++ = ',';
-    std::memcpy(w, omega_cell.data(), omega_cell.size());
-    w += omega_cell.size();
-    for (const double v : {m.total, m.elastic, m.viscous, m.stiffness, m.stick_ratio}) {
-      *w++ = ',';
-      w = FormatDoubleTo(w, v);
-    }
+    const double cells[] = {b, omega, m.total, m.elastic, m.viscous, m.stiffness, m.stick_ratio};
+    char* w = FormatCellsTo(out.Room(kRowBytes), cells, 7, memo);
     *w++ = '\n';
     out.Done(w);
   }

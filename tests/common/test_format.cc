@@ -143,6 +143,21 @@ TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
     for (double v : {t, std::nextafter(t, 0.0), std::nextafter(t, 1e300), 9.5 * t, 99999.5 * t}) values.push_back(v);
   }
   for (std::int64_t i = -5000; i < 5000; ++i) values.push_back(static_cast<double>((std::int64_t{1} << 53) + 2 * i));
+  // Powers of two (significand bits all zero: Dragonbox's shorter interval, format.cc's Irregular
+  // path) and their neighbours (the regular path next to it), the smallest normal, and integers
+  // below 2^53 (the edge of the fast path), at random and small.
+  for (int p = -1074; p <= 1023; ++p) {
+    const double t = std::ldexp(1.0, p);
+    for (double v : {t, std::nextafter(t, 0.0), std::nextafter(t, 1e308)}) values.push_back(v);
+  }
+  for (int k = 0; k < 20000; ++k) values.push_back(static_cast<double>(rng() >> (11 + k % 40)));
+  for (int k = 1; k <= 2000; ++k) values.push_back(k);
+  // The binades from 2^40 to 2^56: the interval ends of a double there are decimals of 17 digits
+  // or fewer, so Dragonbox's exact-endpoint cases (right endpoint excluded for an odd
+  // significand, the left one included for an even one) occur; from 2^53 up std::to_chars prints
+  // exact integers.
+  for (int b = 40; b <= 56; ++b)
+    for (int k = 0; k < 20000; ++k) values.push_back(std::ldexp(1.0 + static_cast<double>(rng() >> 12) * 0x1p-52, b));
   for (int k = 0; k < 20000; ++k) {
     const std::uint64_t r = rng();
     values.push_back(static_cast<double>(r >> 12) + 0.5);                  // k + 0.5 below 2^52
@@ -180,6 +195,47 @@ TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
     for (std::size_t x = 0; x < 10000; ++x) ASSERT_TRUE(groups[g][x]) << "group " << g << " never held " << x;
   EXPECT_EQ(To(-std::numeric_limits<double>::infinity()), "-inf");
   EXPECT_EQ(To(-2.2250738585072014e-308), "-2.2250738585072014e-308");
+}
+
+// A row written by FormatCellsTo / FormatDecimalCellsTo: each cell the text std::to_chars gives
+// the value alone (empty for a NaN in the decimal form), whatever the row before held.
+std::string ExpectedRow(const std::vector<double>& row, bool decimal) {
+  std::string s;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (decimal || i) s += ',';
+    if (!(decimal && std::isnan(row[i]))) s += std::isnan(row[i]) ? "nan" : StdToChars(row[i]);
+  }
+  return s;
+}
+
+// The row functions copy a cell from the row before when its bits repeat (format.h RowMemo): the
+// copy must be that value's own text, never a neighbour's, a stale length or a shorter text, and
+// the memo's first state (+0, "0") must be right for +0 in the first row. Rows drawn from a small
+// pool (values repeat in a column and across columns, -0 next to +0, NaNs, long and short texts,
+// %e and %f), each column at random either kept from the row before or redrawn; every
+// `computed` mask of the decimal form. Fails with the memo's length not updated, its initial
+// text changed, 16 bytes copied instead of 32, the bits compared but not stored, or the
+// decimal form's NaN test dropped (tried).
+TEST(FormatCellsTo, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
+  std::mt19937_64 rng(20261216);
+  const std::vector<double> pool = {0.0, -0.0, 0.2, 0.0008877333333333333, -2.2250738585072014e-308, 1e-300,
+                                    3.918091679684419e-29, 20.0367, 0.004750310000000001, 1e22, 123456789012345680000.0,
+                                    5e-324, 1, 100000, 0.001, std::numeric_limits<double>::quiet_NaN(),
+                                    -std::numeric_limits<double>::infinity(), 0.30000000000000004, 2.28};
+  for (const bool decimal : {false, true}) {
+    for (unsigned computed = 0; computed < (decimal ? 32u : 1u); computed += decimal ? 7u : 1u) {
+      RowMemo memo;
+      std::vector<double> row(decimal ? 5 : 7, 0.0);  // the first row: all +0 (the memo's first state)
+      for (int r = 0; r < 3000; ++r) {
+        char buf[8 * (kFormatDoubleChars + 1)];
+        char* end = decimal ? FormatDecimalCellsTo(buf, row.data(), row.size(), memo, computed)
+                            : FormatCellsTo(buf, row.data(), row.size(), memo);
+        ASSERT_EQ(std::string(buf, end), ExpectedRow(row, decimal)) << "row " << r << " computed " << computed;
+        for (double& c : row)
+          if (rng() % 3 == 0) c = pool[rng() % pool.size()];
+      }
+    }
+  }
 }
 
 std::string Slurp(const std::string& path) {

@@ -39,6 +39,20 @@ constexpr std::uint64_t kPow10[] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 1000
                                     1000000000000000ull, 10000000000000000ull, 100000000000000000ull,
                                     1000000000000000000ull, 10000000000000000000ull};
 
+// "e-99" ... "e-01", "e+00" ... "e+99": the exponents of two digits, 4 bytes each.
+constexpr struct Exponents {
+  char text[199][4];
+  constexpr Exponents() : text() {
+    for (int e = -99; e <= 99; ++e) {
+      const int ae = e < 0 ? -e : e;
+      text[e + 99][0] = 'e';
+      text[e + 99][1] = e < 0 ? '-' : '+';
+      text[e + 99][2] = static_cast<char>('0' + ae / 10);
+      text[e + 99][3] = static_cast<char>('0' + ae % 10);
+    }
+  }
+} kExponents;
+
 // Decimal digits of d >= 1: log10 from the bit length (1233/4096 ~ log10 2), then one compare.
 int DigitCount(std::uint64_t d) {
   const int bits = 64 - __builtin_clzll(d);
@@ -167,17 +181,17 @@ char* Layout(char* out, std::uint64_t digits, int q) {
   out[0] = c0;
   out[1] = '.';
   Store16(out + 2, v);
-  out += more ? n + 1 : 1;
+  out += n + more;  // "d" or "d.ddd"
+  if (e > -100 && e < 100) {
+    std::memcpy(out, kExponents.text[e + 99], 4);
+    return out + 4;
+  }
   const int ae = e < 0 ? -e : e;
   out[0] = 'e';
   out[1] = e < 0 ? '-' : '+';
-  if (ae >= 100) {
-    out[2] = static_cast<char>('0' + ae / 100);
-    std::memcpy(out + 3, kPairs + (ae % 100) * 2, 2);
-    return out + 5;
-  }
-  std::memcpy(out + 2, kPairs + ae * 2, 2);
-  return out + 4;
+  out[2] = static_cast<char>('0' + ae / 100);
+  std::memcpy(out + 3, kPairs + (ae % 100) * 2, 2);
+  return out + 5;
 }
 
 // Is a (> 0, finite) the double of a decimal of at most 15 significant digits? Then that decimal
@@ -227,23 +241,133 @@ bool FifteenDigits(double a, std::uint64_t* digits, int* q) {
   return false;
 }
 
-}  // namespace
+namespace dbx = fmt::detail::dragonbox;
 
-char* FormatDecimalTo(char* out, double v) {
-  double a;
-  if (Special(out, v, a)) return out;
+// Dragonbox's shortest digits (round to nearest, ties to even) of a normal double whose
+// significand bits are not all zero (`bits`, sign cleared): fmt's to_decimal<double>
+// (format-inl.h, whose helpers and table of powers of ten it calls) step for step, with kappa =
+// 2, but without its removal of trailing zeros (Layout drops them from the digit vector, and
+// takes digits < 10^17). Value = digits x 10^q.
+struct DecimalDigits {
   std::uint64_t digits;
   int q;
-  if (FifteenDigits(a, &digits, &q)) return Layout(out, digits, q);
-  return FormatDoubleTo(out, a);
+};
+[[gnu::always_inline]] inline DecimalDigits RegularDigits(std::uint64_t bits) {
+  using cache = dbx::cache_accessor<double>;
+  const int exponent = static_cast<int>(bits >> 52) - 1075;
+  const std::uint64_t significand = (bits & ((std::uint64_t{1} << 52) - 1)) | (std::uint64_t{1} << 52);
+  const bool even = (significand & 1) == 0;  // the interval's endpoints belong to it
+  const int minus_k = dbx::floor_log10_pow2(exponent) - 2;
+  const auto power = cache::get_cached_power(-minus_k);
+  const int beta = exponent + dbx::floor_log2_pow10(-minus_k);
+  const std::uint32_t deltai = cache::compute_delta(power, beta);
+  const std::uint64_t two_fc = significand << 1;
+  const auto z = cache::compute_mul((two_fc | 1) << beta, power);
+  std::uint64_t s = dbx::divide_by_10_to_kappa_plus_1(z.result);  // the larger divisor, 10^3
+  std::uint32_t r = static_cast<std::uint32_t>(z.result - 1000 * s);
+  if (r < deltai) {
+    if (!(r == 0 && z.is_integer && !even)) return {s, minus_k + 3};
+    --s;  // the right endpoint excluded
+    r = 1000;
+  } else if (r == deltai) {
+    const auto x = cache::compute_mul_parity(two_fc - 1, power, beta);
+    if (x.parity || (x.is_integer && even)) return {s, minus_k + 3};
+  }
+  std::uint32_t dist = r - (deltai / 2) + 50;  // the smaller divisor, 10^2
+  const bool approx_y_parity = ((dist ^ 50) & 1) != 0;
+  const bool divisible = dbx::check_divisibility_and_divide_by_pow10<2>(dist);
+  s = s * 10 + dist;
+  if (divisible) {
+    const auto y = cache::compute_mul_parity(two_fc, power, beta);
+    if (y.parity != approx_y_parity || (y.is_integer && (s & 1))) --s;  // ties to even
+  }
+  return {s, minus_k + 2};
 }
 
-// (flatten: Dragonbox inlined here, no call and no register saves per number)
-[[gnu::flatten]] char* FormatDoubleTo(char* out, double v) {
+// Is v (bits) a normal double of magnitude below 2^53 whose significand bits are not all zero:
+// one test for everything RegularDigits and Layout take. Else (0, subnormals, powers of two,
+// >= 2^53, inf, nan) Special and fmt's own to_decimal do it.
+[[gnu::always_inline]] inline bool Regular(std::uint64_t bits) {
+  const std::uint64_t mag = bits & ~(std::uint64_t{1} << 63);
+  return mag - (std::uint64_t{1} << 52) < (std::uint64_t{1075} << 52) - (std::uint64_t{1} << 52) &&
+         (mag & ((std::uint64_t{1} << 52) - 1)) != 0;
+}
+
+[[gnu::noinline]] char* Irregular(char* out, double v) {
   double a;
   if (Special(out, v, a)) return out;
-  const auto d = fmt::detail::dragonbox::to_decimal(a);
+  const auto d = dbx::to_decimal(a);
   return Layout(out, d.significand, d.exponent);
+}
+
+// The shortest text of v (Dragonbox's digits, laid out as to_chars does), in line.
+[[gnu::always_inline]] inline char* Shortest(char* out, double v) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  if (!Regular(bits)) [[unlikely]]
+    return Irregular(out, v);
+  *out = '-';
+  out += bits >> 63;
+  const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
+  return Layout(out, d.digits, d.q);
+}
+
+// The same text: the digits of a decimal of <= 15 digits without Dragonbox, other values by it.
+[[gnu::always_inline]] inline char* Decimal(char* out, double v) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  if (!Regular(bits)) [[unlikely]]
+    return Irregular(out, v);
+  *out = '-';
+  out += bits >> 63;
+  std::uint64_t digits;
+  int q;
+  if (FifteenDigits(std::fabs(v), &digits, &q)) return Layout(out, digits, q);
+  const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
+  return Layout(out, d.digits, d.q);
+}
+
+// Cell i of a row: the row before's text when the bits are the same, else format(out, v), kept.
+template <class Format>
+[[gnu::always_inline]] inline char* Remembered(char* out, double v, RowMemo& memo, std::size_t i, Format format) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  if (bits == memo.bits[i]) {
+    std::memcpy(out, memo.text[i], sizeof memo.text[i]);
+    return out + memo.len[i];
+  }
+  char* const end = format(out, v);
+  std::memcpy(memo.text[i], out, sizeof memo.text[i]);  // (bytes past `end` are scratch)
+  memo.bits[i] = bits;
+  memo.len[i] = static_cast<std::uint32_t>(end - out);
+  return end;
+}
+
+}  // namespace
+
+// (flatten: Dragonbox inlined here, no call and no register saves per number)
+[[gnu::flatten]] char* FormatDecimalTo(char* out, double v) { return Decimal(out, v); }
+[[gnu::flatten]] char* FormatDoubleTo(char* out, double v) { return Shortest(out, v); }
+
+// (one call a row: the register saves once, not once a number)
+[[gnu::flatten]] char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) *out++ = ',';
+    out = Remembered(out, v[i], memo, i, [](char* o, double x) { return Shortest(o, x); });
+  }
+  return out;
+}
+
+[[gnu::flatten]] char* FormatDecimalCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo,
+                                            unsigned computed) {
+  for (std::size_t i = 0; i < n; ++i) {
+    *out++ = ',';
+    if (computed >> i & 1)
+      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Shortest(o, x); });
+    else
+      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Decimal(o, x); });
+  }
+  return out;
 }
 
 std::string FormatDouble(double v) {

@@ -8,6 +8,14 @@
 // FormatDecimalTo(out, v) writes the same characters as FormatDoubleTo, faster when v is the
 // double of a decimal of at most 15 significant digits (values read from files), slower (by a
 // multiplication and a division) when it is not (most computed values): for convert.
+// FormatCellsTo(out, v, n, memo) writes a row's numbers "v[0],v[1],...,v[n-1]" (FormatDoubleTo's
+// text each; n <= RowMemo::kCells, n x (kFormatDoubleChars + 1) bytes free) and returns the end;
+// FormatDecimalCellsTo(out, v, n, memo, computed) writes ",v[0],...,v[n-1]" with FormatDecimalTo's
+// text, FormatDoubleTo's for cell i when bit i of `computed` is set, and nothing for a NaN (a
+// missing value): the same characters either way. One call a row (predict, convert), and a cell
+// whose bits are those of its column in the row before (memo: one per table, first used with
+// either function) is that row's text copied, not formatted again (a constant rate, a saturated
+// torque, a missing channel).
 // FormatHuman(v) rounds to 6 significant digits (printf "%.6g") and writes the exponent without
 // '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
 // 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
@@ -17,6 +25,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace twistfit {
@@ -29,6 +38,17 @@ inline constexpr std::size_t kFormatDoubleChars = 48;
 char* FormatDoubleTo(char* out, double v);
 char* FormatDecimalTo(char* out, double v);
 std::string FormatDouble(double v);
+
+// Per column: the bits of the last value written and its text (up to 24 characters; 32 bytes are
+// copied). Starts as +0, "0", which both cell functions print for +0.
+struct RowMemo {
+  static constexpr std::size_t kCells = 8;
+  std::uint64_t bits[kCells] = {};
+  std::uint32_t len[kCells] = {1, 1, 1, 1, 1, 1, 1, 1};
+  char text[kCells][32] = {"0", "0", "0", "0", "0", "0", "0", "0"};
+};
+char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo);
+char* FormatDecimalCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo, unsigned computed);
 std::string FormatHuman(double v);
 std::string FormatSignificant(double v, int digits);
 
