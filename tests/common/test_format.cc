@@ -74,8 +74,11 @@ std::string StdToChars(double v) {
   return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
+// (the buffer poisoned first: a byte the function should have written but did not shows as 'x',
+// not as whatever the call before left there)
 std::string To(double v) {
   char buf[kFormatDoubleChars];
+  std::memset(buf, 'x', sizeof buf);
   return std::string(buf, FormatDoubleTo(buf, v));
 }
 
@@ -99,6 +102,7 @@ TEST(FormatDoubleTo, PicksTheShorterOfFixedAndScientificFixedOnATie) {
 
 std::string ToDecimal(double v) {
   char buf[kFormatDoubleChars];
+  std::memset(buf, 'x', sizeof buf);
   return std::string(buf, FormatDecimalTo(buf, v));
 }
 
@@ -152,6 +156,14 @@ TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
   }
   for (int k = 0; k < 20000; ++k) values.push_back(static_cast<double>(rng() >> (11 + k % 40)));
   for (int k = 1; k <= 2000; ++k) values.push_back(k);
+  // Decimals of at most 8 digits (FormatDecimalTo's one-word path, format.cc Layout8) whose two
+  // 4-digit halves take every value: "100.0xxxx" and "xxxx.5678", each layout's places.
+  for (int x = 0; x < 10000; ++x) {
+    values.push_back((10000000 + x) / 1e5);
+    if (x >= 1000) values.push_back((x * 10000.0 + 5678) / 1e4);
+    values.push_back((x + 1) / 1e7);
+    values.push_back((x + 1) * 1e10);
+  }
   // The binades from 2^40 to 2^56: the interval ends of a double there are decimals of 17 digits
   // or fewer, so Dragonbox's exact-endpoint cases (right endpoint excluded for an odd
   // significand, the left one included for an even one) occur; from 2^53 up std::to_chars prints
@@ -228,6 +240,7 @@ TEST(FormatCellsTo, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
       std::vector<double> row(decimal ? 5 : 7, 0.0);  // the first row: all +0 (the memo's first state)
       for (int r = 0; r < 3000; ++r) {
         char buf[8 * (kFormatDoubleChars + 1)];
+        std::memset(buf, 'x', sizeof buf);
         char* end = decimal ? FormatDecimalCellsTo(buf, row.data(), row.size(), memo, computed)
                             : FormatCellsTo(buf, row.data(), row.size(), memo);
         ASSERT_EQ(std::string(buf, end), ExpectedRow(row, decimal)) << "row " << r << " computed " << computed;

@@ -60,6 +60,21 @@ int DigitCount(std::uint64_t d) {
   return guess + (d >= kPow10[guess]);
 }
 
+// Two numbers below 10^4 -> their 8 ASCII digits (hi first; little-endian: the first digit in the
+// low byte) in one 64-bit word, all four
+// pairs and all eight digits at once in 16-bit and 8-bit lanes (P. Khuong's method, as
+// described by D. Lemire, "Converting integers to fix-digit representations quickly", 2021):
+// x/100 = (x * 10486) >> 20 and y/10 = (y * 103) >> 10 are exact in these ranges.
+std::uint64_t EightDigits(std::uint64_t hi, std::uint64_t lo) {
+  const std::uint64_t merged = hi | (lo << 32);
+  const std::uint64_t top = ((merged * 10486) >> 20) & ((std::uint64_t{0x7F} << 32) | 0x7F);
+  const std::uint64_t bot = merged - 100 * top;
+  const std::uint64_t hundreds = (bot << 16) + top;
+  std::uint64_t tens = (hundreds * 103) >> 10;
+  tens &= 0x000F000F000F000Full;
+  tens += (hundreds - 10 * tens) << 8;
+  return tens + 0x3030303030303030ull;
+}
 #if defined(__SSE2__)
 using Digits16 = __m128i;
 // hi, lo < 10^8 -> their 16 ASCII digits (hi's first) in one vector, both halves at once: each
@@ -95,20 +110,6 @@ int SignificantDigits(Digits16 v) {
 std::uint64_t Low8(Digits16 v) { return static_cast<std::uint64_t>(_mm_cvtsi128_si64(v)); }
 std::uint64_t High8(Digits16 v) { return static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(v, v))); }
 #else
-// Two numbers below 10^4 -> their 8 ASCII digits (hi first) in one 64-bit word, all four
-// pairs and all eight digits at once in 16-bit and 8-bit lanes (P. Khuong's method, as
-// described by D. Lemire, "Converting integers to fix-digit representations quickly", 2021):
-// x/100 = (x * 10486) >> 20 and y/10 = (y * 103) >> 10 are exact in these ranges.
-std::uint64_t EightDigits(std::uint64_t hi, std::uint64_t lo) {
-  const std::uint64_t merged = hi | (lo << 32);
-  const std::uint64_t top = ((merged * 10486) >> 20) & ((std::uint64_t{0x7F} << 32) | 0x7F);
-  const std::uint64_t bot = merged - 100 * top;
-  const std::uint64_t hundreds = (bot << 16) + top;
-  std::uint64_t tens = (hundreds * 103) >> 10;
-  tens &= 0x000F000F000F000Full;
-  tens += (hundreds - 10 * tens) << 8;
-  return tens + 0x3030303030303030ull;
-}
 struct Digits16 {
   std::uint64_t a, b;
 };
@@ -129,6 +130,20 @@ std::uint64_t High8(Digits16 v) { return v.b; }
 #endif
 
 void Store8(char* p, std::uint64_t w) { std::memcpy(p, &w, 8); }
+
+// "e-05", "e+17", "e-300" at `out`: the exponent of the scientific form.
+char* Exponent(char* out, int e) {
+  if (e > -100 && e < 100) {
+    std::memcpy(out, kExponents.text[e + 99], 4);
+    return out + 4;
+  }
+  const int ae = e < 0 ? -e : e;
+  out[0] = 'e';
+  out[1] = e < 0 ? '-' : '+';
+  out[2] = static_cast<char>('0' + ae / 100);
+  std::memcpy(out + 3, kPairs + (ae % 100) * 2, 2);
+  return out + 5;
+}
 
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
 // shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, digits < 10^17 (trailing
@@ -182,16 +197,40 @@ char* Layout(char* out, std::uint64_t digits, int q) {
   out[1] = '.';
   Store16(out + 2, v);
   out += n + more;  // "d" or "d.ddd"
-  if (e > -100 && e < 100) {
-    std::memcpy(out, kExponents.text[e + 99], 4);
-    return out + 4;
+  return Exponent(out, e);
+}
+
+// A value of at most 8 significant digits (FormatDecimalTo's common case): digits x 10^q with
+// 10^(m-1) <= digits < 10^m, m = 7 or 8 (trailing zeros allowed), laid out as Layout does but
+// from one word of 8 ASCII digits (EightDigits) instead of the scaling to 17 and the vector.
+char* Layout8(char* out, std::uint64_t digits, int m, int q) {
+  const int e = m + q - 1;
+  const std::uint64_t d8 = m == 8 ? digits : digits * 10;
+  const std::uint64_t w = EightDigits(d8 / 10000, d8 % 10000);
+  const int n = 8 - __builtin_clzll(w ^ 0x3030303030303030ull) / 8;  // the first digit is not '0'
+  const int more = n > 1;
+  if (e < 0) {
+    if (-e <= 3 + more) {  // 0.000ddd
+      Store8(out, 0x3030303030302E30ull);  // "0.000000"
+      out += 1 - e;
+      Store8(out, w);
+      return out + n;
+    }
+  } else if (e < n - 1) {  // the point after digit e + 1 (e <= 6): the digits, then the fraction again, shifted
+    Store8(out, w);
+    out[e + 1] = '.';
+    Store8(out + e + 2, w >> (8 * (e + 1)));
+    return out + n + 1;
+  } else if (e <= n + more + 3) {  // the digits and their zeros (e <= 12)
+    Store8(out, w);
+    Store8(out + 8, 0x3030303030303030ull);
+    return out + e + 1;
   }
-  const int ae = e < 0 ? -e : e;
-  out[0] = 'e';
-  out[1] = e < 0 ? '-' : '+';
-  out[2] = static_cast<char>('0' + ae / 100);
-  std::memcpy(out + 3, kPairs + (ae % 100) * 2, 2);
-  return out + 5;
+  out[0] = static_cast<char>(w);
+  out[1] = '.';
+  Store8(out + 2, w >> 8);
+  out += n + more;
+  return Exponent(out, e);
 }
 
 // Is a (> 0, finite) the double of a decimal of at most 15 significant digits? Then that decimal
@@ -322,7 +361,11 @@ struct DecimalDigits {
   out += bits >> 63;
   std::uint64_t digits;
   int q;
-  if (FifteenDigits(std::fabs(v), &digits, &q)) return Layout(out, digits, q);
+  if (FifteenDigits(std::fabs(v), &digits, &q)) {  // 14 or 15 digits (trailing zeros included)
+    const std::uint64_t top = digits / 10000000;
+    if (top * 10000000 == digits) return Layout8(out, top, digits >= 100000000000000ull ? 8 : 7, q + 7);
+    return Layout(out, digits, q);
+  }
   const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
   return Layout(out, d.digits, d.q);
 }
