@@ -162,10 +162,11 @@ char* Layout(char* out, std::uint64_t digits, int q) {
   const int m = DigitCount(digits);
   const int e = m + q - 1;  // exponent of the scientific form
   const std::uint64_t d17 = digits * kPow10[17 - m];
-  const std::uint64_t first = d17 / 10000000000000000ull;
-  const std::uint64_t rest = d17 - first * 10000000000000000ull;
-  const std::uint64_t hi = rest / 100000000;
-  const Digits16 v = SixteenDigits(hi, rest - hi * 100000000);
+  // d17 = top x 10^8 + lo, top = first x 10^8 + hi; top < 10^9, so top / 10^8 =
+  // (top x 1441151881) >> 57 (1441151881 = ceil(2^57 / 10^8), exact below 5.9e9)
+  const std::uint64_t top = d17 / 100000000;
+  const std::uint64_t first = (top * 1441151881) >> 57;
+  const Digits16 v = SixteenDigits(top - first * 100000000, d17 - top * 100000000);
   const int n = SignificantDigits(v);
   const char c0 = static_cast<char>('0' + first);
   const int more = n > 1;
@@ -403,6 +404,13 @@ template <class Format>
 
 [[gnu::flatten]] char* FormatDecimalCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo,
                                             unsigned computed) {
+  if (computed == 0) {  // (the common case: a loop without the test)
+    for (std::size_t i = 0; i < n; ++i) {
+      *out++ = ',';
+      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Decimal(o, x); });
+    }
+    return out;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     *out++ = ',';
     if (computed >> i & 1)
