@@ -234,22 +234,24 @@ char* Layout8(char* out, std::uint64_t digits, int m, int q) {
   return Exponent(out, e);
 }
 
-// Is a (> 0, finite) the double of a decimal of at most 15 significant digits? Then that decimal
-// is the shortest that reads back as a: two different decimals of <= 15 digits are never the
-// same double (DBL_DIG = 15), so no shorter one does, and the digits are those to_chars prints.
-// The candidate: m = a x 10^j rounded, with j chosen so that m < 10^15; it is that decimal when
-// m x 10^-j, in one IEEE operation on exact operands (m < 2^53, |j| <= 22: Clinger's fast
-// path, correctly rounded), gives a back. Values read from files ("1004.64" uN.m / 10^6) pass;
-// most computed values (17 digits) do not, and cost a multiplication and a division more.
-bool FifteenDigits(double a, std::uint64_t* digits, int* q) {
+// Is a (> 0, finite) the double of a decimal of at most kDigits <= 15 significant digits? Then
+// that decimal is the shortest that reads back as a: two different decimals of <= 15 digits are
+// never the same double (DBL_DIG = 15), so no shorter one does, and the digits are those to_chars
+// prints. The candidate: m = a x 10^j rounded, with j chosen so that m < 10^kDigits (m has
+// kDigits or kDigits - 1 digits, trailing zeros included); it is that decimal when m x 10^-j, in
+// one IEEE operation on exact operands (m < 2^53, |j| <= 22: Clinger's fast path, correctly
+// rounded), gives a back. Values read from files ("1004.64" uN.m / 10^6) pass; most computed
+// values (17 digits) do not, and cost a multiplication and a division more.
+template <int kDigits>
+bool ShortDecimal(double a, std::uint64_t* digits, int* q) {
   std::uint64_t bits;
   std::memcpy(&bits, &a, sizeof bits);
-  const int e2 = static_cast<int>(bits >> 52) - 1022;  // a < 2^e2 (0 for subnormals: refused below)
-  const int j = 15 - (((e2 * 1233) + 4095) >> 12);     // 15 - ceil(e2 log10 2) (1233/4096 ~ log10 2)
+  const int e2 = static_cast<int>(bits >> 52) - 1022;       // a < 2^e2 (0 for subnormals: refused below)
+  const int j = kDigits - (((e2 * 1233) + 4095) >> 12);     // kDigits - ceil(e2 log10 2) (1233/4096 ~ log10 2)
   if (j < -22 || j > 22 || (bits >> 52) == 0) return false;
   const double scaled = j >= 0 ? a * kExactPow10[j] : a / kExactPow10[-j];
   const long long r = std::llrint(scaled);
-  if (r <= 0 || r >= 1000000000000000ll) return false;
+  if (r <= 0 || r >= static_cast<long long>(kPow10[kDigits])) return false;
   double back;
   ScaleExact(static_cast<std::uint64_t>(r), -j, false, &back);  // |j| <= 22, r < 2^53: always done
   if (back != a) return false;
@@ -362,11 +364,9 @@ struct DecimalDigits {
   out += bits >> 63;
   std::uint64_t digits;
   int q;
-  if (FifteenDigits(std::fabs(v), &digits, &q)) {  // 14 or 15 digits (trailing zeros included)
-    const std::uint64_t top = digits / 10000000;
-    if (top * 10000000 == digits) return Layout8(out, top, digits >= 100000000000000ull ? 8 : 7, q + 7);
-    return Layout(out, digits, q);
-  }
+  const double a = std::fabs(v);
+  if (ShortDecimal<8>(a, &digits, &q)) return Layout8(out, digits, digits >= 10000000 ? 8 : 7, q);
+  if (ShortDecimal<15>(a, &digits, &q)) return Layout(out, digits, q);
   const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
   return Layout(out, d.digits, d.q);
 }
