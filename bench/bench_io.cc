@@ -3,7 +3,8 @@
 // style stress-relaxation steps with the AR-G2 column set (Torque uN.m, Displacement rad,
 // Step time s, Temperature with the 32768 sentinel, Axial force N, Gap mm).
 // Environment: TWISTFIT_BENCH_IO_MB (file size, default 100). BM_FormatDoubleTo / BM_FormatDecimalTo / BM_StdToChars:
-// the output side, per number (items per second; their ratio survives a loaded machine).
+// the output side, per number (items per second; their ratio survives a loaded machine);
+// BM_FormatCellsTo_predict_row / BM_FormatDecimalCellsTo_convert_row: per row of predict and convert.
 #include <benchmark/benchmark.h>
 
 #include <charconv>
@@ -120,6 +121,34 @@ void BM_Format(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * v.size()));
   benchmark::DoNotOptimize(bytes);
 }
+// Whole rows (common/format.h FormatCellsTo / FormatDecimalCellsTo), per row (items per second):
+// predict's 7 cells (model-like values, omega the same in every row: copied from the row before)
+// and convert's 5 (reader-like short decimals, the rate the same in every row).
+template <bool kDecimal>
+void BM_FormatRow(benchmark::State& state) {
+  const std::vector<double> v = FormatInputs(kDecimal);
+  constexpr std::size_t kCells = kDecimal ? 5 : 7;
+  std::vector<double> rows;
+  for (std::size_t i = 0; i + kCells <= v.size(); i += kCells)
+    for (std::size_t k = 0; k < kCells; ++k) rows.push_back(k == (kDecimal ? 2 : 1) ? 0.2 : v[i + k]);
+  const std::size_t n = rows.size() / kCells;
+  char buf[8 * (twistfit::kFormatDoubleChars + 1)];
+  twistfit::RowMemo memo;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    for (std::size_t r = 0; r < n; ++r) {
+      const double* row = rows.data() + r * kCells;
+      char* end = kDecimal ? twistfit::FormatDecimalCellsTo(buf, row, kCells, memo, 0)
+                           : twistfit::FormatCellsTo(buf, row, kCells, memo);
+      bytes += static_cast<std::size_t>(end - buf);
+      benchmark::DoNotOptimize(buf);
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+  benchmark::DoNotOptimize(bytes);
+}
+BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row");
+BENCHMARK(BM_FormatRow<true>)->Name("BM_FormatDecimalCellsTo_convert_row");
 BENCHMARK(BM_Format<0>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);
 BENCHMARK(BM_Format<2>)->Name("BM_FormatDecimalTo")->Arg(0)->Arg(1);
 BENCHMARK(BM_Format<1>)->Name("BM_StdToChars")->Arg(0)->Arg(1);
