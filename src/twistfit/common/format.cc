@@ -330,8 +330,8 @@ struct DecimalDigits {
 // one test for everything RegularDigits and Layout take. Else (0, subnormals, powers of two,
 // >= 2^53, inf, nan) Special and fmt's own to_decimal do it.
 [[gnu::always_inline]] inline bool Regular(std::uint64_t bits) {
-  const std::uint64_t mag = bits & ~(std::uint64_t{1} << 63);
-  return mag - (std::uint64_t{1} << 52) < (std::uint64_t{1075} << 52) - (std::uint64_t{1} << 52) &&
+  const std::uint64_t mag = bits & ~(std::uint64_t{1} << 63);  // biased exponent 1 ... 1075 (below 2^53):
+  return mag - (std::uint64_t{1} << 52) < (std::uint64_t{1076} << 52) - (std::uint64_t{1} << 52) &&
          (mag & ((std::uint64_t{1} << 52) - 1)) != 0;
 }
 
