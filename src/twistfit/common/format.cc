@@ -342,7 +342,9 @@ struct DecimalDigits {
   return Layout(out, d.significand, d.exponent);
 }
 
-// The shortest text of v (Dragonbox's digits, laid out as to_chars does), in line.
+// The shortest text of v (Dragonbox's digits, laid out as to_chars does), in line. kDecimal: a
+// decimal of at most 8, then 15 digits is found first without Dragonbox (the same text).
+template <bool kDecimal>
 [[gnu::always_inline]] inline char* Shortest(char* out, double v) {
   std::uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
@@ -350,23 +352,13 @@ struct DecimalDigits {
     return Irregular(out, v);
   *out = '-';
   out += bits >> 63;
-  const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
-  return Layout(out, d.digits, d.q);
-}
-
-// The same text: the digits of a decimal of <= 15 digits without Dragonbox, other values by it.
-[[gnu::always_inline]] inline char* Decimal(char* out, double v) {
-  std::uint64_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  if (!Regular(bits)) [[unlikely]]
-    return Irregular(out, v);
-  *out = '-';
-  out += bits >> 63;
-  std::uint64_t digits;
-  int q;
-  const double a = std::fabs(v);
-  if (ShortDecimal<8>(a, &digits, &q)) return Layout8(out, digits, digits >= 10000000 ? 8 : 7, q);
-  if (ShortDecimal<15>(a, &digits, &q)) return Layout(out, digits, q);
+  if constexpr (kDecimal) {
+    std::uint64_t digits;
+    int q;
+    const double a = std::fabs(v);
+    if (ShortDecimal<8>(a, &digits, &q)) return Layout8(out, digits, digits >= 10000000 ? 8 : 7, q);
+    if (ShortDecimal<15>(a, &digits, &q)) return Layout(out, digits, q);
+  }
   const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
   return Layout(out, d.digits, d.q);
 }
@@ -390,14 +382,14 @@ template <class Format>
 }  // namespace
 
 // (flatten: Dragonbox inlined here, no call and no register saves per number)
-[[gnu::flatten]] char* FormatDecimalTo(char* out, double v) { return Decimal(out, v); }
-[[gnu::flatten]] char* FormatDoubleTo(char* out, double v) { return Shortest(out, v); }
+[[gnu::flatten]] char* FormatDecimalTo(char* out, double v) { return Shortest<true>(out, v); }
+[[gnu::flatten]] char* FormatDoubleTo(char* out, double v) { return Shortest<false>(out, v); }
 
 // (one call a row: the register saves once, not once a number)
 [[gnu::flatten]] char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo) {
   for (std::size_t i = 0; i < n; ++i) {
     if (i) *out++ = ',';
-    out = Remembered(out, v[i], memo, i, [](char* o, double x) { return Shortest(o, x); });
+    out = Remembered(out, v[i], memo, i, [](char* o, double x) { return Shortest<false>(o, x); });
   }
   return out;
 }
@@ -407,16 +399,16 @@ template <class Format>
   if (computed == 0) {  // (the common case: a loop without the test)
     for (std::size_t i = 0; i < n; ++i) {
       *out++ = ',';
-      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Decimal(o, x); });
+      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Shortest<true>(o, x); });
     }
     return out;
   }
   for (std::size_t i = 0; i < n; ++i) {
     *out++ = ',';
     if (computed >> i & 1)
-      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Shortest(o, x); });
+      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Shortest<false>(o, x); });
     else
-      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Decimal(o, x); });
+      out = Remembered(out, v[i], memo, i, [](char* o, double x) { return std::isnan(x) ? o : Shortest<true>(o, x); });
   }
   return out;
 }
