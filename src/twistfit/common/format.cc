@@ -240,23 +240,46 @@ char* Layout8(char* out, std::uint64_t digits, int m, int q) {
 // prints. The candidate: m = a x 10^j rounded, with j chosen so that m < 10^kDigits (m has
 // kDigits or kDigits - 1 digits, trailing zeros included); it is that decimal when m x 10^-j, in
 // one IEEE operation on exact operands (m < 2^53, |j| <= 22: Clinger's fast path, correctly
-// rounded), gives a back. Values read from files ("1004.64" uN.m / 10^6) pass; most computed
+// rounded), gives a back. (A candidate off by one fails the check: the value is then left to
+// Dragonbox, whose text is the same; a short decimal's candidate is within 0.22 of it.) Values read from files ("1004.64" uN.m / 10^6) pass; most computed
 // values (17 digits) do not, and cost a multiplication and a division more.
+// By the biased exponent of a: j = kDigits - ceil(e2 log10 2) (a < 2^e2; 1233/4096 ~ log10 2),
+// 10^j for the candidate (rounded when j < 0: the check below proves the result), 10^|j| exact
+// for the check, and q = -j; the exponents with |j| <= 22 only.
+template <int kDigits>
+struct DecimalScales {
+  struct Entry {
+    double scale, exact;
+    int q;
+  };
+  static constexpr int J(int biased) { return kDigits - ((((biased - 1022) * 1233) + 4095) >> 12); }
+  static constexpr int kFirst = [] { int b = 1; while (J(b) > 22) ++b; return b; }();
+  static constexpr int kLast = [] { int b = 2046; while (J(b) < -22) --b; return b; }();
+  Entry entry[kLast - kFirst + 1];
+  constexpr DecimalScales() : entry() {
+    for (int b = kFirst; b <= kLast; ++b) {
+      const int j = J(b);
+      entry[b - kFirst] = {j >= 0 ? kExactPow10[j] : 1 / kExactPow10[-j], kExactPow10[j >= 0 ? j : -j], -j};
+    }
+  }
+};
+template <int kDigits>
+constexpr DecimalScales<kDigits> kDecimalScales;
+
 template <int kDigits>
 bool ShortDecimal(double a, std::uint64_t* digits, int* q) {
+  using Scales = DecimalScales<kDigits>;
   std::uint64_t bits;
   std::memcpy(&bits, &a, sizeof bits);
-  const int e2 = static_cast<int>(bits >> 52) - 1022;       // a < 2^e2 (0 for subnormals: refused below)
-  const int j = kDigits - (((e2 * 1233) + 4095) >> 12);     // kDigits - ceil(e2 log10 2) (1233/4096 ~ log10 2)
-  if (j < -22 || j > 22 || (bits >> 52) == 0) return false;
-  const double scaled = j >= 0 ? a * kExactPow10[j] : a / kExactPow10[-j];
-  const long long r = std::llrint(scaled);
+  const unsigned i = static_cast<unsigned>(bits >> 52) - Scales::kFirst;  // (a normal: Regular)
+  if (i > static_cast<unsigned>(Scales::kLast - Scales::kFirst)) return false;
+  const auto& s = kDecimalScales<kDigits>.entry[i];
+  const long long r = std::llrint(a * s.scale);
   if (r <= 0 || r >= static_cast<long long>(kPow10[kDigits])) return false;
-  double back;
-  ScaleExact(static_cast<std::uint64_t>(r), -j, false, &back);  // |j| <= 22, r < 2^53: always done
-  if (back != a) return false;
+  const double m = static_cast<double>(r);  // exact (r < 2^53); then one IEEE operation by an exact 10^|j|
+  if ((s.q < 0 ? m / s.exact : m * s.exact) != a) return false;
   *digits = static_cast<std::uint64_t>(r);
-  *q = -j;
+  *q = s.q;
   return true;
 }
 
