@@ -16,7 +16,9 @@
 // library): the shortest decimal significand and exponent that round-trip, the closest one when
 // several are shortest, ties to even: the digits std::to_chars(first, last, double) prints, at
 // about a third of its cost in libstdc++ 12 (Ryu plus its own layout). The full table of powers
-// of ten (~10 KiB) instead of the compressed one: a fifth faster per number.
+// of ten (~10 KiB) instead of the compressed one: a fifth faster per number. Its step for the
+// common case is written out below (RegularDigits, over fmt's helpers and table); fmt's
+// to_decimal does the rest (0, subnormals, powers of two).
 #ifndef FMT_HEADER_ONLY  // (fmt::fmt-header-only defines it)
 #define FMT_HEADER_ONLY
 #endif

@@ -6,8 +6,9 @@
 // free; no terminator) and returns the end: for output written in bulk (format_writer.h), with
 // no std::string per number.
 // FormatDecimalTo(out, v) writes the same characters as FormatDoubleTo, faster when v is the
-// double of a decimal of at most 15 significant digits (values read from files), slower (by a
-// multiplication and a division) when it is not (most computed values): for convert.
+// double of a decimal of at most 15 significant digits (values read from files; fastest up to 8),
+// slower (by two multiplications and two divisions: the 8- and the 15-digit checks) when it is
+// not (most computed values): for convert.
 // FormatCellsTo(out, v, n, memo) writes a row's numbers "v[0],v[1],...,v[n-1]" (FormatDoubleTo's
 // text each; n <= RowMemo::kCells, n x (kFormatDoubleChars + 1) bytes free) and returns the end;
 // FormatDecimalCellsTo(out, v, n, memo, computed) writes ",v[0],...,v[n-1]" with FormatDecimalTo's
