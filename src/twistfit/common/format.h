@@ -14,9 +14,9 @@
 // FormatDecimalCellsTo(out, v, n, memo, computed) writes ",v[0],...,v[n-1]" with FormatDecimalTo's
 // text, FormatDoubleTo's for cell i when bit i of `computed` is set, and nothing for a NaN (a
 // missing value): the same characters either way. One call a row (predict, convert), and a cell
-// whose bits are those of its column in the row before (memo: one per table, first used with
-// either function) is that row's text copied, not formatted again (a constant rate, a saturated
-// torque, a missing channel).
+// whose bits are those of its column in the row before (memo: one per table, used with one of
+// the two functions only: a NaN's text differs) is that row's text copied, not formatted again
+// (a constant rate, a saturated torque, a missing channel).
 // FormatHuman(v) rounds to 6 significant digits (printf "%.6g") and writes the exponent without
 // '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
 // 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
