@@ -148,20 +148,20 @@ char* Exponent(char* out, int e) {
 }
 
 // std::to_chars' plain form: printf %f or %e style with the shortest digits, whichever is
-// shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, digits < 10^17 (trailing
-// zeros allowed: they are dropped here). The digits are scaled to exactly 17 (digits x
-// 10^(17-m): the significant ones first, then zeros), the first one apart and the other 16 in
-// one register (SixteenDigits), whose last non-'0' byte gives the n significant digits; they are
-// stored where the layout wants them in whole blocks: bytes may be written past the returned
-// end (kFormatDoubleChars leaves room: those bytes are scratch).
+// shorter, %f on a tie ([charconv.to.chars]). Value = digits x 10^q, 10^(m-1) <= digits < 10^m,
+// m <= 17 (trailing zeros allowed: they are dropped here; the callers know m or count it). The
+// digits are scaled to exactly 17 (digits x 10^(17-m): the significant ones first, then zeros),
+// the first one apart and the other 16 in one register (SixteenDigits), whose last non-'0' byte
+// gives the n significant digits; they are stored where the layout wants them in whole blocks:
+// bytes may be written past the returned end (kFormatDoubleChars leaves room: those bytes are
+// scratch).
 // The choice, from the lengths n + 1 - e (%f below 1), n + 1 (%f with a point inside), e + 1
 // (%f of an integer) against n + (n > 1) + 4 (%e with a two-digit exponent; a three-digit one
 // only beyond 1e99 or below 1e-99, where %f is longer anyway):
 //   e < 0:           %f when -e <= 3 + (n > 1)
 //   0 <= e < n - 1:  %f always
 //   e >= n - 1:      %f when e <= n + (n > 1) + 3
-char* Layout(char* out, std::uint64_t digits, int q) {
-  const int m = DigitCount(digits);
+char* Layout(char* out, std::uint64_t digits, int m, int q) {
   const int e = m + q - 1;  // exponent of the scientific form
   const std::uint64_t d17 = digits * kPow10[17 - m];
   // d17 = top x 10^8 + lo, top = first x 10^8 + hi; top < 10^9, so top / 10^8 =
@@ -364,7 +364,7 @@ struct DecimalDigits {
   double a;
   if (Special(out, v, a)) return out;
   const auto d = dbx::to_decimal(a);
-  return Layout(out, d.significand, d.exponent);
+  return Layout(out, d.significand, DigitCount(d.significand), d.exponent);
 }
 
 // The shortest text of v (Dragonbox's digits, laid out as to_chars does), in line. kDecimal: a
@@ -382,10 +382,12 @@ template <bool kDecimal>
     int q;
     const double a = std::fabs(v);
     if (ShortDecimal<8>(a, &digits, &q)) return Layout8(out, digits, digits >= 10000000 ? 8 : 7, q);
-    if (ShortDecimal<15>(a, &digits, &q)) return Layout(out, digits, q);
+    if (ShortDecimal<15>(a, &digits, &q)) return Layout(out, digits, digits >= 100000000000000ull ? 15 : 14, q);
   }
   const DecimalDigits d = RegularDigits(bits & ~(std::uint64_t{1} << 63));
-  return Layout(out, d.digits, d.q);
+  // (RegularDigits' digits have 15 to 17 digits: 4.5e14 ... 8.9e16 over every binade, the
+  // smallest and largest significands and 20000 random ones each, checked by hand)
+  return Layout(out, d.digits, 15 + (d.digits >= 1000000000000000ull) + (d.digits >= 10000000000000000ull), d.q);
 }
 
 // Cell i of a row: the row before's text when the bits are the same, else format(out, v), kept.
