@@ -1,6 +1,6 @@
 twistfit_add_test(test_io SOURCES
   test_io_samples.cc test_io_formats.cc test_io_bad_input.cc test_io_units.cc
-  test_io_fuzz_corpus.cc test_io_encoding.cc test_io_stream.cc test_io_scan.cc
+  test_io_fuzz_corpus.cc test_io_encoding.cc test_io_stream.cc test_io_scan.cc test_io_plain_row.cc
   LIBS twistfit::io)
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/fuzz)
 # Some of these run the built binary on bad input (io_test_util.h).

@@ -1,6 +1,6 @@
 # The ingest layer: vendor readers -> twistfit::io::Dataset (SI channels). See reader.h.
 add_library(twistfit_io
-  encoding.cc number.cc rows.cc columns.cc velocity.cc metadata.cc read.cc
+  encoding.cc number.cc rows.cc columns.cc plain_row.cc velocity.cc metadata.cc read.cc
   trios.cc rheocompass.cc rspace.cc rheowin.cc csv.cc)
 add_library(twistfit::io ALIAS twistfit_io)
 target_include_directories(twistfit_io PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -198,20 +199,71 @@ void LineSource::PopulateAhead() {
   populated_ = to;
 }
 
+void LineSource::set_file(int fd, std::size_t offset, std::size_t window) {
+  if (fd < 0 || !owned_.empty()) return;  // (UTF-16: transcoded in memory)
+  fd_ = fd;
+  file_offset_ = offset;
+  window_.assign(std::max<std::size_t>(window, 64), '\0');
+  refill_below_ = std::min<std::size_t>(1024, window_.size() / 4);
+  win_lo_ = pos_;
+  win_len_ = 0;
+  release_ = false;
+}
+
+void LineSource::Refill() {
+  const std::size_t keep = WindowEnd() - pos_;  // the current line so far
+  if (keep > window_.size() / 2) window_.resize(window_.size() * 2);  // a long line: room to read on
+  std::memmove(window_.data(), window_.data() + (pos_ - win_lo_), keep);
+  win_lo_ = pos_;
+  win_len_ = keep;
+  const std::size_t want = std::min(window_.size() - keep, text_.size() - WindowEnd());
+  for (std::size_t got = 0; got < want;) {
+    const ssize_t r = ::pread(fd_, window_.data() + win_len_, want - got, static_cast<off_t>(file_offset_ + WindowEnd()));
+    if (r <= 0) {
+      if (r < 0 && errno == EINTR) continue;
+      throw InputError({path_, line_no_ + 1, 0}, std::string("expected to read the file to its end, found ") +
+                                                     (r < 0 ? std::strerror(errno) : "it shorter (changed while being read?)"));
+    }
+    got += static_cast<std::size_t>(r);
+    win_len_ += static_cast<std::size_t>(r);
+  }
+}
+
+std::size_t LineSource::FindEnd(std::size_t from, std::size_t limit) {
+  while (true) {
+    const std::size_t stop = std::min(limit, WindowEnd());
+    const char* e = window_.data() + (stop - win_lo_);
+    const char* hit = FindLineEnd(window_.data() + (from - win_lo_), e);
+    if (hit != e || stop == limit) return win_lo_ + static_cast<std::size_t>(hit - window_.data());
+    from = stop;
+    Refill();
+  }
+}
+
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
-  const char* base = text_.data();
   const std::size_t n = text_.size();
   // Looked for one byte past the longest allowed line: not found there means a line too long
   // (or the last line of the text, without a terminator).
   const std::size_t limit = std::min(n, pos_ + kMaxLineBytes + 1);
-  std::size_t end = static_cast<std::size_t>(FindLineEnd(base + pos_, base + limit) - base);
+  const char* base = text_.data();  // text_[lo, hi) is at base[0, hi - lo)
+  std::size_t lo = 0, hi = n, end;
+  if (fd_ < 0) {
+    end = static_cast<std::size_t>(FindLineEnd(base + pos_, base + limit) - base);
+  } else {
+    if (WindowEnd() < n && WindowEnd() - pos_ < refill_below_) Refill();  // (so that most lines are padded())
+    end = FindEnd(pos_, limit);
+    if (end + 1 == WindowEnd() && end + 1 < n) Refill();  // the byte after a '\r' decides CRLF
+    base = window_.data();
+    lo = win_lo_;
+    hi = WindowEnd();
+  }
   std::size_t next = end;
   if (end < limit) {
-    if (base[end] == '\n') {
+    if (base[end - lo] == '\n') {
       seen_lf_ = 1;
       next = end + 1;
-    } else if (end + 1 < n && base[end + 1] == '\n') {
+    } else if (end + 1 < n && base[end + 1 - lo] == '\n') {
       seen_crlf_ = 1;  // CRLF
       next = end + 2;
     } else {
@@ -233,8 +285,9 @@ bool LineSource::Next(std::string_view* line) {
     released_ = pos_;
   }
   if (release_ && pos_ + (std::size_t{2} << 20) > populated_ && populated_ < n) PopulateAhead();
-  std::string_view raw(base + pos_, end - pos_);
+  std::string_view raw(base + (pos_ - lo), end - pos_);
   pos_ = next;
+  padded_ = end + kLinePad <= hi;
   if (cp1252_) {
     bool high = false;
     for (char c : raw)
@@ -243,6 +296,7 @@ bool LineSource::Next(std::string_view* line) {
       scratch_.clear();
       for (char c : raw) AppendUtf8(scratch_, Cp1252ToUnicode(static_cast<unsigned char>(c)));
       raw = scratch_;
+      padded_ = false;
     }
   }
   *line = raw;

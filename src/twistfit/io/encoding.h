@@ -48,6 +48,15 @@ class LineSource {
   // (madvise MADV_DONTNEED), so resident memory follows the current position, not the file.
   // Safe because readers copy what they keep (header rows) and never look back.
   void set_release_consumed(bool v) { release_ = v && owned_.empty(); }
+  // For a file whose mapping `bytes` is: read the text with pread() from `fd` (where it starts at
+  // byte `offset`, after the BOM) into a window of `window` bytes that moves along, instead of
+  // through the mapping. On this machine (a VM) the first touch of each mapped page-cache page
+  // costs ~2 us (55-70 ms for 100 MB, after MADV_POPULATE_READ), the kernel's copy into a small
+  // reused buffer ~0.3 us. The lines are the same bytes; they become views into the window (valid
+  // until the next call to Next(), as documented), and remaining() and AtEnd() still look at
+  // the mapping. No effect on UTF-16 text (transcoded into memory once).
+  void set_file(int fd, std::size_t offset, std::size_t window = kWindowBytes);
+  static constexpr std::size_t kWindowBytes = std::size_t{256} << 10;
   LineSource(const LineSource&) = delete;  // text_ may view owned_
   LineSource& operator=(const LineSource&) = delete;
 
@@ -60,14 +69,30 @@ class LineSource {
   std::string_view remaining() const { return text_.substr(pos_ < text_.size() ? pos_ : text_.size()); }
   // True when only line breaks and spaces remain (the last line returned ends the data).
   bool AtEnd() const;
+  // True when the line returned last is a view into the text followed by at least kLinePad
+  // readable bytes, the first of them its terminator ('\n' or '\r'): a scanner may then read
+  // whole words past its end (StepBuilder::AddPlainRow). False for a transcoded cp1252 line and
+  // for the lines at the very end of the text.
+  bool padded() const { return padded_; }
+  static constexpr std::size_t kLinePad = 32;
 
  private:
   void PopulateAhead();
+  // Window mode: the first '\n' or '\r' of text_[from, limit), or limit, reading more as needed.
+  std::size_t FindEnd(std::size_t from, std::size_t limit);
+  void Refill();  // window mode: keeps text_[pos_, window end), reads the bytes after it
+  std::size_t WindowEnd() const { return win_lo_ + win_len_; }
   std::string_view text_;   // UTF-8 or cp1252 text (after the BOM / after transcoding)
   std::string owned_;       // UTF-16 transcoded to UTF-8
   std::string scratch_;     // one cp1252 line transcoded
   bool cp1252_ = false;
   bool release_ = false;
+  bool padded_ = false;
+  int fd_ = -1;                 // window mode (set_file)
+  std::size_t file_offset_ = 0;
+  std::string window_;          // text_[win_lo_, win_lo_ + win_len_)
+  std::size_t win_lo_ = 0, win_len_ = 0;
+  std::size_t refill_below_ = 0;  // a window with fewer bytes left than this is refilled before a line
   std::size_t released_ = 0;  // bytes of text_ already handed back
   std::size_t populated_ = 0;  // bytes of text_ whose pages were mapped ahead (MADV_POPULATE_READ)
   std::size_t pos_ = 0;

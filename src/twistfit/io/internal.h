@@ -76,6 +76,15 @@ class StepBuilder {
   // ones are blank; fewer are fine only when `allow_short` (missing trailing cells = empty).
   void set_allow_short(bool v) { allow_short_ = v; }
   void AddRow(const std::vector<std::string_view>& fields, std::uint64_t line, bool last_line_hint = false);
+  // The common row, parsed straight out of its line (plain_row.cc): `line` is followed by at
+  // least LineSource::kLinePad readable bytes, the first its terminator (LineSource::padded()),
+  // and holds exactly field_count() fields split on `delim`, every used cell a plain decimal that
+  // ScanDecimal reads ('.' decimal), in at most kPlainRowBytes. Adds the row as AddRow(fields of
+  // line) would, with the same bits, and returns true; anything else returns false having
+  // changed nothing, and the caller hands the split row to AddRow, which decides it with every
+  // message and rule. Not for the first row (AddRow reserves the channels from its length).
+  bool AddPlainRow(std::string_view line, char delim);
+  static constexpr std::size_t kPlainRowBytes = 512;
   Step Finish();
   // The step's data span about this many bytes: channel vectors are reserved once from the
   // first row's length instead of growing by doubling (page faults dominate otherwise).
@@ -110,6 +119,25 @@ class StepBuilder {
   std::size_t bad_rows_ = 0;
   std::vector<std::uint64_t> bad_lines_;
 };
+
+namespace internal {
+// The delimiters of a row (plain_row.cc): buf[0, n) is the line, followed by at least 16
+// readable bytes (blocks are read whole; delimiters past n are not counted). Writes the offset
+// of every delimiter in [0, n) to ends (room for n entries), in order, and returns how many.
+// Two copies of one loop: 16 bytes a step with SSE2 (x86-64) and 8 bytes a step in portable
+// SWAR; FieldEnds is the one this build uses, and the tests run both.
+std::size_t FieldEndsPortable(const char* buf, std::size_t n, char delim, std::uint16_t* ends);
+#if defined(__SSE2__)
+std::size_t FieldEndsSse2(const char* buf, std::size_t n, char delim, std::uint16_t* ends);
+inline std::size_t FieldEnds(const char* buf, std::size_t n, char delim, std::uint16_t* ends) {
+  return FieldEndsSse2(buf, n, delim, ends);
+}
+#else
+inline std::size_t FieldEnds(const char* buf, std::size_t n, char delim, std::uint16_t* ends) {
+  return FieldEndsPortable(buf, n, delim, ends);
+}
+#endif
+}  // namespace internal
 
 // Readers. Each reads from ctx.src (positioned at the start) into ctx.ds.steps.
 void ReadTriosText(ReadContext& ctx);   // trios-text and trios-csv (ctx.delimiter)

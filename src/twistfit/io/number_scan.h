@@ -64,12 +64,27 @@ bool FastDecimal(const char* p, const char* e, double* out);
 // ("0.000102153"), from two: m < 10^15 is exact, so with |k| <= 22 this is Clinger's correctly
 // rounded value.
 // Anything else goes to FastDecimal (a longer significand, a longer exponent) or returns false.
+// kPadded: the caller guarantees that the 17 bytes from the cell's start are readable and that
+// *e, the byte after the cell, is no digit (a delimiter, or the zeros after a padded copy of the
+// line: StepBuilder::AddPlainRow). The words are then loaded whole, without CellWord's branches
+// on the length, and give the same result: every run of digits the scan looks at stops at *e at
+// the latest, and the bytes past it are shifted out (DigitsValue) or never looked at.
+template <bool kPadded = false>
 [[gnu::always_inline]] inline bool ScanDecimal(const char* p, const char* e, double* out) {
+  auto word = [e](const char* at) {
+    if constexpr (kPadded) {
+      std::uint64_t w;
+      std::memcpy(&w, at, 8);
+      return w;
+    } else {
+      return CellWord(at, e);
+    }
+  };
   const char* const cell = p;
   const bool neg = p != e && *p == '-';
   p += neg;
   const std::size_t n = static_cast<std::size_t>(e - p);
-  const std::uint64_t w = CellWord(p, e);
+  const std::uint64_t w = word(p);
   const std::uint64_t y = w ^ 0x3030303030303030ull;
   std::uint64_t nondigit = NonDigits(y);
   const std::size_t i1 = nondigit ? static_cast<std::size_t>(__builtin_ctzll(nondigit)) / 8 : 8;
@@ -84,7 +99,7 @@ bool FastDecimal(const char* p, const char* e, double* out);
     m = DigitsValue((y & below) | ((y >> 8) & ~below), static_cast<int>(end - 1));
     k = -static_cast<long>(end - 1 - i1);
     if (end == 8 && n > 8) {  // the fraction goes on ("0.000102153"): up to 8 more digits from a second word
-      const std::uint64_t y2 = CellWord(p + 8, e) ^ 0x3030303030303030ull;
+      const std::uint64_t y2 = word(p + 8) ^ 0x3030303030303030ull;
       const std::uint64_t nondigit2 = NonDigits(y2);
       const std::size_t d2 = nondigit2 ? static_cast<std::size_t>(__builtin_ctzll(nondigit2)) / 8 : 8;
       m = m * kPow10Int[d2] + DigitsValue(y2, static_cast<int>(d2));  // < 10^7 x 10^8 + 10^8: below 2^53
@@ -122,5 +137,35 @@ bool FastDecimal(const char* p, const char* e, double* out);
   return ScaleExact(m, k, neg, out);
 }
 
+// The shortest common cells, [-]digits[.digits] of at most 8 bytes after the sign ("1004.64",
+// "0.2", "0", "20.0367"), in about half of ScanDecimal's instructions: the cell shifted to the
+// top of its word (the bytes below become leading zeros), the point, if any, taken out by one
+// shift of the digits before it, all 8 digit bytes combined at once. Padded form only (the
+// caller's guarantee of ScanDecimal<true>). True: *out holds the bits ScanDecimal gives; false:
+// not such a cell, ScanDecimal<true> decides it.
+[[gnu::always_inline]] inline bool ScanShortDecimal(const char* p, const char* e, double* out) {
+  const bool neg = p != e && *p == '-';
+  p += neg;
+  const std::size_t n = static_cast<std::size_t>(e - p);
+  if (n - 1 >= 8) return false;  // empty, or longer than a word
+  std::uint64_t w;
+  std::memcpy(&w, p, 8);
+  const std::uint64_t y = (w ^ 0x3030303030303030ull) << (8 * (8 - n));  // the cell in the top n bytes
+  const std::uint64_t nondigit = NonDigits(y);
+  std::uint64_t digits = y;
+  int frac = 0;
+  if (nondigit != 0) {
+    if ((nondigit & (nondigit - 1)) != 0 || n < 2) return false;  // two non-digits; "." alone
+    const int at = __builtin_ctzll(nondigit) / 8;  // its byte
+    if (static_cast<std::uint8_t>(y >> (8 * at)) != ('.' ^ '0')) return false;
+    const std::uint64_t below = (std::uint64_t{1} << (8 * at)) - 1;  // the digits before the point
+    digits = ((y & below) << 8) | (y & ~((below << 8) | 0xFF));      // moved up over it
+    frac = 7 - at;
+  }
+  double v = static_cast<double>(DigitsValue(digits, 8));  // < 10^8: exact
+  if (frac != 0) v /= ::twistfit::kExactPow10[frac];  // (ScaleExact's division; 0 stays 0)
+  *out = neg ? -v : v;
+  return true;
+}
 
 }  // namespace twistfit::io::internal

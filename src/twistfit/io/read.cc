@@ -154,6 +154,7 @@ class MappedFile {
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;
   std::string_view bytes() const { return {data_ ? data_ : "", size_}; }
+  int fd() const { return fd_; }
 
  private:
   int fd_ = -1;
@@ -189,20 +190,21 @@ std::string_view FormatNames() {
 }
 
 namespace {
-Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, bool mapped);
+// fd: the file `bytes` maps (-1 for a buffer): the reader then reads it through a window.
+Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, int fd);
 }  // namespace
 
 Dataset ReadFile(const std::string& path, const ReadOptions& options) {
   MappedFile f(path);
-  return Read(f.bytes(), path, options, /*mapped=*/true);
+  return Read(f.bytes(), path, options, f.fd());
 }
 
 Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, const ReadOptions& options) {
-  return Read(bytes, display_path, options, /*mapped=*/false);
+  return Read(bytes, display_path, options, -1);
 }
 
 namespace {
-Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, bool mapped) {
+Dataset Read(std::string_view bytes, const std::string& display_path, const ReadOptions& options, int fd) {
   if (!options.format.empty() && !FindFormat(options.format)) {
     throw UsageError("--format: expected one of " + std::string(FormatNames()) + ", found \"" + options.format + "\"");
   }
@@ -217,7 +219,8 @@ Dataset Read(std::string_view bytes, const std::string& display_path, const Read
   ds.encoding = std::string(EncodingName(enc.encoding));
   ds.format = options.format.empty() ? DetectFormat(bytes, enc, display_path) : options.format;
   LineSource src(bytes, enc, display_path);
-  src.set_release_consumed(mapped);
+  src.set_release_consumed(fd >= 0);
+  src.set_file(fd, enc.bom_bytes);
   ReadContext ctx(options, ds, src, bytes, enc);
   try {
     FindFormat(ds.format)->read(ctx);

@@ -59,7 +59,10 @@ void SplitSimple(std::string_view line, char delim, std::vector<std::string_view
   out->emplace_back(start, static_cast<std::size_t>(e - start));
 }
 
-void RowReader::SplitSimple(std::string_view line) { io::SplitSimple(line, delim_, &fields_); }
+void RowReader::SplitSimple(std::string_view line) const {
+  io::SplitSimple(line, delim_, &fields_);
+  unsplit_ = false;
+}
 
 bool RowReader::blank() const {
   for (char c : line_)
@@ -72,10 +75,9 @@ bool RowReader::Next() {
   if (!src_.Next(&line)) return false;
   line_ = line;
   line_no_ = src_.line_number();
-  if (!quotes_ || std::memchr(line.data(), '"', line.size()) == nullptr) {
-    SplitSimple(line);
-    return true;
-  }
+  plain_ = !quotes_ || std::memchr(line.data(), '"', line.size()) == nullptr;
+  unsplit_ = plain_;  // (split when the fields are asked for)
+  if (plain_) return true;
   // Quote-aware split. Field text goes to unquoted_; offsets are fixed up at the end because
   // unquoted_ may reallocate while it grows.
   joined_.assign(line.data(), line.size());

@@ -26,24 +26,36 @@ class RowReader {
 
   std::string_view line() const { return line_; }  // the (first) physical line of the row
   std::uint64_t line_number() const { return line_no_; }
-  const std::vector<std::string_view>& fields() const { return fields_; }
-  std::size_t size() const { return fields_.size(); }
-  std::string_view field(std::size_t i) const { return i < fields_.size() ? fields_[i] : std::string_view(); }
+  // True when the row is line() split on the delimiter, nothing unquoted (no quote in the line,
+  // or quotes off): a reader may then parse it straight from line() (StepBuilder::AddPlainRow).
+  // Such a row is split only when its fields are first asked for.
+  bool plain() const { return plain_; }
+  const std::vector<std::string_view>& fields() const {
+    if (unsplit_) SplitSimple(line_);
+    return fields_;
+  }
+  std::size_t size() const { return fields().size(); }
+  std::string_view field(std::size_t i) const { return i < size() ? fields_[i] : std::string_view(); }
   // True when the line is empty or holds only delimiters and spaces (bad-input #9; Excel pads
   // "blank" lines with TABs).
   bool blank() const;
   char delimiter() const { return delim_; }
-  void set_delimiter(char d) { delim_ = d; }
+  void set_delimiter(char d) {
+    fields();  // (the current row stays split on the old delimiter)
+    delim_ = d;
+  }
   LineSource& source() { return src_; }
 
  private:
-  void SplitSimple(std::string_view line);
+  void SplitSimple(std::string_view line) const;
   LineSource& src_;
   char delim_;
   bool quotes_;
+  bool plain_ = false;
+  mutable bool unsplit_ = false;  // plain_ and fields_ not yet split from line_
   std::string_view line_;
   std::uint64_t line_no_ = 0;
-  std::vector<std::string_view> fields_;
+  mutable std::vector<std::string_view> fields_;
   std::string joined_;   // physical lines of a multi-line row
   std::string unquoted_; // storage for unquoted field text
 };

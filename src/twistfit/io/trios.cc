@@ -74,6 +74,7 @@ void ReadTriosText(ReadContext& ctx) {
         pending = true;
         break;
       }
+      if (rows.plain() && ctx.src.padded() && b.AddPlainRow(rows.line(), ctx.delimiter)) continue;
       b.AddRow(rows.fields(), rows.line_number(), true);
     }
     ctx.ds.steps.push_back(b.Finish());
