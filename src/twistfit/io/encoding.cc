@@ -243,6 +243,23 @@ std::size_t LineSource::FindEnd(std::size_t from, std::size_t limit) {
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const std::size_t n = text_.size();
+  // Window mode, the common line: ended by '\n' within the window, with kLinePad bytes after it
+  // there, not to be transcoded; what the general code below gives for it, without its cases.
+  if (fd_ >= 0 && !cp1252_) {
+    const char* const b = window_.data() + (pos_ - win_lo_);
+    const char* const we = window_.data() + win_len_;
+    if (we - b > static_cast<std::ptrdiff_t>(refill_below_)) {
+      const char* const hit = FindLineEnd(b, we);
+      if (we - hit > static_cast<std::ptrdiff_t>(kLinePad) && *hit == '\n' && hit - b <= static_cast<std::ptrdiff_t>(kMaxLineBytes)) {
+        *line = std::string_view(b, static_cast<std::size_t>(hit - b));
+        pos_ += line->size() + 1;
+        ++line_no_;
+        seen_lf_ = 1;
+        padded_ = true;
+        return true;
+      }
+    }
+  }
   // Looked for one byte past the longest allowed line: not found there means a line too long
   // (or the last line of the text, without a terminator).
   const std::size_t limit = std::min(n, pos_ + kMaxLineBytes + 1);

@@ -137,20 +137,34 @@ template <bool kPadded = false>
   return ScaleExact(m, k, neg, out);
 }
 
-// The shortest common cells, [-]digits[.digits] of at most 8 bytes after the sign ("1004.64",
-// "0.2", "0", "20.0367"), in about half of ScanDecimal's instructions: the cell shifted to the
-// top of its word (the bytes below become leading zeros), the point, if any, taken out by one
-// shift of the digits before it, all 8 digit bytes combined at once. Padded form only (the
-// caller's guarantee of ScanDecimal<true>). True: *out holds the bits ScanDecimal gives; false:
-// not such a cell, ScanDecimal<true> decides it.
+// The common short cells, [-]digits[.digits] of at most 8 bytes after the sign ("1004.64",
+// "0.2", "0", "20.0367"), optionally followed by e+dd / e-dd when the cell is longer than 8
+// bytes ("1.000000e-03", printf's %e), in about half of ScanDecimal's instructions: the
+// significand shifted to the top of its word (the bytes below become leading zeros), the point,
+// if any, taken out by one shift of the digits before it, all 8 digit bytes combined at once.
+// Padded form only (the caller's guarantee of ScanDecimal<true>). True: *out holds the bits
+// ScanDecimal gives (the same m and k into the same Clinger step); false: not such a cell,
+// ScanDecimal<true> decides it.
 [[gnu::always_inline]] inline bool ScanShortDecimal(const char* p, const char* e, double* out) {
-  const bool neg = p != e && *p == '-';
+  const bool neg = *p == '-';  // (readable even when the cell is empty: padded)
   p += neg;
-  const std::size_t n = static_cast<std::size_t>(e - p);
+  std::size_t n = static_cast<std::size_t>(e - p);
+  long x = 0;  // the exponent
+  const bool exp = n > 8;
+  if (exp) {  // "e+dd" / "e-dd" after at most 8 bytes
+    if (n > 12) return false;
+    std::uint32_t x4;
+    std::memcpy(&x4, e - 4, 4);
+    const unsigned sign = (x4 >> 8) & 0xFF, d1 = ((x4 >> 16) & 0xFF) - '0', d2 = (x4 >> 24) - '0';
+    if (((x4 & 0xFF) | 0x20) != 'e' || (sign != '+' && sign != '-') || d1 >= 10 || d2 >= 10) return false;
+    x = static_cast<long>(d1 * 10 + d2);
+    if (sign == '-') x = -x;
+    n -= 4;
+  }
   if (n - 1 >= 8) return false;  // empty, or longer than a word
   std::uint64_t w;
   std::memcpy(&w, p, 8);
-  const std::uint64_t y = (w ^ 0x3030303030303030ull) << (8 * (8 - n));  // the cell in the top n bytes
+  const std::uint64_t y = (w ^ 0x3030303030303030ull) << (8 * (8 - n));  // the significand in the top n bytes
   const std::uint64_t nondigit = NonDigits(y);
   std::uint64_t digits = y;
   int frac = 0;
@@ -159,10 +173,12 @@ template <bool kPadded = false>
     const int at = __builtin_ctzll(nondigit) / 8;  // its byte
     if (static_cast<std::uint8_t>(y >> (8 * at)) != ('.' ^ '0')) return false;
     const std::uint64_t below = (std::uint64_t{1} << (8 * at)) - 1;  // the digits before the point
-    digits = ((y & below) << 8) | (y & ~((below << 8) | 0xFF));      // moved up over it
+    digits = ((y & below) << 8) | (y & (~below << 8));               // moved up over it
     frac = 7 - at;
   }
-  double v = static_cast<double>(DigitsValue(digits, 8));  // < 10^8: exact
+  const std::uint64_t m = DigitsValue(digits, 8);  // < 10^8
+  if (exp) return ScaleExact(m, x - frac, neg, out);
+  double v = static_cast<double>(m);
   if (frac != 0) v /= ::twistfit::kExactPow10[frac];  // (ScaleExact's division; 0 stays 0)
   *out = neg ? -v : v;
   return true;

@@ -62,30 +62,33 @@ bool StepBuilder::AddPlainRow(std::string_view line, char delim) {
   if (n > kPlainRowBytes || step_.rows == 0 || nused_ == 0 || ctx_.decimal == ',') return false;
   if (static_cast<unsigned>(delim - '0') < 10) return false;  // (a cell must end at a non-digit)
   const char* const buf = line.data();
-  std::uint16_t ends[kPlainRowBytes + 1];  // the delimiters, then n: field f is [ends[f-1] + 1, ends[f])
-  const std::size_t delims = internal::FieldEnds(buf, n, delim, ends);
+  // bounds[0] = -1 (as uint16), then the delimiters, then n: field f is (bounds[f], bounds[f + 1]).
+  std::uint16_t bounds[kPlainRowBytes + 2];
+  bounds[0] = 0xFFFF;
+  const std::size_t delims = internal::FieldEnds(buf, n, delim, bounds + 1);
   if (delims + 1 != nfields_) return false;
-  ends[delims] = static_cast<std::uint16_t>(n);
+  bounds[delims + 1] = static_cast<std::uint16_t>(n);
   double values[kNumQuantities];
-  for (int u = 0; u < nused_; ++u) {  // parsed first, stored below: a cell handed back changes nothing
+  for (int u = 0; u < nused_; ++u) {
     const int q = used_q_[u];
     const int f = used_field_[q];
     // Each cell ends at a delimiter or at the line's terminator, and 17 bytes from its start are
     // readable (kLinePad): ScanDecimal's padded form.
+    const char* const cell = buf + static_cast<std::uint16_t>(bounds[f] + 1);
+    const char* const end = buf + bounds[f + 1];
     double v;
-    const char* const cell = buf + (f == 0 ? 0 : ends[f - 1] + 1);
-    if (!internal::ScanShortDecimal(cell, buf + ends[f], &v) && !internal::ScanDecimal<true>(cell, buf + ends[f], &v))
-      return false;
-    values[q] = divisor_[q] != 0 ? v / divisor_[q] : v * scale_[q];  // (AddRow's kOk)
-  }
-  for (int u = 0; u < nused_; ++u) {
-    const int q = used_q_[u];
-    const double x = values[q];
+    if (!internal::ScanShortDecimal(cell, end, &v) && !internal::ScanDecimal<true>(cell, end, &v)) return false;
+    const double x = divisor_[q] != 0 ? v / divisor_[q] : v * scale_[q];  // (AddRow's kOk)
+    // The range takes the value at once: if a later cell hands the row back, AddRow parses
+    // this cell to the same value (ScanDecimal's contract) and extends the range by it again,
+    // which changes nothing, before it keeps the row or stops the read.
     ChannelRange& r = step_.range[q];
     if (!(x >= r.min)) r.min = x;
     if (!(x <= r.max)) r.max = x;
-    if (keep_) channel_[q]->push_back(x);
+    values[q] = x;
   }
+  if (keep_)
+    for (int u = 0; u < nused_; ++u) channel_[used_q_[u]]->push_back(values[used_q_[u]]);
   ++step_.rows;
   if (stream_ && ++buffered_ >= kChunkRows) Emit(false);
   return true;
