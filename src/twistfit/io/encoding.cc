@@ -1,6 +1,5 @@
 #include "twistfit/io/encoding.h"
 
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -185,20 +184,6 @@ const char* FindLineEnd(const char* p, const char* e) {
 }
 }  // namespace
 
-// Maps the next 4 MiB of the file in one call instead of a fault every 64 KiB (fault-around):
-// on this VM a fault costs the reader more than the kernel's share shows. A hint (kernels
-// before 5.14 refuse it): errors are ignored, the pages then fault in as before.
-void LineSource::PopulateAhead() {
-  static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
-  const auto addr = reinterpret_cast<std::uintptr_t>(text_.data());
-  const std::size_t to = std::min(text_.size(), std::max(populated_, pos_) + (std::size_t{4} << 20));
-  const std::uintptr_t from = (addr + std::max(populated_, pos_)) / page * page;
-#ifdef MADV_POPULATE_READ
-  if (addr + to > from) ::madvise(reinterpret_cast<void*>(from), addr + to - from, MADV_POPULATE_READ);
-#endif
-  populated_ = to;
-}
-
 void LineSource::set_file(int fd, std::size_t offset, std::size_t window) {
   if (fd < 0 || !owned_.empty()) return;  // (UTF-16: transcoded in memory)
   fd_ = fd;
@@ -207,7 +192,6 @@ void LineSource::set_file(int fd, std::size_t offset, std::size_t window) {
   refill_below_ = std::min<std::size_t>(1024, window_.size() / 4);
   win_lo_ = pos_;
   win_len_ = 0;
-  release_ = false;
 }
 
 void LineSource::Refill() {
@@ -293,15 +277,6 @@ bool LineSource::Next(std::string_view* line) {
     throw InputError({path_, line_no_, 0}, "expected lines of at most " + std::to_string(kMaxLineBytes) +
                                                " bytes, found a longer line (binary file or runaway field?)");
   }
-  if (release_ && pos_ - released_ > (std::size_t{8} << 20)) {
-    static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
-    const auto addr = reinterpret_cast<std::uintptr_t>(base);
-    const std::uintptr_t from = (addr + released_ + page - 1) / page * page;
-    const std::uintptr_t to = (addr + pos_) / page * page;  // the current line stays mapped
-    if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_DONTNEED);
-    released_ = pos_;
-  }
-  if (release_ && pos_ + (std::size_t{2} << 20) > populated_ && populated_ < n) PopulateAhead();
   std::string_view raw(base + (pos_ - lo), end - pos_);
   pos_ = next;
   padded_ = end + kLinePad <= hi;

@@ -7,8 +7,10 @@
 //   printable Latin-1 range).
 // - LineSource hands out physical lines as UTF-8 without their terminator. "\n", "\r\n" and a
 //   lone "\r" each end one line (bad-input #5, #6); a missing final newline is fine (#7).
-//   UTF-8/cp1252 input is read in place (views into the caller's bytes, cp1252 lines transcoded
-//   one at a time), so memory does not grow with the file; UTF-16 input is transcoded once.
+//   UTF-8/cp1252 input is read in place (views into the caller's bytes, or, for a file, into a
+//   window that moves along: set_file; cp1252 lines transcoded one at a time), so memory does
+//   not grow with the file; UTF-16 input is transcoded once. A line is valid until the next
+//   call to Next().
 // - A physical line longer than kMaxLineBytes is an InputError naming the line (#24).
 #pragma once
 
@@ -44,17 +46,14 @@ class LineSource {
  public:
   // `bytes` must outlive the source. `path` is used in error messages.
   LineSource(std::string_view bytes, EncodingInfo enc, std::string path);
-  // For a memory-mapped, read-only `bytes`: hand consumed pages back to the kernel every few MB
-  // (madvise MADV_DONTNEED), so resident memory follows the current position, not the file.
-  // Safe because readers copy what they keep (header rows) and never look back.
-  void set_release_consumed(bool v) { release_ = v && owned_.empty(); }
   // For a file whose mapping `bytes` is: read the text with pread() from `fd` (where it starts at
   // byte `offset`, after the BOM) into a window of `window` bytes that moves along, instead of
   // through the mapping. On this machine (a VM) the first touch of each mapped page-cache page
-  // costs ~2 us (55-70 ms for 100 MB, after MADV_POPULATE_READ), the kernel's copy into a small
-  // reused buffer ~0.3 us. The lines are the same bytes; they become views into the window (valid
-  // until the next call to Next(), as documented), and remaining() and AtEnd() still look at
-  // the mapping. No effect on UTF-16 text (transcoded into memory once).
+  // costs ~2.5 us (55-70 ms for 100 MB even after MADV_POPULATE_READ; a second pass 4 ms), the
+  // kernel's copy into a small reused buffer ~27 ms for the 100 MB. The lines are the same
+  // bytes, as views into the window; remaining() and AtEnd() still look at the mapping (only
+  // its first MB or two is ever touched: the sniffers, a step's size hint). Resident memory is
+  // the window, not the file. No effect on UTF-16 text (transcoded into memory once).
   void set_file(int fd, std::size_t offset, std::size_t window = kWindowBytes);
   static constexpr std::size_t kWindowBytes = std::size_t{256} << 10;
   LineSource(const LineSource&) = delete;  // text_ may view owned_
@@ -77,7 +76,6 @@ class LineSource {
   static constexpr std::size_t kLinePad = 32;
 
  private:
-  void PopulateAhead();
   // Window mode: the first '\n' or '\r' of text_[from, limit), or limit, reading more as needed.
   std::size_t FindEnd(std::size_t from, std::size_t limit);
   void Refill();  // window mode: keeps text_[pos_, window end), reads the bytes after it
@@ -86,15 +84,12 @@ class LineSource {
   std::string owned_;       // UTF-16 transcoded to UTF-8
   std::string scratch_;     // one cp1252 line transcoded
   bool cp1252_ = false;
-  bool release_ = false;
   bool padded_ = false;
   int fd_ = -1;                 // window mode (set_file)
   std::size_t file_offset_ = 0;
   std::string window_;          // text_[win_lo_, win_lo_ + win_len_)
   std::size_t win_lo_ = 0, win_len_ = 0;
   std::size_t refill_below_ = 0;  // a window with fewer bytes left than this is refilled before a line
-  std::size_t released_ = 0;  // bytes of text_ already handed back
-  std::size_t populated_ = 0;  // bytes of text_ whose pages were mapped ahead (MADV_POPULATE_READ)
   std::size_t pos_ = 0;
   std::uint64_t line_no_ = 0;
   int seen_lf_ = 0, seen_crlf_ = 0, seen_cr_ = 0;

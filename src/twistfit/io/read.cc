@@ -219,7 +219,6 @@ Dataset Read(std::string_view bytes, const std::string& display_path, const Read
   ds.encoding = std::string(EncodingName(enc.encoding));
   ds.format = options.format.empty() ? DetectFormat(bytes, enc, display_path) : options.format;
   LineSource src(bytes, enc, display_path);
-  src.set_release_consumed(fd >= 0);
   src.set_file(fd, enc.bom_bytes);
   ReadContext ctx(options, ds, src, bytes, enc);
   try {

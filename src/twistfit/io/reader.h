@@ -24,7 +24,8 @@
 // NaN where fewer than 2 finite points with distinct times are in the window.
 // Step::angular_velocity_derived is set and a warning names the columns and the method.
 //
-// Memory: UTF-8 and cp1252 files are memory-mapped and read line by line; channel vectors are
+// Memory: UTF-8 and cp1252 files are read line by line through a 256 KiB window (LineSource::
+// set_file; the mapping serves the format sniffers); channel vectors are
 // kept only for the steps ReadOptions::step selects (all steps when it is empty; with
 // `metadata_only` none), so memory follows the selected step, not the file; with
 // ReadOptions::sink they are handed over in chunks and memory stays flat. UTF-16 files are
