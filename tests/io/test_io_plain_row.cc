@@ -8,17 +8,23 @@
 //   and missing, odd, bad and non-finite cells, wrong field counts, extra blank fields) through
 //   both, the same steps bit for bit, the same warnings and the same error message.
 // - LineSource's window (set_file: pread instead of the mapping): the same lines, line numbers
-//   and errors as the mapped text, with windows small enough that lines, CRLF pairs and long
-//   lines cross their borders; padded() only where 32 bytes of the text follow the line.
-// - ReadFile (window) against ReadBuffer (no window) on a file of several windows.
+//   and errors as the mapped text (UTF-8 and transcoded cp1252), with windows small enough that
+//   lines, CRLF pairs and long lines cross their borders; padded() only where the text's own 32
+//   bytes follow the line (never for a transcoded one).
+// - ReadFile (window) against ReadBuffer (no window) on a file of several windows (with and
+//   without a BOM, which the window must start after) and on every
+//   committed input (fuzz seeds, shared samples, bundled examples).
 // A wrong tail mask, a lost point, a wrong scale, a skipped field-count check, a lost byte at a
-// window border or a padded() line without its bytes fails one of these.
+// window border, a window that starts at the BOM or a padded() line without its bytes fails one
+// of these (each was tried).
 #include <fcntl.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <filesystem>
+#include <functional>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -233,9 +239,10 @@ struct Lines {
   std::string error;
 };
 
-Lines ReadLines(const std::string& text, int fd, std::size_t window, std::size_t offset = 0) {
+Lines ReadLines(const std::string& text, int fd, std::size_t window, Encoding enc = Encoding::kUtf8) {
   Lines out;
-  LineSource src(std::string_view(text).substr(offset), EncodingInfo{}, "w.txt");
+  const std::size_t offset = 0;
+  LineSource src(text, EncodingInfo{enc, 0}, "w.txt");
   if (fd >= 0) src.set_file(fd, offset, window);
   std::string_view line;
   std::size_t start = offset;  // where the line begins in `text`
@@ -262,19 +269,21 @@ TEST(PlainRow, WindowedLinesAreTheMappedLines) {
   const char* ends[] = {"\n", "\r\n", "\r"};
   for (int file = 0; file < 60; ++file) {
     std::string text;
+    const Encoding enc = file % 3 == 2 ? Encoding::kCp1252 : Encoding::kUtf8;  // (cp1252: lines transcoded)
     for (int l = 0; l < 120; ++l) {
       const std::size_t len = rng() % 8 == 0 ? 100 + rng() % 300 : rng() % 40;
-      for (std::size_t i = 0; i < len; ++i) text += static_cast<char>('a' + rng() % 26);
+      for (std::size_t i = 0; i < len; ++i)
+        text += enc == Encoding::kCp1252 && rng() % 30 == 0 ? '\xB0' : static_cast<char>('a' + rng() % 26);
       text += ends[rng() % 3];
     }
     if (file % 2) text += "last line without terminator";
     const std::string path = testing::WriteTemp("window.txt", text);
     const int fd = ::open(path.c_str(), O_RDONLY);
     ASSERT_GE(fd, 0);
-    const Lines want = ReadLines(text, -1, 0);
+    const Lines want = ReadLines(text, -1, 0, enc);
     ASSERT_TRUE(want.error.empty()) << want.error;
     for (const std::size_t window : {64, 100, 256, 1000, 4096}) {
-      const Lines got = ReadLines(text, fd, window);
+      const Lines got = ReadLines(text, fd, window, enc);
       ASSERT_EQ(got.error, "") << "window " << window;
       ASSERT_EQ(got.text, want.text) << "window " << window;
       ASSERT_EQ(got.numbers, want.numbers) << "window " << window;
@@ -307,10 +316,11 @@ TEST(PlainRow, ReadFileThroughTheWindowIsReadBufferOfTheSameBytes) {
   std::string text = "Filename\twindow\n[step]\nRamp - 1\nTorque\tDisplacement\tVelocity\tStep time\tTemperature\tAxial force\n"
                      "\xC2\xB5N.m\trad\trad/s\ts\t\xC2\xB0" "C\tN\n";
   while (text.size() < 3 * LineSource::kWindowBytes + 12345) text += RandomRow(rng, 6, false) + (rng() % 3 ? "\n" : "\r\n");
-  const std::string path = testing::WriteTemp("window_read.txt", text);
-  for (const bool meta : {false, true}) {
+  for (const int variant : {0, 1, 2, 3}) {
     ReadOptions opt;
-    opt.metadata_only = meta;
+    opt.metadata_only = variant % 2 == 1;
+    if (variant == 2) text = "\xEF\xBB\xBF" + text;  // a BOM (from here on): the window starts past it
+    const std::string path = testing::WriteTemp("window_read.txt", text);
     const Dataset a = ReadFile(path, opt), b = ReadBuffer(text, path, opt);
     ASSERT_EQ(a.steps.size(), 1u);
     ASSERT_EQ(b.steps.size(), 1u);
@@ -323,7 +333,53 @@ TEST(PlainRow, ReadFileThroughTheWindowIsReadBufferOfTheSameBytes) {
       EXPECT_EQ(std::memcmp(&a.steps[0].range[q], &b.steps[0].range[q], sizeof(ChannelRange)), 0) << q;
     }
     EXPECT_EQ(a.warnings, b.warnings);
+    EXPECT_EQ(a.metadata, b.metadata);
+    EXPECT_EQ(a.encoding, variant >= 2 ? "utf-8-bom" : "utf-8");
   }
+}
+
+// Every committed input of the reader (fuzz seeds, the shared samples, the bundled examples:
+// BOMs, UTF-16, cp1252, CRLF, bad cells and headers) read as a file (the window, the offset past
+// a BOM) and as a buffer: the same steps and warnings, or the same error.
+std::string Outcome(const std::function<Dataset()>& read) {
+  std::string out;
+  try {
+    const Dataset ds = read();
+    out = ds.format + " " + ds.encoding + " " + ds.delimiter + ds.decimal + "\n";
+    for (const auto& st : ds.steps) {
+      out += st.name + " " + std::to_string(st.rows) + "\n";
+      for (const auto* ch : {&st.time_s, &st.angle_rad, &st.angular_velocity_rad_s, &st.torque_Nm, &st.normal_force_N})
+        out.append(reinterpret_cast<const char*>(ch->data()), ch->size() * sizeof(double));
+      out.append(reinterpret_cast<const char*>(st.range), sizeof st.range);
+    }
+    for (const auto& w : ds.warnings) out += w + "\n";
+    for (const auto& [k, v] : ds.metadata) out += k + "=" + v + "\n";
+  } catch (const std::exception& e) {
+    out = std::string("error: ") + e.what();
+  }
+  return out;
+}
+
+TEST(PlainRow, CommittedInputsReadAsFilesAsAsBuffers) {
+  std::vector<std::string> paths;
+  for (const auto& dir : {std::string(TWISTFIT_FUZZ_CORPUS) + "/seeds", std::string(TWISTFIT_SHARED_DIR) + "/samples",
+                          std::string(TWISTFIT_SOURCE_DIR) + "/data/examples"})
+    if (std::filesystem::exists(dir))
+      for (const auto& e : std::filesystem::directory_iterator(dir))
+        if (e.is_regular_file() && e.path().filename() != "README.md") paths.push_back(e.path().string());
+  std::size_t read = 0;
+  for (const std::string& path : paths) {
+    const std::string bytes = testing::ReadAll(path);
+    for (const bool meta : {false, true}) {
+      ReadOptions opt;
+      opt.metadata_only = meta;
+      const std::string file = Outcome([&] { return ReadFile(path, opt); });
+      ASSERT_EQ(file, Outcome([&] { return ReadBuffer(bytes, path, opt); })) << path;
+      read += file.rfind("error: ", 0) != 0;
+    }
+  }
+  EXPECT_GE(paths.size(), 30u);
+  EXPECT_GE(read, 20u);  // (not all errors)
 }
 
 }  // namespace
