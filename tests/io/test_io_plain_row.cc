@@ -341,7 +341,7 @@ TEST(PlainRow, ReadFileThroughTheWindowIsReadBufferOfTheSameBytes) {
 // Every committed input of the reader (fuzz seeds, the shared samples, the bundled examples:
 // BOMs, UTF-16, cp1252, CRLF, bad cells and headers) read as a file (the window, the offset past
 // a BOM) and as a buffer: the same steps and warnings, or the same error.
-std::string Outcome(const std::function<Dataset()>& read) {
+std::string Summary(const std::function<Dataset()>& read) {
   std::string out;
   try {
     const Dataset ds = read();
@@ -373,8 +373,8 @@ TEST(PlainRow, CommittedInputsReadAsFilesAsAsBuffers) {
     for (const bool meta : {false, true}) {
       ReadOptions opt;
       opt.metadata_only = meta;
-      const std::string file = Outcome([&] { return ReadFile(path, opt); });
-      ASSERT_EQ(file, Outcome([&] { return ReadBuffer(bytes, path, opt); })) << path;
+      const std::string file = Summary([&] { return ReadFile(path, opt); });
+      ASSERT_EQ(file, Summary([&] { return ReadBuffer(bytes, path, opt); })) << path;
       read += file.rfind("error: ", 0) != 0;
     }
   }

@@ -69,17 +69,19 @@ bool FastDecimal(const char* p, const char* e, double* out);
 // line: StepBuilder::AddPlainRow). The words are then loaded whole, without CellWord's branches
 // on the length, and give the same result: every run of digits the scan looks at stops at *e at
 // the latest, and the bytes past it are shifted out (DigitsValue) or never looked at.
+template <bool kPadded>
+[[gnu::always_inline]] inline std::uint64_t ScanWord(const char* at, [[maybe_unused]] const char* e) {
+  if constexpr (kPadded) {
+    std::uint64_t w;
+    std::memcpy(&w, at, 8);
+    return w;
+  } else {
+    return CellWord(at, e);
+  }
+}
 template <bool kPadded = false>
 [[gnu::always_inline]] inline bool ScanDecimal(const char* p, const char* e, double* out) {
-  auto word = [e](const char* at) {
-    if constexpr (kPadded) {
-      std::uint64_t w;
-      std::memcpy(&w, at, 8);
-      return w;
-    } else {
-      return CellWord(at, e);
-    }
-  };
+  auto word = [e](const char* at) { return ScanWord<kPadded>(at, e); };
   const char* const cell = p;
   const bool neg = p != e && *p == '-';
   p += neg;
