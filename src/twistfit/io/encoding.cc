@@ -6,11 +6,8 @@
 #include <cerrno>
 #include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "twistfit/common/error.h"
+#include "twistfit/io/line_scan.h"
 
 namespace twistfit::io {
 namespace {
@@ -165,24 +162,6 @@ bool LineSource::AtEnd() const {
   return true;
 }
 
-namespace {
-// The first '\n' or '\r' in [p, e), or e: 16 bytes per step with SSE2 (every x86-64), so that
-// a line costs one pass over its bytes and no library call (memchr per line and a separate
-// look-ahead for '\r' were a fifth of inspect).
-const char* FindLineEnd(const char* p, const char* e) {
-#if defined(__SSE2__)
-  const __m128i nl = _mm_set1_epi8('\n'), cr = _mm_set1_epi8('\r');
-  for (; e - p >= 16; p += 16) {
-    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-    const int m = _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, nl), _mm_cmpeq_epi8(v, cr)));
-    if (m != 0) return p + __builtin_ctz(static_cast<unsigned>(m));
-  }
-#endif
-  for (; p != e; ++p)
-    if (*p == '\n' || *p == '\r') return p;
-  return e;
-}
-}  // namespace
 
 void LineSource::set_file(int fd, std::size_t offset, std::size_t window) {
   if (fd < 0 || !owned_.empty()) return;  // (UTF-16: transcoded in memory)
@@ -217,7 +196,7 @@ std::size_t LineSource::FindEnd(std::size_t from, std::size_t limit) {
   while (true) {
     const std::size_t stop = std::min(limit, WindowEnd());
     const char* e = window_.data() + (stop - win_lo_);
-    const char* hit = FindLineEnd(window_.data() + (from - win_lo_), e);
+    const char* hit = internal::FindLineEnd(window_.data() + (from - win_lo_), e);
     if (hit != e || stop == limit) return win_lo_ + static_cast<std::size_t>(hit - window_.data());
     from = stop;
     Refill();
@@ -227,30 +206,14 @@ std::size_t LineSource::FindEnd(std::size_t from, std::size_t limit) {
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const std::size_t n = text_.size();
-  // Window mode, the common line: ended by '\n' within the window, with kLinePad bytes after it
-  // there, not to be transcoded; what the general code below gives for it, without its cases.
-  if (fd_ >= 0 && !cp1252_) {
-    const char* const b = window_.data() + (pos_ - win_lo_);
-    const char* const we = window_.data() + win_len_;
-    if (we - b > static_cast<std::ptrdiff_t>(refill_below_)) {
-      const char* const hit = FindLineEnd(b, we);
-      if (we - hit > static_cast<std::ptrdiff_t>(kLinePad) && *hit == '\n' && hit - b <= static_cast<std::ptrdiff_t>(kMaxLineBytes)) {
-        *line = std::string_view(b, static_cast<std::size_t>(hit - b));
-        pos_ += line->size() + 1;
-        ++line_no_;
-        seen_lf_ = 1;
-        padded_ = true;
-        return true;
-      }
-    }
-  }
+  if (NextCommon(line)) return true;
   // Looked for one byte past the longest allowed line: not found there means a line too long
   // (or the last line of the text, without a terminator).
   const std::size_t limit = std::min(n, pos_ + kMaxLineBytes + 1);
   const char* base = text_.data();  // text_[lo, hi) is at base[0, hi - lo)
   std::size_t lo = 0, hi = n, end;
   if (fd_ < 0) {
-    end = static_cast<std::size_t>(FindLineEnd(base + pos_, base + limit) - base);
+    end = static_cast<std::size_t>(internal::FindLineEnd(base + pos_, base + limit) - base);
   } else {
     if (WindowEnd() < n && WindowEnd() - pos_ < refill_below_) Refill();  // (so that most lines are padded())
     end = FindEnd(pos_, limit);

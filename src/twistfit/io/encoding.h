@@ -61,6 +61,9 @@ class LineSource {
 
   // Next physical line (UTF-8, terminator removed). False at end of input.
   bool Next(std::string_view* line);
+  // Next() for the common line of window mode, inline where line_scan.h is included (the row
+  // reader): true when it returned the next line as Next() would; false: Next() decides.
+  bool NextCommon(std::string_view* line);
   std::uint64_t line_number() const { return line_no_; }  // of the last line returned
   bool mixed_endings() const { return (seen_lf_ + seen_crlf_ + seen_cr_) > 1; }
   const std::string& path() const { return path_; }

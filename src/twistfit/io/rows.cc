@@ -7,6 +7,7 @@
 #endif
 
 #include "twistfit/common/error.h"
+#include "twistfit/io/line_scan.h"
 
 namespace twistfit::io {
 
@@ -64,15 +65,10 @@ void RowReader::SplitSimple(std::string_view line) const {
   unsplit_ = false;
 }
 
-bool RowReader::blank() const {
-  for (char c : line_)
-    if (c != delim_ && c != ' ' && c != '\t') return false;
-  return true;
-}
 
 bool RowReader::Next() {
   std::string_view line;
-  if (!src_.Next(&line)) return false;
+  if (!src_.NextCommon(&line) && !src_.Next(&line)) return false;
   line_ = line;
   line_no_ = src_.line_number();
   plain_ = !quotes_ || std::memchr(line.data(), '"', line.size()) == nullptr;

@@ -38,7 +38,11 @@ class RowReader {
   std::string_view field(std::size_t i) const { return i < size() ? fields_[i] : std::string_view(); }
   // True when the line is empty or holds only delimiters and spaces (bad-input #9; Excel pads
   // "blank" lines with TABs).
-  bool blank() const;
+  bool blank() const {
+    for (char c : line_)
+      if (c != delim_ && c != ' ' && c != '\t') return false;
+    return true;
+  }
   char delimiter() const { return delim_; }
   void set_delimiter(char d) {
     fields();  // (the current row stays split on the old delimiter)
