@@ -1,16 +1,13 @@
 #include "twistfit/io/encoding.h"
 
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include "twistfit/common/error.h"
+#include "twistfit/io/line_scan.h"
 
 namespace twistfit::io {
 namespace {
@@ -165,53 +162,72 @@ bool LineSource::AtEnd() const {
   return true;
 }
 
-namespace {
-// The first '\n' or '\r' in [p, e), or e: 16 bytes per step with SSE2 (every x86-64), so that
-// a line costs one pass over its bytes and no library call (memchr per line and a separate
-// look-ahead for '\r' were a fifth of inspect).
-const char* FindLineEnd(const char* p, const char* e) {
-#if defined(__SSE2__)
-  const __m128i nl = _mm_set1_epi8('\n'), cr = _mm_set1_epi8('\r');
-  for (; e - p >= 16; p += 16) {
-    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
-    const int m = _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, nl), _mm_cmpeq_epi8(v, cr)));
-    if (m != 0) return p + __builtin_ctz(static_cast<unsigned>(m));
-  }
-#endif
-  for (; p != e; ++p)
-    if (*p == '\n' || *p == '\r') return p;
-  return e;
-}
-}  // namespace
 
-// Maps the next 4 MiB of the file in one call instead of a fault every 64 KiB (fault-around):
-// on this VM a fault costs the reader more than the kernel's share shows. A hint (kernels
-// before 5.14 refuse it): errors are ignored, the pages then fault in as before.
-void LineSource::PopulateAhead() {
-  static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
-  const auto addr = reinterpret_cast<std::uintptr_t>(text_.data());
-  const std::size_t to = std::min(text_.size(), std::max(populated_, pos_) + (std::size_t{4} << 20));
-  const std::uintptr_t from = (addr + std::max(populated_, pos_)) / page * page;
-#ifdef MADV_POPULATE_READ
-  if (addr + to > from) ::madvise(reinterpret_cast<void*>(from), addr + to - from, MADV_POPULATE_READ);
-#endif
-  populated_ = to;
+void LineSource::set_file(int fd, std::size_t offset, std::size_t window) {
+  if (fd < 0 || !owned_.empty()) return;  // (UTF-16: transcoded in memory)
+  fd_ = fd;
+  file_offset_ = offset;
+  window_.assign(std::max<std::size_t>(window, 64), '\0');
+  refill_below_ = std::min<std::size_t>(1024, window_.size() / 4);
+  win_lo_ = pos_;
+  win_len_ = 0;
+}
+
+void LineSource::Refill() {
+  const std::size_t keep = WindowEnd() - pos_;  // the current line so far
+  if (keep > window_.size() / 2) window_.resize(window_.size() * 2);  // a long line: room to read on
+  std::memmove(window_.data(), window_.data() + (pos_ - win_lo_), keep);
+  win_lo_ = pos_;
+  win_len_ = keep;
+  const std::size_t want = std::min(window_.size() - keep, text_.size() - WindowEnd());
+  for (std::size_t got = 0; got < want;) {
+    const ssize_t r = ::pread(fd_, window_.data() + win_len_, want - got, static_cast<off_t>(file_offset_ + WindowEnd()));
+    if (r <= 0) {
+      if (r < 0 && errno == EINTR) continue;
+      throw InputError({path_, line_no_ + 1, 0}, std::string("expected to read the file to its end, found ") +
+                                                     (r < 0 ? std::strerror(errno) : "it shorter (changed while being read?)"));
+    }
+    got += static_cast<std::size_t>(r);
+    win_len_ += static_cast<std::size_t>(r);
+  }
+}
+
+std::size_t LineSource::FindEnd(std::size_t from, std::size_t limit) {
+  while (true) {
+    const std::size_t stop = std::min(limit, WindowEnd());
+    const char* e = window_.data() + (stop - win_lo_);
+    const char* hit = internal::FindLineEnd(window_.data() + (from - win_lo_), e);
+    if (hit != e || stop == limit) return win_lo_ + static_cast<std::size_t>(hit - window_.data());
+    from = stop;
+    Refill();
+  }
 }
 
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
-  const char* base = text_.data();
   const std::size_t n = text_.size();
+  if (NextCommon(line)) return true;
   // Looked for one byte past the longest allowed line: not found there means a line too long
   // (or the last line of the text, without a terminator).
   const std::size_t limit = std::min(n, pos_ + kMaxLineBytes + 1);
-  std::size_t end = static_cast<std::size_t>(FindLineEnd(base + pos_, base + limit) - base);
+  const char* base = text_.data();  // text_[lo, hi) is at base[0, hi - lo)
+  std::size_t lo = 0, hi = n, end;
+  if (fd_ < 0) {
+    end = static_cast<std::size_t>(internal::FindLineEnd(base + pos_, base + limit) - base);
+  } else {
+    if (WindowEnd() < n && WindowEnd() - pos_ < refill_below_) Refill();  // (so that most lines are padded())
+    end = FindEnd(pos_, limit);
+    if (end + 1 == WindowEnd() && end + 1 < n) Refill();  // the byte after a '\r' decides CRLF
+    base = window_.data();
+    lo = win_lo_;
+    hi = WindowEnd();
+  }
   std::size_t next = end;
   if (end < limit) {
-    if (base[end] == '\n') {
+    if (base[end - lo] == '\n') {
       seen_lf_ = 1;
       next = end + 1;
-    } else if (end + 1 < n && base[end + 1] == '\n') {
+    } else if (end + 1 < n && base[end + 1 - lo] == '\n') {
       seen_crlf_ = 1;  // CRLF
       next = end + 2;
     } else {
@@ -224,17 +240,9 @@ bool LineSource::Next(std::string_view* line) {
     throw InputError({path_, line_no_, 0}, "expected lines of at most " + std::to_string(kMaxLineBytes) +
                                                " bytes, found a longer line (binary file or runaway field?)");
   }
-  if (release_ && pos_ - released_ > (std::size_t{8} << 20)) {
-    static const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
-    const auto addr = reinterpret_cast<std::uintptr_t>(base);
-    const std::uintptr_t from = (addr + released_ + page - 1) / page * page;
-    const std::uintptr_t to = (addr + pos_) / page * page;  // the current line stays mapped
-    if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_DONTNEED);
-    released_ = pos_;
-  }
-  if (release_ && pos_ + (std::size_t{2} << 20) > populated_ && populated_ < n) PopulateAhead();
-  std::string_view raw(base + pos_, end - pos_);
+  std::string_view raw(base + (pos_ - lo), end - pos_);
   pos_ = next;
+  padded_ = end + kLinePad <= hi;
   if (cp1252_) {
     bool high = false;
     for (char c : raw)
@@ -243,6 +251,7 @@ bool LineSource::Next(std::string_view* line) {
       scratch_.clear();
       for (char c : raw) AppendUtf8(scratch_, Cp1252ToUnicode(static_cast<unsigned char>(c)));
       raw = scratch_;
+      padded_ = false;
     }
   }
   *line = raw;
