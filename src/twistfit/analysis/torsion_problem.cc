@@ -113,10 +113,12 @@ __attribute__((target("avx2"))) bool SimpleChunkAvx2(const TestSeries& b, std::s
 
 template <bool kJ>
 bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const model::MasterPoint* mp,
-                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
+                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows, bool portable_only) {
 #ifdef TWISTFIT_CHUNK_AVX2
   static const bool avx2 = __builtin_cpu_supports("avx2");  // once per process (thread-safe static)
-  if (avx2) return SimpleChunkAvx2<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+  if (avx2 && !portable_only) return SimpleChunkAvx2<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+#else
+  (void)portable_only;
 #endif
   return SimpleChunkPortable<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
 }
@@ -178,7 +180,7 @@ bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, 
         const int o = b.origin[c0];
         const ChunkConsts k{mu, G, eta, v[3], fac, pick(inv_fac_mu, fac, 1 / (fac * mu)), inv_G, offset,
                             o >= 0 ? &turn[o] : nullptr, idx, i0, ioff};
-        if (!SimpleChunk<kJ>(b, c0, len, x, mp, k, r, J, row, rows)) return false;
+        if (!SimpleChunk<kJ>(b, c0, len, x, mp, k, r, J, row, rows, self.portable_only)) return false;
         row += len;
         continue;
       }

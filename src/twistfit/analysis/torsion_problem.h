@@ -51,6 +51,9 @@ struct Evaluation {
   const Layout* layout = nullptr;
   std::optional<HertzTie> hertz;
   model::Evaluator ev = model::Evaluator::kFast;
+  // Tests only: run the portable (SSE2) copy of the vectorised point loop even where the CPU has
+  // AVX2 (torsion_problem.cc compiles it twice; both must give the same bits).
+  bool portable_only = false;
   // J: column-major, leading dimension `rows` (the engine's Model contract); nullptr = none.
   bool Eval(const double* th, double* r, double* J, std::size_t rows) const;
 };
