@@ -38,18 +38,25 @@ struct ChunkConsts {
   int i0, ioff;
 };
 
+// The master curve comes as plain arrays (model::EvaluateMasterColumns): f, f' and, with the
+// Jacobian, f''.
+struct Columns {
+  const double* f;
+  const double* f1;
+  const double* f2;  // kJ only
+};
+
 template <bool kJ>
 inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, std::size_t c0, std::size_t len,
-                                                           const double* x, const model::MasterPoint* mp,
-                                                           const ChunkConsts& k, double* r, double* J,
-                                                           std::size_t row0, std::size_t rows) {
+                                                           const double* x, const Columns& mc, const ChunkConsts& k,
+                                                           double* r, double* J, std::size_t row0, std::size_t rows) {
   constexpr std::size_t kMax = 128;
   double d[4][kMax];
   const double Mstar = k.ds ? (*k.ds)[0] : 0.0;
   const model::Params p{k.fac * k.mu, k.G, k.eta, k.a};
-  // The master curve's values as plain arrays (MasterPoint is a 40-byte record).
-  double f[kMax], f1[kMax], f2[kMax];
-  for (std::size_t q = 0; q < len; ++q) f[q] = mp[q].f, f1[q] = mp[q].dfdx, f2[q] = mp[q].d2fdx2;
+  const double* __restrict f = mc.f;
+  const double* __restrict f1 = mc.f1;
+  const double* __restrict f2 = mc.f2;
   const double* __restrict Pp = b.P.data() + c0;
   const double* __restrict wp = b.omega.data() + c0;
   const double* __restrict yp = b.torque.data() + c0;
@@ -57,7 +64,8 @@ inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, 
   double pr[kMax];  // the predictions, checked after the loop (which then vectorises)
   for (std::size_t q = 0; q < len; ++q) {
     model::MasterPoint m;
-    m.f = f[q], m.dfdx = f1[q], m.d2fdx2 = f2[q];
+    m.f = f[q], m.dfdx = f1[q];
+    if constexpr (kJ) m.d2fdx2 = f2[q];
     model::MomentGradient g;
     const model::Moment mo = model::MomentFromMaster(p, Pp[q], x[q], wp[q], m, kJ ? &g : nullptr, k.inv_fac_mu, k.inv_G);
     const double pred = k.offset + Mstar + mo.total;
@@ -95,40 +103,46 @@ inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, 
 // it, for AVX2 (four; run-time dispatch, as the fast master curve's batch loop). AVX2 only, not
 // FMA: no contraction, so both give the same bits.
 template <bool kJ>
-bool SimpleChunkPortable(const TestSeries& b, std::size_t c0, std::size_t len, const double* x,
-                         const model::MasterPoint* mp, const ChunkConsts& k, double* r, double* J, std::size_t row0,
-                         std::size_t rows) {
-  return SimpleChunkBody<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+bool SimpleChunkPortable(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const Columns& mc,
+                         const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
+  return SimpleChunkBody<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
 #if defined(__x86_64__) || defined(__i386__)
 #define TWISTFIT_CHUNK_AVX2 1
 template <bool kJ>
 __attribute__((target("avx2"))) bool SimpleChunkAvx2(const TestSeries& b, std::size_t c0, std::size_t len,
-                                                     const double* x, const model::MasterPoint* mp,
-                                                     const ChunkConsts& k, double* r, double* J, std::size_t row0,
-                                                     std::size_t rows) {
-  return SimpleChunkBody<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+                                                     const double* x, const Columns& mc, const ChunkConsts& k,
+                                                     double* r, double* J, std::size_t row0, std::size_t rows) {
+  return SimpleChunkBody<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
 #endif
 
 template <bool kJ>
-bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const model::MasterPoint* mp,
+bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const Columns& mc,
                  const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows, bool portable_only) {
 #ifdef TWISTFIT_CHUNK_AVX2
   static const bool avx2 = __builtin_cpu_supports("avx2");  // once per process (thread-safe static)
-  if (avx2 && !portable_only) return SimpleChunkAvx2<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+  if (avx2 && !portable_only) return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 #else
   (void)portable_only;
 #endif
-  return SimpleChunkPortable<kJ>(b, c0, len, x, mp, k, r, J, row0, rows);
+  return SimpleChunkPortable<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
 
 // Whether [c0, c0 + len) is a plain chunk (ChunkConsts).
+// Without an early exit and with fac compared as bits (it is 1 or 2, never 0 or NaN, so the same
+// test as ==), so that the loop vectorises: a chunk is nearly always plain, and the scalar test
+// took 60 % of EvalPoints's own time.
 bool PlainChunk(const TestSeries& b, std::size_t c0, std::size_t len, std::size_t next_turn) {
   if (next_turn < b.turns.size() && b.turns[next_turn].point < c0 + len) return false;
-  for (std::size_t i = c0 + 1; i < c0 + len; ++i)
-    if (b.fac[i] != b.fac[c0] || b.origin[i] != b.origin[c0]) return false;
-  return true;
+  const double* __restrict fac = b.fac.data() + c0;
+  const int* __restrict origin = b.origin.data() + c0;
+  const std::uint64_t f0 = std::bit_cast<std::uint64_t>(fac[0]);
+  const int o0 = origin[0];
+  std::uint64_t differ = 0;
+  for (std::size_t q = 1; q < len; ++q)
+    differ |= (std::bit_cast<std::uint64_t>(fac[q]) ^ f0) | static_cast<std::uint32_t>(origin[q] ^ o0);
+  return differ == 0;
 }
 
 template <bool kJ>
@@ -168,7 +182,7 @@ bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, 
     // The free M* (a record that starts at a turning point) is known before any point.
     if (!b.turns.empty() && b.turns[0].free) turn[0] = {i0 >= 0 ? th[i0] : 0.0, 0, 0, 0, 0, 1}, next_turn = 1;
     double x[kChunk], a[kChunk];
-    model::MasterPoint mp[kChunk];
+    double cf[kChunk], cf1[kChunk], cf2[kChunk];  // the master curve of a plain chunk (Columns)
     for (std::size_t c0 = 0; c0 < n; c0 += kChunk) {
       const std::size_t len = std::min(kChunk, n - c0);
       if (!hertz && PlainChunk(b, c0, len, next_turn)) {  // the same x as below, in a loop that vectorises
@@ -176,14 +190,17 @@ bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, 
         const double* __restrict db = b.dbeta.data() + c0;
         const double* __restrict ip = b.inv_P.data() + c0;
         for (std::size_t q = 0; q < len; ++q) x[q] = Ga * (v[3] * db[q]) * (imf * ip[q]);
-        model::EvaluateMaster(ev, std::span<const double>(x, len), std::span<model::MasterPoint>(mp, len));
+        model::EvaluateMasterColumns(ev, std::span<const double>(x, len), cf, cf1, kJ ? cf2 : nullptr,
+                                     self.portable_only);
         const int o = b.origin[c0];
         const ChunkConsts k{mu, G, eta, v[3], fac, pick(inv_fac_mu, fac, 1 / (fac * mu)), inv_G, offset,
                             o >= 0 ? &turn[o] : nullptr, idx, i0, ioff};
-        if (!SimpleChunk<kJ>(b, c0, len, x, mp, k, r, J, row, rows, self.portable_only)) return false;
+        if (!SimpleChunk<kJ>(b, c0, len, x, Columns{cf, cf1, cf2}, k, r, J, row, rows, self.portable_only))
+          return false;
         row += len;
         continue;
       }
+      model::MasterPoint mp[kChunk];  // (here: its 128 default-initialised records cost a plain chunk 4 %)
       for (std::size_t q = 0; q < len; ++q) {
         const std::size_t i = c0 + q;
         a[q] = hertz ? HertzRadius(*hertz, b.P[i], G) : v[3];

@@ -51,8 +51,9 @@ struct Evaluation {
   const Layout* layout = nullptr;
   std::optional<HertzTie> hertz;
   model::Evaluator ev = model::Evaluator::kFast;
-  // Tests only: run the portable (SSE2) copy of the vectorised point loop even where the CPU has
-  // AVX2 (torsion_problem.cc compiles it twice; both must give the same bits).
+  // Tests only: run the portable (SSE2) copies of the vectorised plain-chunk loop and of the
+  // master curve's columns (model::EvaluateMasterColumns) even where the CPU has AVX2 (each is
+  // compiled twice; both copies must give the same bits).
   bool portable_only = false;
   // J: column-major, leading dimension `rows` (the engine's Model contract); nullptr = none.
   bool Eval(const double* th, double* r, double* J, std::size_t rows) const;

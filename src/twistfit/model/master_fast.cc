@@ -40,9 +40,10 @@ const Table& GetTable() { return kFastTable; }
 // Estrin's scheme: the same polynomial as Horner with a dependency chain of depth log2(n)
 // instead of n, so consecutive points overlap in the pipeline. Coefficient k is c[k * stride].
 // (The result goes through a reference: a V4 returned by value changes the ABI without AVX.)
-template <class V>
-inline __attribute__((always_inline)) void Estrin(const V* c, int stride, double t, double t2, double t4, double t8,
-                                                  V& out) {
+// T is double (one point: t broadcast to every lane) or a vector (two points a vector: each
+// point's t in its own lanes).
+template <class V, class T>
+inline __attribute__((always_inline)) void Estrin(const V* c, int stride, T t, T t2, T t4, T t8, V& out) {
   static_assert(kN == 12, "Estrin below is written for 12 coefficients");
   const int s = stride;
   const V p01 = c[0] + c[s] * t, p23 = c[2 * s] + c[3 * s] * t, p45 = c[4 * s] + c[5 * s] * t;
@@ -53,41 +54,120 @@ inline __attribute__((always_inline)) void Estrin(const V* c, int stride, double
 
 }  // namespace
 
-template <bool kWide>  // one V4 per point (AVX2), else two V2
-inline __attribute__((always_inline)) MasterPoint FastMasterInline(double x, const Table& tab) {
-  if (x < kFastMaxX) {
-    const int p = static_cast<int>(x * kInvWidth);
-    // Local variable in [-1, 1] (x*16 and the subtraction are exact). No std::fma: without an
-    // FMA instruction in the portable build it is a slow library call.
-    const double t = (x * kInvWidth - p) * 2 - 1;
-    const double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
-    const Piece& pc = tab.piece[p];
-    double v[4];
-    if constexpr (kWide) {
-      V4 w;
-      Estrin(pc.c, 1, t, t2, t4, t8, w);
-      for (int q = 0; q < 4; ++q) v[q] = w[q];
-    } else {
-      const V2* half = reinterpret_cast<const V2*>(pc.c);  // {f, f'} at 2k, {f'', kp} at 2k + 1
-      V2 lo, hi;
-      Estrin(half, 2, t, t2, t4, t8, lo);
-      Estrin(half + 1, 2, t, t2, t4, t8, hi);
-      v[0] = lo[0], v[1] = lo[1], v[2] = hi[0], v[3] = hi[1];
-    }
-    const double f = p == 0 ? x * v[0] : v[0];
-    return {f, v[1], v[2], v[3], true};
-  }
-  if (x >= kExactPlateauX) return {kFullSlipF, 0, 0, 0, true};
+// x in [0, kFastMaxX): the piece of x and the powers of its local variable t in [-1, 1] (x*16
+// and the subtraction are exact). No std::fma: without an FMA instruction in the portable build
+// it is a slow library call.
+struct Local {
+  int p;
+  double t, t2, t4, t8;
+};
+inline __attribute__((always_inline)) Local Locate(double x) {
+  const int p = static_cast<int>(x * kInvWidth);
+  const double t = (x * kInvWidth - p) * 2 - 1;
+  const double t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+  return {p, t, t2, t4, t8};
+}
+
+// x in [kFastMaxX, inf): f = 3 pi/16, and f', f'' (with kF2), kp from the full-slip asymptote
+// (the file comment).
+struct Tail {
+  double f1 = 0, f2 = 0, kp = 0;
+};
+template <bool kF2>
+inline __attribute__((always_inline)) Tail TailOf(double x) {
+  if (x >= kExactPlateauX) return {};
   constexpr double kC = 4 * std::numbers::pi / 3;
   const double L0 = kC * x + 1.0;
   const double kp0 = 4 * std::exp(-L0);
   const double kp = kp0 * (1 - L0 * kp0 * kp0 / 4);
   const double kp3 = kp * kp * kp;
+  if constexpr (!kF2) return {16 * kp3 / 3, 0, kp};
   const double q = kp * kp;
   // E(k) = 1 + q/2 (ln(4/kp) - 1/2) + O(q^2 ln kp), with ln(4/kp) = L0 to O(q L0) (and no
   // overflow of 4/kp when kp underflows: q = 0 then).
   const double E = 1 + q / 2 * (L0 - 0.5);
-  return {kFullSlipF, 16 * kp3 / 3, -64 * std::numbers::pi * kp3 / (3 * E), kp, true};
+  return {16 * kp3 / 3, -64 * std::numbers::pi * kp3 / (3 * E), kp};
+}
+
+template <bool kWide>  // one V4 per point (AVX2), else two V2
+inline __attribute__((always_inline)) MasterPoint FastMasterInline(double x, const Table& tab) {
+  if (x < kFastMaxX) {
+    const Local l = Locate(x);
+    const Piece& pc = tab.piece[l.p];
+    double v[4];
+    if constexpr (kWide) {
+      V4 w;
+      Estrin(pc.c, 1, l.t, l.t2, l.t4, l.t8, w);
+      for (int q = 0; q < 4; ++q) v[q] = w[q];
+    } else {
+      const V2* half = reinterpret_cast<const V2*>(pc.c);  // {f, f'} at 2k, {f'', kp} at 2k + 1
+      V2 lo, hi;
+      Estrin(half, 2, l.t, l.t2, l.t4, l.t8, lo);
+      Estrin(half + 1, 2, l.t, l.t2, l.t4, l.t8, hi);
+      v[0] = lo[0], v[1] = lo[1], v[2] = hi[0], v[3] = hi[1];
+    }
+    const double f = l.p == 0 ? x * v[0] : v[0];
+    return {f, v[1], v[2], v[3], true};
+  }
+  const Tail tl = TailOf<true>(x);
+  return {kFullSlipF, tl.f1, tl.f2, tl.kp, true};
+}
+
+// One point of the columns (FastMasterColumns): f, f' and, with kF2, f'' of the point
+// FastMasterInline gives after WithSymmetry, from the same lanes by the same operations (so the
+// same bits), stored straight from the lanes; kp is not formed, nor without kF2 the lanes {f'',
+// kp} of the table or the tail's E and its division.
+template <bool kWide, bool kF2>
+inline __attribute__((always_inline)) void ColumnsPoint(double x, const Table& tab, double* f, double* f1, double* f2) {
+  double vf = kFullSlipF, v1 = 0, v2 = 0;  // the values at +-inf
+  if (std::isnan(x)) {
+    vf = v1 = v2 = std::numeric_limits<double>::quiet_NaN();
+  } else if (const double ax = std::fabs(x); ax < kFastMaxX) {
+    const Local l = Locate(ax);
+    const Piece& pc = tab.piece[l.p];
+    if constexpr (kWide && kF2) {
+      V4 w;
+      Estrin(pc.c, 1, l.t, l.t2, l.t4, l.t8, w);
+      vf = w[0], v1 = w[1], v2 = w[2];
+    } else {
+      const V2* half = reinterpret_cast<const V2*>(pc.c);
+      V2 lo;
+      Estrin(half, 2, l.t, l.t2, l.t4, l.t8, lo);
+      vf = lo[0], v1 = lo[1];
+      if constexpr (kF2) {
+        V2 hi;
+        Estrin(half + 1, 2, l.t, l.t2, l.t4, l.t8, hi);
+        v2 = hi[0];
+      }
+    }
+    if (l.p == 0) vf = ax * vf;
+  } else if (!std::isinf(ax)) {
+    const Tail tl = TailOf<kF2>(ax);
+    v1 = tl.f1, v2 = tl.f2;
+  }
+  if (!std::isnan(x) && std::signbit(x)) vf = -vf, v2 = -v2;
+  *f = vf, *f1 = v1;
+  if constexpr (kF2) *f2 = v2;
+}
+
+// Two points a, b with |a|, |b| < kFastMaxX, f and f' only (AVX2): the lanes {f, f'} of both
+// points' coefficients in one V4, {f_a, f'_a, f_b, f'_b}, each lane with its point's powers of t.
+inline __attribute__((always_inline)) void ColumnsPair(double a, double b, const Table& tab, double* f, double* f1) {
+  const double aa = std::fabs(a), ab = std::fabs(b);
+  const Local la = Locate(aa), lb = Locate(ab);
+  const V2* ha = reinterpret_cast<const V2*>(tab.piece[la.p].c);
+  const V2* hb = reinterpret_cast<const V2*>(tab.piece[lb.p].c);
+  V4 c[kN];
+  for (int k = 0; k < kN; ++k) c[k] = __builtin_shufflevector(ha[2 * k], hb[2 * k], 0, 1, 2, 3);
+  const V4 t{la.t, la.t, lb.t, lb.t}, t2{la.t2, la.t2, lb.t2, lb.t2};
+  const V4 t4{la.t4, la.t4, lb.t4, lb.t4}, t8{la.t8, la.t8, lb.t8, lb.t8};
+  V4 w;
+  Estrin(c, 1, t, t2, t4, t8, w);
+  double fa = w[0], fb = w[2];
+  if (la.p == 0) fa = aa * fa;
+  if (lb.p == 0) fb = ab * fb;
+  f[0] = std::signbit(a) ? -fa : fa, f1[0] = w[1];
+  f[1] = std::signbit(b) ? -fb : fb, f1[1] = w[3];
 }
 
 }  // namespace twistfit::model::internal
@@ -95,6 +175,26 @@ inline __attribute__((always_inline)) MasterPoint FastMasterInline(double x, con
 namespace twistfit::model::internal {
 
 namespace {
+
+// The columns' loop (FastMasterColumns), compiled for the portable baseline and for AVX2; with
+// AVX2 and without f'', two points a vector wherever two neighbours both lie on the table.
+template <bool kWide, bool kF2>
+inline __attribute__((always_inline)) void ColumnsLoop(const double* x, double* f, double* f1, double* f2,
+                                                       std::size_t n) {
+  const Table& tab = GetTable();
+  std::size_t i = 0;
+  if constexpr (kWide && !kF2) {
+    for (; i + 1 < n; i += 2) {
+      if (std::fabs(x[i]) < kFastMaxX && std::fabs(x[i + 1]) < kFastMaxX) {  // (false for NaN)
+        ColumnsPair(x[i], x[i + 1], tab, f + i, f1 + i);
+      } else {
+        ColumnsPoint<false, false>(x[i], tab, f + i, f1 + i, nullptr);
+        ColumnsPoint<false, false>(x[i + 1], tab, f + i + 1, f1 + i + 1, nullptr);
+      }
+    }
+  }
+  for (; i < n; ++i) ColumnsPoint<kWide, kF2>(x[i], tab, f + i, f1 + i, kF2 ? f2 + i : nullptr);
+}
 
 constexpr MasterPoint kAtInfinity{kFullSlipF, 0, 0, 0, true};
 
@@ -130,6 +230,30 @@ void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
   if (avx2) return SpanAvx2(x, out, n);
 #endif
   SpanPortable(x, out, n);
+}
+
+namespace {
+template <bool kF2>
+void ColumnsPortable(const double* x, double* f, double* f1, double* f2, std::size_t n) {
+  ColumnsLoop<false, kF2>(x, f, f1, f2, n);
+}
+#ifdef TWISTFIT_FAST_AVX2
+template <bool kF2>
+__attribute__((target("avx2"))) void ColumnsAvx2(const double* x, double* f, double* f1, double* f2, std::size_t n) {
+  ColumnsLoop<true, kF2>(x, f, f1, f2, n);
+}
+#endif
+}  // namespace
+
+void FastMasterColumns(const double* x, double* f, double* dfdx, double* d2fdx2, std::size_t n, bool portable_only) {
+#ifdef TWISTFIT_FAST_AVX2
+  static const bool avx2 = HaveAvx2();
+  if (avx2 && !portable_only)
+    return d2fdx2 ? ColumnsAvx2<true>(x, f, dfdx, d2fdx2, n) : ColumnsAvx2<false>(x, f, dfdx, nullptr, n);
+#else
+  (void)portable_only;
+#endif
+  d2fdx2 ? ColumnsPortable<true>(x, f, dfdx, d2fdx2, n) : ColumnsPortable<false>(x, f, dfdx, nullptr, n);
 }
 
 }  // namespace twistfit::model::internal
