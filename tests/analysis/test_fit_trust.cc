@@ -7,6 +7,7 @@
 // AR(1) noise (lack_of_fit.h) on pure noise, where the answer is known exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -76,6 +77,60 @@ TEST(ModelFreeNoise, MatchesTheClosedFormOfAr1Noise) {
   }
   // g_1(0.9) = 1 + 0.9^2/3 - 4 (0.9)/3 = 0.07 (by hand).
   EXPECT_NEAR(LagFactor(1, 0.9), 1 + 0.81 / 3 - 1.2, 1e-15);
+}
+
+// The scatter as the header defines it, written out point by point: e_i with w clamped to
+// [0, 1] (1/2 where beta_{i+h} = beta_{i-h}), then sqrt of the lower 80 % mean square over
+// 0.4377246 (lack_of_fit.cc). lack_of_fit.cc computes e two points a step (SSE2); it must give
+// these bits.
+double ScatterByTheDefinition(const std::vector<BranchSeries>& branches, std::size_t h) {
+  std::vector<double> e;
+  for (const auto& b : branches)
+    for (std::size_t i = h; i + h < b.n; ++i) {
+      const double span = b.beta[i + h] - b.beta[i - h];
+      const double w = span != 0 ? std::clamp((b.beta[i] - b.beta[i - h]) / span, 0.0, 1.0) : 0.5;
+      const double line = w * b.torque[i + h] + (1 - w) * b.torque[i - h];
+      e.push_back(std::fabs(line - b.torque[i]) / std::sqrt(1 + w * w + (1 - w) * (1 - w)));
+    }
+  if (e.size() < 3) return 0;
+  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.8 * static_cast<double>(e.size())));
+  std::nth_element(e.begin(), e.begin() + keep - 1, e.end());
+  double ss = 0;
+  for (auto it = e.begin(); it != e.begin() + keep; ++it) ss += *it * *it;
+  return std::sqrt(ss / static_cast<double>(keep) / 0.4377245949036391);
+}
+
+TEST(ModelFreeNoise, ScatterIsItsDefinitionBitForBit) {
+  // Branches of every parity and length (1 .. 9 points and long ones), uneven steps, repeated
+  // twists (a zero span: w = 1/2), reversals (w outside [0, 1]: clamped), noise.
+  std::mt19937_64 g(77);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::vector<double>> beta, y;
+  for (const int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 300, 301, 1000}) {
+    std::vector<double> b(static_cast<std::size_t>(n)), t(static_cast<std::size_t>(n));
+    double x = 0;
+    for (int i = 0; i < n; ++i) {
+      const double r = u(g);
+      x += r < 0.1 ? 0.0 : r < 0.2 ? -0.5 * r : r;  // repeats, steps back, uneven steps forward
+      b[i] = x, t[i] = std::sin(x) + 0.01 * (u(g) - 0.5);
+    }
+    beta.push_back(b), y.push_back(t);
+  }
+  std::vector<BranchSeries> all;
+  for (std::size_t k = 0; k < beta.size(); ++k) {
+    const std::vector<BranchSeries> one{{beta[k].data(), y[k].data(), beta[k].size()}};
+    all.push_back(one[0]);
+    for (const std::size_t h : {1, 2}) {
+      const double want = ScatterByTheDefinition(one, h);
+      const NoiseProfile np = ModelFreeNoise(one);
+      EXPECT_EQ(h == 1 ? np.sd_lag1 : np.sd_lag2, want) << "branch of " << beta[k].size() << " points, lag " << h;
+    }
+    EXPECT_EQ(ModelFreeScatter(one), ScatterByTheDefinition(one, 1)) << beta[k].size() << " points";
+  }
+  const NoiseProfile np = ModelFreeNoise(all);  // many branches at once
+  EXPECT_EQ(np.sd_lag1, ScatterByTheDefinition(all, 1));
+  EXPECT_EQ(np.sd_lag2, ScatterByTheDefinition(all, 2));
+  EXPECT_GT(np.sd_lag1, 0);
 }
 
 TEST(LackOfFit, RightDataStayOkWithWhiteAndAr1Noise) {

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <vector>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "twistfit/common/format.h"
 
@@ -28,26 +33,61 @@ double LagFactor(int h, double rho) {
 }
 
 namespace {
+// |line - y_i| / sqrt(1 + w^2 + (1 - w)^2) for the points of one branch with lag h, into e[0, m),
+// m = n - 2h: the scatter of each point about the line through its neighbours (header).
+inline double ScatterPoint(const double* beta, const double* y, std::size_t i, std::size_t h) {
+  const double span = beta[i + h] - beta[i - h];
+  const double w = span != 0 ? std::clamp((beta[i] - beta[i - h]) / span, 0.0, 1.0) : 0.5;
+  const double line = w * y[i + h] + (1 - w) * y[i - h];
+  return std::fabs(line - y[i]) / std::sqrt(1 + w * w + (1 - w) * (1 - w));
+}
+// The same two points a step in SSE2: the same operations on the same values, so the same bits
+// (IEEE division and sqrt are correctly rounded; the selects are masks). GCC does not vectorise
+// ScatterPoint's loop (the division on one side of a condition could trap). (std::clamp(q, 0,
+// 1): q < 0 -> +0, 1 < q -> 1, else q, NaN kept.)
+void ScatterBranch(const double* beta, const double* y, std::size_t n, std::size_t h, double* e) {
+  std::size_t i = h;
+#ifdef __SSE2__
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  const auto select = [](__m128d m, __m128d a, __m128d b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); };
+  for (; i + 1 + h < n; i += 2) {
+    const __m128d lo = _mm_loadu_pd(beta + i - h), hi = _mm_loadu_pd(beta + i + h), mid = _mm_loadu_pd(beta + i);
+    const __m128d span = _mm_sub_pd(hi, lo);
+    const __m128d moved = _mm_cmpneq_pd(span, zero);
+    const __m128d q = _mm_div_pd(_mm_sub_pd(mid, lo), select(moved, span, one));
+    const __m128d q0 = _mm_andnot_pd(_mm_cmplt_pd(q, zero), q);
+    const __m128d q01 = select(_mm_cmplt_pd(one, q0), one, q0);
+    const __m128d w = select(moved, q01, half), u = _mm_sub_pd(one, w);
+    const __m128d line = _mm_add_pd(_mm_mul_pd(w, _mm_loadu_pd(y + i + h)), _mm_mul_pd(u, _mm_loadu_pd(y + i - h)));
+    const __m128d num = _mm_and_pd(_mm_sub_pd(line, _mm_loadu_pd(y + i)), abs_mask);
+    const __m128d den = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(one, _mm_mul_pd(w, w)), _mm_mul_pd(u, u)));
+    _mm_storeu_pd(e + (i - h), _mm_div_pd(num, den));
+  }
+#endif
+  for (; i + h < n; ++i) e[i - h] = ScatterPoint(beta, y, i, h);
+}
+
 double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h) {
-  std::vector<double> e;
   std::size_t total = 0;
   for (const auto& b : branches) total += b.n > 2 * h ? b.n - 2 * h : 0;
-  e.reserve(total);  // one allocation (it is called several times a fit)
-  for (const auto& b : branches)
-    for (std::size_t i = h; i + h < b.n; ++i) {
-      const double span = b.beta[i + h] - b.beta[i - h];
-      const double w = span != 0 ? std::clamp((b.beta[i] - b.beta[i - h]) / span, 0.0, 1.0) : 0.5;
-      const double line = w * b.torque[i + h] + (1 - w) * b.torque[i - h];
-      e.push_back(std::fabs(line - b.torque[i]) / std::sqrt(1 + w * w + (1 - w) * (1 - w)));
-    }
-  if (e.size() < 3) return 0;
+  // One allocation (it is called several times a fit), every entry written below.
+  const std::unique_ptr<double[]> buf = std::make_unique_for_overwrite<double[]>(total);
+  double* const e = buf.get();
+  std::size_t k = 0;
+  for (const auto& b : branches) {
+    if (b.n <= 2 * h) continue;
+    ScatterBranch(b.beta, b.torque, b.n, h, e + k);
+    k += b.n - 2 * h;
+  }
+  if (total < 3) return 0;
   // Mean square of the lower 80 % (the largest fifth are where the curve bends or jumps):
   // for Gaussian noise E[z^2 | |z| < z_0.9] = (0.8 - 2 z_0.9 phi(z_0.9))/0.8 = 0.4377246
   // (python3 statistics.NormalDist).
-  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.8 * static_cast<double>(e.size())));
-  std::nth_element(e.begin(), e.begin() + keep - 1, e.end());
+  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.8 * static_cast<double>(total)));
+  std::nth_element(e, e + keep - 1, e + total);
   double ss = 0;
-  for (auto it = e.begin(); it != e.begin() + keep; ++it) ss += *it * *it;
+  for (const double* it = e; it != e + keep; ++it) ss += *it * *it;
   return std::sqrt(ss / static_cast<double>(keep) / 0.4377245949036391);
 }
 }  // namespace
