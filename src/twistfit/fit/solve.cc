@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "twistfit/fit/engine.h"
+#include "twistfit/fit/gram.h"
 
 namespace twistfit::fit::internal {
 namespace {
@@ -188,10 +189,21 @@ class AllResiduals final : public ceres::CostFunction {
     const auto sd = s_.head(n);
     MatrixXd G(m_, m_);
     VectorXd g(m_);
-    for (int k = 0; k < m_; ++k) {
-      const auto ck = DataColumn(k);
-      g[k] = slope_[k] * ck.dot(sd);
-      for (int l = 0; l <= k; ++l) G(k, l) = G(l, k) = slope_[k] * slope_[l] * ck.dot(DataColumn(l));
+    // The dot products in one pass (gram.h: Eigen's order, the same bits), else by Eigen.
+    const double* cols[kGramMaxColumns];
+    double cs[kGramMaxColumns], cc[kGramMaxColumns * kGramMaxColumns];
+    for (int k = 0; k < m_ && k < kGramMaxColumns; ++k) cols[k] = DataColumn(k).data();
+    if (GramDots(cols, m_, sd.data(), static_cast<std::size_t>(n), cs, cc)) {
+      for (int k = 0; k < m_; ++k) {
+        g[k] = slope_[k] * cs[k];
+        for (int l = 0; l <= k; ++l) G(k, l) = G(l, k) = slope_[k] * slope_[l] * cc[k * m_ + l];
+      }
+    } else {
+      for (int k = 0; k < m_; ++k) {
+        const auto ck = DataColumn(k);
+        g[k] = slope_[k] * ck.dot(sd);
+        for (int l = 0; l <= k; ++l) G(k, l) = G(l, k) = slope_[k] * slope_[l] * ck.dot(DataColumn(l));
+      }
     }
     for (std::size_t q = 0; q < core_.priors.size(); ++q)
       for (int k = 0; k < m_; ++k) {
