@@ -15,7 +15,11 @@
 //   torsion_fit/oscillation 1000-point quarter-period oscillation, forced viscoelastic, Wald
 //   torsion_fit/wald_points/N  the Wald fit with N = 500, 2000, 5000 points (heap policy, below)
 //   model/residuals_jacobian one evaluation of the 1000 moments with their gradient (fast
-//                           evaluator): the model's share of each solver iteration
+//                           evaluator) point by point through model::TwistMoment, for reference
+//   problem/jacobian        one evaluation of the fit's own problem (analysis/torsion_problem.h:
+//                           the batch master curve and the vectorised point loop), 1000 residuals
+//                           and the Jacobian of mu, G, eta, a: what a solver iteration costs the model
+//   problem/residuals       the same without the Jacobian: one of the Wald check's evaluations
 // Counters: the winning solve's iterations, residual and Jacobian evaluations (Ceres's counts),
 // and the deterministic restarts FitTorsion ran after the data start.
 //
@@ -30,7 +34,9 @@
 #include <vector>
 
 #include "synthetic.h"  // tests/analysis
+#include "twistfit/analysis/branches.h"
 #include "twistfit/analysis/torsion_fit.h"
+#include "twistfit/analysis/torsion_problem.h"
 #include "twistfit/common/heap.h"
 #include "twistfit/model/torsion.h"
 
@@ -120,6 +126,26 @@ void BM_ModelResidualsJacobian(benchmark::State& state) {
   }
 }
 
+// One evaluation of the fit's problem at the truth (torsion_problem.h), with or without the
+// Jacobian (state.range(0) = 1 / 0).
+void BM_Problem(benchmark::State& state) {
+  const analysis::TestSeries b = analysis::BuildSeries(MakeTest(false), analysis::BranchMode::kAuto, std::nullopt);
+  const std::vector<analysis::TestSeries> series{b};
+  analysis::Layout L(1);
+  for (int k = 0; k < 4; ++k) L.index[k][0] = k;
+  const analysis::Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast};
+  const double th[4] = {kTruth.mu, kTruth.G, kTruth.eta, kTruth.a};
+  const std::size_t n = b.dbeta.size();
+  std::vector<double> r(n), J(4 * n);
+  const bool jac = state.range(0) != 0;
+  for (auto _ : state) {
+    if (!eval.Eval(th, r.data(), jac ? J.data() : nullptr, n)) state.SkipWithError("evaluation failed");
+    benchmark::DoNotOptimize(r.data());
+    benchmark::DoNotOptimize(J.data());
+    benchmark::ClobberMemory();
+  }
+}
+
 }  // namespace
 
 BENCHMARK(BM_Wald)->Name("torsion_fit/wald")->Unit(benchmark::kMicrosecond);
@@ -130,6 +156,8 @@ BENCHMARK(BM_Auto)->Name("torsion_fit/auto")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WaldFast)->Name("torsion_fit/wald_fast")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Oscillation)->Name("torsion_fit/oscillation")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ModelResidualsJacobian)->Name("model/residuals_jacobian")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Problem)->Name("problem/jacobian")->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Problem)->Name("problem/residuals")->Arg(0)->Unit(benchmark::kMicrosecond);
 
 // TWISTFIT_BENCH_KEEP_HEAP=1: run with the heap policy of twistfit's main (common/heap.h);
 // otherwise glibc's default malloc (what a library user gets).
