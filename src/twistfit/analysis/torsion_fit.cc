@@ -369,7 +369,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   const OffsetPlan offset_plan = OffsetDetermined(branches, o.torque_offset, out.warnings);
   const std::vector<char>& offset_free = offset_plan.on;
 
-  Fitter fitter{tests, o, branches, noise, offset_free, a_identifiable, a_ref, o.engine};
+  Fitter fitter{tests, o, branches, noise, offset_free, a_identifiable, a_ref, o.engine, {}};
+  for (const auto& b : branches) fitter.starts.push_back(DataStarts(b, a_ref, o.hertz));
 
   const model::Evaluator ev = o.evaluator.value_or(model::Evaluator::kFast);
   Attempt chosen = ChooseModel(fitter, ev, static_ramp, out);

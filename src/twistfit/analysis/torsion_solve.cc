@@ -42,7 +42,7 @@ std::vector<fit::ParameterSpec> Fitter::BaseSpecs(bool viscous, bool default_bou
   std::vector<fit::ParameterSpec> specs;
   const ParameterSetting* set[kParameters.size()];
   for (std::size_t k = 0; k < kParameters.size(); ++k) set[k] = &SettingOf(o, kParameters[k].id);
-  const Starts st = DataStarts(branches[0], a_ref, o.hertz);
+  const Starts& st = starts[0];
   const double start_of[4] = {st.mu, st.G, st.eta, st.a};
   for (int k = 0; k < 4; ++k) {
     const std::string base(kParameters[k].name);
@@ -60,7 +60,7 @@ std::vector<fit::ParameterSpec> Fitter::BaseSpecs(bool viscous, bool default_bou
       const bool user_start = set[k]->start && !rs.data_start;
       double start = user_start ? *set[k]->start : start_of[k];
       if (per && !user_start) {  // each test's own data start
-        const Starts sc = DataStarts(branches[c], a_ref, o.hertz);
+        const Starts& sc = starts[static_cast<std::size_t>(c)];
         const double own[4] = {sc.mu, sc.G, sc.eta, sc.a};
         start = own[k];
       }
@@ -178,7 +178,7 @@ Attempt Fitter::Run(bool viscous, model::Evaluator ev) const {
   Attempt best = Bounded(viscous, ev, Restart{});
   // A viscous jump of a fifth of the plateau or more makes the initial slope, hence G's start,
   // unreliable (the viscous moment decays as the elastic one rises): restart there too.
-  const bool big_jump = viscous && DataStarts(branches[0], a_ref, o.hertz).jump_share > 0.2;
+  const bool big_jump = viscous && starts[0].jump_share > 0.2;
   if (best.res.status == fit::FitStatus::kInvalidProblem || (!big_jump && !Suspicious(best, noise))) return best;
   for (const Restart& rs : kRestarts) {
     if (!viscous && rs.tau != 1) continue;

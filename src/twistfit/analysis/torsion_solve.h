@@ -11,6 +11,7 @@
 #include "twistfit/analysis/lack_of_fit.h"
 #include "twistfit/analysis/torsion_fit.h"
 #include "twistfit/analysis/torsion_problem.h"
+#include "twistfit/analysis/torsion_starts.h"
 #include "twistfit/fit/least_squares.h"
 
 namespace twistfit::analysis {
@@ -34,6 +35,7 @@ struct Fitter {
   bool a_identifiable = false;
   double a_ref = 0;
   fit::FitOptions engine;  // the interval check may ask for profile intervals (CheckIntervals)
+  std::vector<Starts> starts;  // DataStarts of each test at a_ref: the same for every solve, so formed once
 
   // The parameters mu, G, eta, a (shared or per test) with their bounds and starts.
   std::vector<fit::ParameterSpec> BaseSpecs(bool viscous, bool default_bounds, const Restart& rs, Layout& L) const;

@@ -4,10 +4,6 @@
 
 namespace twistfit::model {
 
-double DimensionlessTwist(const Params& p, double P, double beta) {
-  return (p.G * p.a) * (p.a * beta) / (p.mu * P);
-}
-
 Moment TwistMoment(const Params& p, double P, double beta, double omega, Evaluator e) {
   return TwistMoment(p, P, beta, omega, e, nullptr);
 }

@@ -42,8 +42,10 @@ struct MomentGradient {
   double d_mu = 0, d_G = 0, d_eta = 0, d_a = 0;
 };
 
-// Dimensionless twist x = G a^2 beta / (mu P).
-double DimensionlessTwist(const Params& p, double P, double beta);
+// Dimensionless twist x = G a^2 beta / (mu P). (Inline: the fit's twist summary walks every point.)
+inline double DimensionlessTwist(const Params& p, double P, double beta) {
+  return (p.G * p.a) * (p.a * beta) / (p.mu * P);
+}
 
 // The moment (and, when grad != nullptr, its gradient) at dimensionless twist x from the master
 // curve's point mp = EvaluateMaster(e, x): the formulas above, for callers that evaluate the
