@@ -41,9 +41,10 @@ const Table& GetTable() { return kFastTable; }
 // instead of n, so consecutive points overlap in the pipeline. Coefficient k is c[k * stride].
 // (The result goes through a reference: a V4 returned by value changes the ABI without AVX.)
 // T is double (one point: t broadcast to every lane) or a vector (two points a vector: each
-// point's t in its own lanes).
+// point's t in its own lanes; by reference, as V4 values change the ABI without AVX).
 template <class V, class T>
-inline __attribute__((always_inline)) void Estrin(const V* c, int stride, T t, T t2, T t4, T t8, V& out) {
+inline __attribute__((always_inline)) void Estrin(const V* c, int stride, const T& t, const T& t2, const T& t4, const T& t8,
+                                                  V& out) {
   static_assert(kN == 12, "Estrin below is written for 12 coefficients");
   const int s = stride;
   const V p01 = c[0] + c[s] * t, p23 = c[2 * s] + c[3 * s] * t, p45 = c[4 * s] + c[5 * s] * t;
