@@ -343,10 +343,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                        : o.a.start   ? *o.a.start
                        : o.a_min && o.a_max ? std::sqrt(*o.a_min * *o.a_max)
                                             : 5e-3;
-  double max_omega = 0;
-  for (const auto& b : branches)
-    for (const double w : b.omega) max_omega = std::max(max_omega, std::fabs(w));
-  const bool static_ramp = max_omega == 0;
+  // No |omega| > 0 anywhere (what max |omega| == 0 said), found at the first moving point.
+  const bool static_ramp = std::none_of(branches.begin(), branches.end(), [](const TestSeries& b) {
+    return std::any_of(b.omega.begin(), b.omega.end(), [](double w) { return std::fabs(w) > 0; });
+  });
 
   for (std::size_t t = 0; t < branches.size(); ++t) {
     for (auto br : branches[t].branches) {
