@@ -220,12 +220,15 @@ void FittedCurve(const Fitter& f, const Attempt& chosen, TorsionFitResult& out) 
   const std::vector<double>& r = kept ? out.core.residuals : recomputed;
   for (auto* v : {&out.fitted_beta, &out.fitted_torque, &out.fitted}) v->reserve(r.size());
   std::size_t row = 0;
-  for (const auto& b : f.branches)
-    for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
-      out.fitted_beta.push_back(b.beta[i]);
-      out.fitted_torque.push_back(b.torque[i]);
-      out.fitted.push_back(b.torque[i] - r[row]);
-    }
+  for (const auto& b : f.branches) {  // whole ranges: loops that vectorise, not push_back per point
+    const std::size_t n = b.dbeta.size();
+    out.fitted_beta.insert(out.fitted_beta.end(), b.beta.begin(), b.beta.begin() + static_cast<std::ptrdiff_t>(n));
+    out.fitted_torque.insert(out.fitted_torque.end(), b.torque.begin(), b.torque.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::size_t at = out.fitted.size();
+    out.fitted.resize(at + n);
+    for (std::size_t i = 0; i < n; ++i) out.fitted[at + i] = b.torque[i] - r[row + i];
+    row += n;
+  }
 }
 
 // Derived quantities (derived.h): at the mean normal force of the points used, and per test
