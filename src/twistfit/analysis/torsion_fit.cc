@@ -220,12 +220,15 @@ void FittedCurve(const Fitter& f, const Attempt& chosen, TorsionFitResult& out) 
   const std::vector<double>& r = kept ? out.core.residuals : recomputed;
   for (auto* v : {&out.fitted_beta, &out.fitted_torque, &out.fitted}) v->reserve(r.size());
   std::size_t row = 0;
-  for (const auto& b : f.branches)
-    for (std::size_t i = 0; i < b.dbeta.size(); ++i, ++row) {
-      out.fitted_beta.push_back(b.beta[i]);
-      out.fitted_torque.push_back(b.torque[i]);
-      out.fitted.push_back(b.torque[i] - r[row]);
-    }
+  for (const auto& b : f.branches) {  // whole ranges: loops that vectorise, not push_back per point
+    const std::size_t n = b.dbeta.size();
+    out.fitted_beta.insert(out.fitted_beta.end(), b.beta.begin(), b.beta.begin() + static_cast<std::ptrdiff_t>(n));
+    out.fitted_torque.insert(out.fitted_torque.end(), b.torque.begin(), b.torque.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::size_t at = out.fitted.size();
+    out.fitted.resize(at + n);
+    for (std::size_t i = 0; i < n; ++i) out.fitted[at + i] = b.torque[i] - r[row + i];
+    row += n;
+  }
 }
 
 // Derived quantities (derived.h): at the mean normal force of the points used, and per test
@@ -343,10 +346,10 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
                        : o.a.start   ? *o.a.start
                        : o.a_min && o.a_max ? std::sqrt(*o.a_min * *o.a_max)
                                             : 5e-3;
-  double max_omega = 0;
-  for (const auto& b : branches)
-    for (const double w : b.omega) max_omega = std::max(max_omega, std::fabs(w));
-  const bool static_ramp = max_omega == 0;
+  // No |omega| > 0 anywhere (what max |omega| == 0 said), found at the first moving point.
+  const bool static_ramp = std::none_of(branches.begin(), branches.end(), [](const TestSeries& b) {
+    return std::any_of(b.omega.begin(), b.omega.end(), [](double w) { return std::fabs(w) > 0; });
+  });
 
   for (std::size_t t = 0; t < branches.size(); ++t) {
     for (auto br : branches[t].branches) {
@@ -369,7 +372,8 @@ TorsionFitResult FitTorsion(const std::vector<TorsionTest>& tests, const Torsion
   const OffsetPlan offset_plan = OffsetDetermined(branches, o.torque_offset, out.warnings);
   const std::vector<char>& offset_free = offset_plan.on;
 
-  Fitter fitter{tests, o, branches, noise, offset_free, a_identifiable, a_ref, o.engine};
+  Fitter fitter{tests, o, branches, noise, offset_free, a_identifiable, a_ref, o.engine, {}};
+  for (const auto& b : branches) fitter.starts.push_back(DataStarts(b, a_ref, o.hertz));
 
   const model::Evaluator ev = o.evaluator.value_or(model::Evaluator::kFast);
   Attempt chosen = ChooseModel(fitter, ev, static_ramp, out);
