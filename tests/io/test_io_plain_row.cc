@@ -123,6 +123,8 @@ TEST(PlainRow, ShortAndPaddedScansHaveTheBitsOfFromChars) {
   EXPECT_GT(padded_hits, short_hits);
 }
 
+std::string Summary(const std::function<Dataset()>& read);  // (below)
+
 // ---- AddPlainRow against AddRow ----
 
 struct Outcome {
@@ -229,6 +231,44 @@ TEST(PlainRow, AddPlainRowGivesTheStepsWarningsAndErrorsOfAddRow) {
   EXPECT_GT(plain_rows, 12000u);  // the fast path ran (of 36000 rows; AddRow takes the others)
   EXPECT_GT(errors, 20u);         // and errors were compared
   EXPECT_GT(compared, 60u);       // and whole steps
+}
+
+// The CSV reader's rows through AddPlainRow against the same rows through AddRow: the reference
+// file quotes each data row's first field, which sends the row down the quote-aware split (the
+// same fields) and so past the plain path. Plain CSV and the tool's own output (its step column
+// decides which rows may go straight to the current step).
+TEST(PlainRow, CsvRowsReadAsWithTheirFirstFieldQuoted) {
+  std::mt19937_64 rng(1234);
+  std::size_t compared = 0, errors = 0;
+  for (int file = 0; file < 60; ++file) {
+    const bool own = file % 2 == 1;
+    std::string plain = own ? "step,time_s,angle_rad,angular_velocity_rad_s,torque_Nm,normal_force_N\n"
+                            : "Time (s),Angle (rad),Velocity (rad/s),Torque (mN.m),Normal force (N),Gap (mm)\n";
+    std::string quoted = plain;
+    int step = 1;
+    for (int r = 0; r < 200; ++r) {
+      if (own && rng() % 50 == 0) step += 1 + static_cast<int>(rng() % 9);  // (10 after 1: not its prefix)
+      std::string row = RandomRow(rng, own ? 5 : 6, file % 3 != 0);
+      for (auto& c : row) c = c == '\t' ? ',' : c;
+      if (row.find_first_not_of(", ") == std::string::npos) row = "1" + row;  // (a blank row is skipped either way)
+      if (own) row = std::to_string(step) + "," + row;
+      const std::size_t comma = row.find(',');
+      plain += row + "\n";
+      quoted += "\"" + row.substr(0, comma) + "\"" + row.substr(comma) + "\n";
+    }
+    ReadOptions opt;
+    opt.metadata_only = file % 4 == 2;
+    opt.delimiter = ',';
+    opt.decimal = '.';
+    const std::string a = Summary([&] { return ReadBuffer(plain, "t.csv", opt); });
+    const std::string b = Summary([&] { return ReadBuffer(quoted, "t.csv", opt); });
+    ASSERT_EQ(a, b) << "file " << file;
+    errors += a.rfind("error: ", 0) == 0;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 60u);
+  EXPECT_GT(errors, 3u);
+  EXPECT_LT(errors, 40u);
 }
 
 // ---- LineSource's window ----

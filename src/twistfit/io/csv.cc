@@ -212,8 +212,19 @@ void ReadCsv(ReadContext& ctx) {
     std::vector<std::string_view> v(first_data->begin(), first_data->end());
     add(v, first_data_line);
   }
+  // The common row goes straight to the builder (AddPlainRow) when it belongs to the current
+  // step: any row of a plain CSV, a row of the tool's own output that starts with the current
+  // step's number and the delimiter (others, and every row it hands back, take `add`).
+  auto same_step = [&](std::string_view line) {
+    return !own || (line.size() > current.size() && line[current.size()] == ctx.delimiter &&
+                    line.compare(0, current.size(), current) == 0);
+  };
   while (rows.Next()) {
     if (rows.blank()) continue;
+    if (b && rows.plain() && ctx.src.padded() && same_step(rows.line()) && b->AddPlainRow(rows.line(), ctx.delimiter)) {
+      ++data_rows;
+      continue;
+    }
     add(rows.fields(), rows.line_number());
   }
   if (!data_rows) ctx.Fail(units_line + 1, 0, "expected data rows after the header, found the end of the file");
