@@ -75,7 +75,10 @@ __attribute__((target("avx2"))) void GramAvx2(const double* const* c, const doub
 template <int M>
 void Gram(const double* const* c, const double* s, std::size_t n, double* cs, double* cc, bool portable_only) {
 #ifdef TWISTFIT_GRAM_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2");  // once per process (thread-safe static)
+  static const bool avx2 = [] {  // once per process (thread-safe static)
+    __builtin_cpu_init();  // (harmless after libgcc's own initialiser; needed before it)
+    return __builtin_cpu_supports("avx2");
+  }();
   if (avx2 && !portable_only) return GramAvx2<M>(c, s, n, cs, cc);
 #else
   (void)portable_only;
