@@ -6,3 +6,5 @@ endforeach()
 # The residuals and Jacobian of the torsion problem against the model point by point (in the
 # torsion fit's executable: one link less).
 target_sources(test_torsion_fit PRIVATE test_torsion_problem.cc)
+# CheckLoad's percentiles against a sort (in the derived quantities' executable: one link less).
+target_sources(test_derived PRIVATE test_check_load.cc)

@@ -60,24 +60,36 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   if (window && window->by_time && t.time_s.size() != n)
     throw UsageError(t.source + ": --window on time, but the test has no time channel (give a twist range, e.g. --window 0rad:0.3rad)");
   std::size_t finite = 0;
-  // Room for every row at once: growing by push_back copied each channel ~log2(n) times and
-  // faulted in twice its final size in a fresh process (issue 14, the 100k-point fit).
-  for (auto* v : {&s.beta, &s.torque, &s.omega, &s.P}) v->reserve(n);
-  s.row.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]) &&
-          (t.omega_rad_s.empty() || std::isfinite(t.omega_rad_s[i]))))
-      continue;
-    ++finite;
-    if (window) {
-      const double v = window->by_time ? t.time_s[i] : t.beta_rad[i];
-      if (!(v >= window->lo && v <= window->hi)) continue;
+  // Room for every row at once (growing by push_back copied each channel ~log2(n) times and
+  // faulted in twice its final size in a fresh process: issue 14, the 100k-point fit), written
+  // through plain pointers (five push_backs a point reloaded and stored each vector's end, 28 %
+  // of BuildSeries's instructions), then cut to the rows kept.
+  for (auto* v : {&s.beta, &s.torque, &s.omega, &s.P}) v->resize(n);
+  s.row.resize(n);
+  {
+    std::size_t* const row = s.row.data();
+    double *const beta = s.beta.data(), *const torque = s.torque.data(), *const omega = s.omega.data(),
+                  *const P = s.P.data();
+    const bool has_omega = !t.omega_rad_s.empty();
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(std::isfinite(t.beta_rad[i]) && std::isfinite(t.torque_Nm[i]) && std::isfinite(t.P_N[i]) &&
+            (!has_omega || std::isfinite(t.omega_rad_s[i]))))
+        continue;
+      ++finite;
+      if (window) {
+        const double v = window->by_time ? t.time_s[i] : t.beta_rad[i];
+        if (!(v >= window->lo && v <= window->hi)) continue;
+      }
+      row[m] = i;
+      beta[m] = t.beta_rad[i];
+      torque[m] = t.torque_Nm[i];
+      omega[m] = has_omega ? t.omega_rad_s[i] : 0.0;
+      P[m] = t.P_N[i];
+      ++m;
     }
-    s.row.push_back(i);
-    s.beta.push_back(t.beta_rad[i]);
-    s.torque.push_back(t.torque_Nm[i]);
-    s.omega.push_back(t.omega_rad_s.empty() ? 0.0 : t.omega_rad_s[i]);
-    s.P.push_back(t.P_N[i]);
+    for (auto* v : {&s.beta, &s.torque, &s.omega, &s.P}) v->resize(m);
+    s.row.resize(m);
   }
   if (finite < 5)
     throw UsageError(t.source + ": " + std::to_string(finite) + " points with twist, torque and normal force; at least 5 are needed");
@@ -105,15 +117,15 @@ TestSeries BuildSeries(const TorsionTest& t, BranchMode mode, const std::optiona
   for (const std::size_t k : turns) s.turns.push_back({k, s.beta[k], false, s.torque[k]});
   if (s.starts_at_turn) s.turns.insert(s.turns.begin(), {0, s.beta0, true, s.torque[0]});
   const int shift = s.starts_at_turn ? 1 : 0;
-  s.origin.reserve(used);
-  for (auto* v : {&s.fac, &s.dbeta, &s.inv_P}) v->reserve(used);
+  s.origin.resize(used);
+  for (auto* v : {&s.fac, &s.dbeta, &s.inv_P}) v->resize(used);
   for (std::size_t i = 0; i < used; ++i) {
-    int o = origin[i] < 0 ? (s.starts_at_turn ? 0 : -1) : origin[i] + shift;
-    s.origin.push_back(o);
-    s.fac.push_back(o < 0 ? 1.0 : 2.0);
-    s.dbeta.push_back(s.beta[i] - (o < 0 ? s.beta0 : s.turns[static_cast<std::size_t>(o)].beta));
-    s.inv_P.push_back(1 / s.P[i]);
+    const int o = origin[i] < 0 ? (s.starts_at_turn ? 0 : -1) : origin[i] + shift;
+    s.origin[i] = o;
+    s.fac[i] = o < 0 ? 1.0 : 2.0;
+    s.dbeta[i] = s.beta[i] - (o < 0 ? s.beta0 : s.turns[static_cast<std::size_t>(o)].beta);
   }
+  for (std::size_t i = 0; i < used; ++i) s.inv_P[i] = 1 / s.P[i];  // its own loop: it vectorises
   // Branches for the report: the runs between turning points.
   std::size_t first = 0;
   for (std::size_t j = 0; j <= turns.size(); ++j) {

@@ -73,16 +73,23 @@ TorsionTest CleanTest(const TorsionTest& in, DataCheck& out) {
 void CheckLoad(const TorsionTest& t, const std::vector<std::size_t>& rows, DataCheck& out) {
   auto stats = [&](const std::vector<double>& P) {
     std::vector<double> v;
+    v.reserve(rows.size());
     for (const std::size_t i : rows)
       if (i < P.size() && std::isfinite(P[i])) v.push_back(std::fabs(P[i]));
     struct S {
       double med, lo, hi;
     } s{0, 0, 0};
     if (v.empty()) return s;
-    // 5th and 95th percentiles: the channel's own noise must not read as a drift.
-    std::sort(v.begin(), v.end());
-    const std::size_t k = v.size() / 20;
-    s.lo = v[k], s.hi = v[v.size() - 1 - k], s.med = v[v.size() / 2];
+    // 5th and 95th percentiles: the channel's own noise must not read as a drift. Three order
+    // statistics of the sorted values, selected rather than sorted (a sort was 55 % of the check):
+    // the median first, then each percentile inside the side of it that holds it.
+    const auto at = [&](std::size_t j) { return v.begin() + static_cast<std::ptrdiff_t>(j); };
+    const std::size_t k = v.size() / 20, m = v.size() / 2, h = v.size() - 1 - k;
+    std::nth_element(v.begin(), at(m), v.end());
+    s.med = v[m];
+    if (k < m) std::nth_element(v.begin(), at(k), at(m));
+    if (h > m) std::nth_element(at(m + 1), at(h), v.end());
+    s.lo = v[k], s.hi = v[h];
     return s;
   };
   if (t.P_source == "option" && !t.P_channel_N.empty()) {

@@ -411,8 +411,13 @@ MatrixXd AugmentedJacobian(const Core& core, const MatrixXd& J, const std::vecto
   int extra = 0;
   for (int j : core.priors)
     if (std::find(cols.begin(), cols.end(), j) != cols.end()) ++extra;
-  MatrixXd A = MatrixXd::Zero(core.n + extra, m);
-  for (int k = 0; k < m; ++k) A.col(k).head(core.n) = J.col(cols[k]);
+  // Every entry written once: the data rows copied, only the prior rows zeroed first (zeroing
+  // the whole n x m block before the copy was a tenth of a polish step's linear algebra).
+  MatrixXd A(core.n + extra, m);
+  for (int k = 0; k < m; ++k) {
+    A.col(k).head(core.n) = J.col(cols[k]);
+    A.col(k).tail(extra).setZero();
+  }
   int row = core.n;
   for (int j : core.priors) {
     auto it = std::find(cols.begin(), cols.end(), j);

@@ -1,0 +1,111 @@
+// Protects analysis/checks.cc's CheckLoad: the 5th percentile, median and 95th percentile of
+// |P| over the fitted rows (the order statistics v[n/20], v[n/2], v[n-1-n/20] of the sorted
+// values, as checks.h defines them) that its warnings print. Expected values come from a full
+// std::sort written here, the definition; CheckLoad selects them with nth_element (issue 14).
+// The values are distinct integers 1000 + 7k, so a statistic one rank off prints differently
+// at 4 digits; every size from 1 to 60 and 1000 (every branch of the three selections), rows
+// that skip points, non-finite values that are left out and negative values (|P|) are covered.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "twistfit/analysis/checks.h"
+#include "twistfit/common/format.h"
+
+namespace twistfit::analysis {
+namespace {
+
+struct Case {
+  TorsionTest t;
+  std::vector<std::size_t> rows;
+  std::vector<double> fitted;  // |P| of the finite fitted rows
+};
+
+// n fitted rows of a 2n-row test (every other row fitted), shuffled values, some negative;
+// the unfitted rows hold values outside the range and a NaN.
+Case MakeCase(std::size_t n, std::mt19937& rng) {
+  Case c;
+  c.t.source = "load.csv";
+  std::vector<double> v(n);
+  for (std::size_t k = 0; k < n; ++k) v[k] = 1000.0 + 7.0 * static_cast<double>(k);
+  std::shuffle(v.begin(), v.end(), rng);
+  c.t.P_N.assign(2 * n + 1, 1e9);
+  c.t.P_N[1] = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < n; ++k) {
+    c.t.P_N[2 * k] = (k % 3 == 0 ? -1.0 : 1.0) * v[k];
+    c.rows.push_back(2 * k);
+  }
+  c.rows.push_back(1);  // a fitted row with a missing P: left out
+  c.fitted = v;
+  return c;
+}
+
+struct Stats {
+  double lo, med, hi;
+};
+Stats Sorted(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size() / 20;
+  return {v[k], v[v.size() / 2], v[v.size() - 1 - k]};
+}
+
+std::string Joined(const DataCheck& d) {
+  std::string s;
+  for (const auto& w : d.warnings) s += w + "\n";
+  return s;
+}
+
+TEST(CheckLoad, SpreadIsTheSortedPercentiles) {
+  std::mt19937 rng(14);
+  std::vector<std::size_t> sizes;
+  for (std::size_t n = 1; n <= 60; ++n) sizes.push_back(n);
+  sizes.push_back(1000);
+  for (const std::size_t n : sizes) {
+    Case c = MakeCase(n, rng);
+    const Stats s = Sorted(c.fitted);
+    DataCheck d;
+    CheckLoad(c.t, c.rows, d);
+    const std::string want = "(" + FormatSignificant(s.lo, 4) + " to " + FormatSignificant(s.hi, 4) + " N)";
+    if (s.hi - s.lo > 0.05 * s.med) {
+      ASSERT_EQ(d.warnings.size(), 1u) << "n = " << n;
+      EXPECT_NE(d.warnings[0].find(want), std::string::npos) << "n = " << n << ": " << Joined(d) << " wants " << want;
+    } else {
+      EXPECT_TRUE(d.warnings.empty()) << "n = " << n << ": " << Joined(d);
+    }
+  }
+}
+
+TEST(CheckLoad, ChannelMedianAndSpreadAgainstTheOption) {
+  std::mt19937 rng(1414);
+  for (const std::size_t n : {1, 2, 3, 20, 21, 39, 40, 41, 1000}) {
+    Case c = MakeCase(static_cast<std::size_t>(n), rng);
+    const Stats s = Sorted(c.fitted);
+    c.t.P_source = "option";
+    c.t.P_channel_N = c.t.P_N;
+    // --P far from the channel's median: the message prints that median.
+    c.t.P_N.assign(c.t.P_channel_N.size(), 2 * s.med);
+    DataCheck d;
+    CheckLoad(c.t, c.rows, d);
+    ASSERT_EQ(d.warnings.size(), 1u) << "n = " << n;
+    EXPECT_TRUE(d.untrusted);
+    const std::string want_med = "(median " + FormatSignificant(s.med, 4) + " N)";
+    EXPECT_NE(d.warnings[0].find(want_med), std::string::npos) << "n = " << n << ": " << Joined(d);
+    // --P at the channel's median: the channel's spread instead (when there is one).
+    c.t.P_N.assign(c.t.P_channel_N.size(), s.med);
+    DataCheck e;
+    CheckLoad(c.t, c.rows, e);
+    if (s.hi - s.lo > 0.05 * s.med) {
+      ASSERT_EQ(e.warnings.size(), 1u) << "n = " << n;
+      const std::string want = "(" + FormatSignificant(s.lo, 4) + " to " + FormatSignificant(s.hi, 4) + " N)";
+      EXPECT_NE(e.warnings[0].find(want), std::string::npos) << "n = " << n << ": " << Joined(e);
+    } else {
+      EXPECT_TRUE(e.warnings.empty()) << "n = " << n << ": " << Joined(e);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace twistfit::analysis
