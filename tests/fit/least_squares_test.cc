@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <thread>
@@ -483,6 +484,44 @@ TEST(Fit, EvaluationFailureAtStartIsReported) {
   const FitResult r = Fit(pb);
   EXPECT_EQ(r.status, FitStatus::kEvaluationFailed);
   EXPECT_NE(r.message.find("a = 0.5, b = 0.5"), std::string::npos) << r.message;
+}
+
+// Protects EvalData's finiteness check (fit/solve.cc, one branch-free pass over r and J): a
+// NaN, +inf or -inf anywhere in the residuals or the Jacobian at the start, the first entry,
+// the last, or one in the vector loop's tail, is an evaluation failure; the largest finite
+// value and a denormal are not.
+TEST(Fit, AnyNonFiniteResidualOrJacobianEntryAtTheStartIsAFailure) {
+  const Data d = LineData(37, 0, 1, 0.1, 15);  // 37 rows: 74 Jacobian entries, odd tails
+  const std::size_t n = d.x.size();
+  const double bad_values[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                               -std::numeric_limits<double>::infinity()};
+  for (const bool in_jacobian : {false, true}) {
+    const std::size_t size = in_jacobian ? 2 * n : n;
+    for (const std::size_t at : {std::size_t{0}, std::size_t{1}, size / 2, size - 3, size - 2, size - 1}) {
+      for (const double bad : bad_values) {
+        Problem pb = Line(d.x, d.y);
+        pb.model.eval = [inner = pb.model.eval, in_jacobian, at, bad](const double* t, double* r, double* J) {
+          if (!inner(t, r, J)) return false;
+          if (!in_jacobian) r[at] = bad;
+          if (in_jacobian && J != nullptr) J[at] = bad;
+          return true;
+        };
+        const FitResult res = Fit(pb);
+        EXPECT_EQ(res.status, FitStatus::kEvaluationFailed)
+            << (in_jacobian ? "J" : "r") << "[" << at << "] = " << bad << ": " << res.message;
+      }
+    }
+  }
+  for (const double fine : {std::numeric_limits<double>::max(), -std::numeric_limits<double>::denorm_min()}) {
+    Problem pb = Line(d.x, d.y);
+    pb.model.eval = [inner = pb.model.eval, fine, first = true](const double* t, double* r, double* J) mutable {
+      if (!inner(t, r, J)) return false;
+      if (first && J != nullptr) J[2 * 37 - 1] = fine;  // the start's Jacobian only
+      first = false;
+      return true;
+    };
+    EXPECT_NE(Fit(pb).status, FitStatus::kEvaluationFailed) << fine;
+  }
 }
 
 TEST(Fit, LogTransformGivesTheSameAnswer) {

@@ -6,7 +6,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "twistfit/fit/engine.h"
@@ -357,6 +359,19 @@ SolveOutcome SolveOnce(const Core& core, const std::vector<int>& active,
   return out;
 }
 
+namespace {
+// std::isfinite of every v[i]: no exponent field all ones (an infinity or a NaN). The exponent
+// field plus one unit carries into the sign bit exactly when it is all ones; OR-ing those sums
+// is one pass without branches or 64-bit compares, which GCC vectorises with SSE2 (an exit at
+// the first bad value kept the loops over the residuals and the Jacobian scalar).
+bool AllFinite(const double* v, std::size_t n) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL, kUnit = 0x0010000000000000ULL;
+  std::uint64_t carry = 0;
+  for (std::size_t i = 0; i < n; ++i) carry |= (std::bit_cast<std::uint64_t>(v[i]) & kExponent) + kUnit;
+  return (carry >> 63) == 0;
+}
+}  // namespace
+
 // Data residuals (and optionally the full n x p Jacobian) at theta.
 bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<double>& r,
               MatrixXd* J) {
@@ -364,9 +379,8 @@ bool EvalData(const Core& core, const std::vector<double>& theta, std::vector<do
   if (J != nullptr) J->setZero(core.n, core.p);
   if (!core.pb.model.eval(theta.data(), r.data(), J != nullptr ? J->data() : nullptr))
     return false;
-  for (double v : r)
-    if (!std::isfinite(v)) return false;
-  if (J != nullptr && !J->allFinite()) return false;
+  if (!AllFinite(r.data(), r.size())) return false;
+  if (J != nullptr && !AllFinite(J->data(), static_cast<std::size_t>(J->size()))) return false;
   return true;
 }
 
