@@ -1,7 +1,9 @@
 // Protects common/heap.h, the heap policy of twistfit's main: after KeepFreedMemory() a large
 // free stays in the process (the next fit does not fault its working set back in page by page),
 // and the heap's reserve is advised for transparent huge pages (a 100k-point fit in a fresh
-// process: ~5700 page faults without, ~500 with). glibc only, and not under a sanitizer (its
+// process: ~5700 page faults without, ~500 with), and what is allocated after it comes from the
+// advised part, not from the heap's first pages, which stay 4 KiB pages (the pad of heap.cc:
+// 440 -> 160 page faults in that fit). glibc only, and not under a sanitizer (its
 // allocator replaces glibc's heap); skipped where the kernel has no transparent huge pages.
 #include <gtest/gtest.h>
 
@@ -45,6 +47,23 @@ std::uint64_t AdvisedHeapBytes() {
   }
   return total;
 }
+
+// True if the [heap] mapping holding address p carries "hg" (MADV_HUGEPAGE), from /proc/self/smaps.
+bool AdvisedHeapHolds(const void* p) {
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  std::ifstream in("/proc/self/smaps");
+  std::string line;
+  bool holds = false;
+  while (std::getline(in, line)) {
+    if (line.find(" [heap]") != std::string::npos) {
+      const auto dash = line.find('-'), space = line.find(' ');
+      holds = std::stoull(line.substr(0, dash), nullptr, 16) <= a && a < std::stoull(line.substr(dash + 1, space - dash - 1), nullptr, 16);
+    } else if (line.rfind("VmFlags:", 0) == 0) {
+      if (holds) return (line + " ").find(" hg ") != std::string::npos;
+    }
+  }
+  return false;
+}
 #endif
 
 TEST(Heap, KeepsFreedMemoryAndAdvisesHugePages) {
@@ -61,6 +80,12 @@ TEST(Heap, KeepsFreedMemoryAndAdvisesHugePages) {
   EXPECT_EQ(reinterpret_cast<std::uintptr_t>(sbrk(0)), top) << "the free was trimmed: the heap policy is not in force";
   if (!KernelHasHugePages()) GTEST_SKIP() << "no transparent huge pages in this kernel";
   EXPECT_GE(AdvisedHeapBytes(), std::uint64_t{32} << 20) << "the heap's reserve is not advised for huge pages";
+  // The next large block (a fit's channels or Jacobian) starts in the advised part: without the
+  // pad it came from the old top of the heap, below the advised range, in 4 KiB pages.
+  void* q = std::malloc(std::size_t{4} << 20);
+  asm volatile("" : : "r"(q) : "memory");
+  EXPECT_TRUE(AdvisedHeapHolds(q)) << "a block allocated after KeepFreedMemory is not in the huge-page part of the heap";
+  std::free(q);
 #endif
 }
 

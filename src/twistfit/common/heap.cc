@@ -17,22 +17,44 @@ namespace {
 constexpr std::size_t kTopPad = std::size_t{64} << 20;     // the heap grows by this beyond a request
 constexpr std::size_t kMmapThreshold = std::size_t{32} << 20;  // the largest glibc allows
 
-// Grow the heap once, by a request 1 MiB larger than its free top plus M_TOP_PAD, without touching
-// the new pages (malloc writes only the new top's header, 1 MiB in), and advise huge pages
-// for the 2 MiB-aligned part of what was added. The request is freed at once and stays in the
-// heap (M_TRIM_THRESHOLD above M_TOP_PAD). Where nothing grew (another allocator, as under
-// ASan, or a top already large enough) nothing is advised.
+constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+
+// The heap's first bytes are in 4 KiB pages whatever is advised: the 2 MiB page holding the
+// heap's start reaches below it (where the break starts is random, ASLR), and the top header
+// malloc writes when the heap grows touches one more. Allocations made after main starts (a
+// fit's channels, copies and Jacobians) land there first: in a 100k-point fit in a fresh
+// process 450-500 of its ~600 page faults were 4 KiB faults in the heap's first two 2 MiB
+// pages. The pad is held for the life of the process (a static, so leak checkers see it
+// reachable): it spans the free top up to the first whole 2 MiB page, so everything allocated
+// later comes from 2 MiB pages. It costs address space only: malloc writes its header and the
+// new top's, a few bytes below the boundary; the pages under it are never touched.
+void* heap_pad = nullptr;
+
+// Grow the heap once, by the pad (up to the 2 MiB boundary B above the break) plus M_TOP_PAD,
+// and advise huge pages for [B, new break). glibc's malloc carves a request larger than its free
+// top from the start of the top, after growing the break (main arena, contiguous sbrk): the pad
+// chunk is [top start, B - 32), the new top's header at B - 32. If the pad did not land there
+// (another allocator, as under ASan, or a free chunk reused) it is freed again and the region
+// from 1 MiB past the old break on is advised, as before.
 void AdviseHugeHeap() {
-  const std::size_t top = mallinfo2().keepcost;  // the free top of the heap
+  const std::size_t top = mallinfo2().keepcost;  // the free top of the heap, ending at the break
   if (top > kMmapThreshold / 2) return;
   const auto before = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  void* p = std::malloc(top + (std::size_t{1} << 20));  // below M_MMAP_THRESHOLD: from the heap
-  asm volatile("" : : "r"(p) : "memory");        // (else the compiler may drop the pair)
+  if (before == static_cast<std::uintptr_t>(-1) || top > before) return;
+  const std::uintptr_t top_start = before - top;
+  const std::uintptr_t boundary = (before + 4096 + kHugePage - 1) & ~(kHugePage - 1);
+  const std::size_t chunk = boundary - 32 - top_start;  // 16-aligned: both ends are
+  void* p = std::malloc(chunk - 8);                       // chunk = the request + its 8-byte size field
+  asm volatile("" : : "r"(p) : "memory");                 // (else the compiler may drop the pair)
   const auto after = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  std::free(p);
-  if (before == static_cast<std::uintptr_t>(-1) || after <= before) return;
-  // The first MiB and the header of the top behind it are touched (4 KiB pages): skip them.
-  const std::uintptr_t lo = before + (std::size_t{1} << 20) + 2 * 4096;
+  std::uintptr_t lo = boundary;
+  if (reinterpret_cast<std::uintptr_t>(p) == top_start + 16 && after > boundary) {
+    heap_pad = p;
+  } else {
+    std::free(p);
+    // The first MiB and the header of the top behind it are touched (4 KiB pages): skip them.
+    lo = before + (std::size_t{1} << 20) + 2 * 4096;
+  }
   if (after > lo) AdviseHugePages(reinterpret_cast<void*>(lo), after - lo);
 }
 
