@@ -4,7 +4,10 @@
 // the top of the heap back to the kernel after every large free (M_TRIM_THRESHOLD 128 MiB,
 // M_TOP_PAD 64 MiB, M_MMAP_THRESHOLD 32 MiB, the largest glibc allows), and advises the 64 MiB it
 // reserves at once for transparent huge pages (madvise MADV_HUGEPAGE; nothing is touched, so a
-// small command pays one brk and one madvise). A 100k-point fit's ~25 MB working set in a fresh
+// small command pays one brk and one madvise). It holds a pad from the heap's free top up to the
+// first whole 2 MiB page for the life of the process (address space, never touched), so what is
+// allocated after the call comes from the advised part, not from the heap's first 4 KiB pages
+// (a 100k-point fit in a fresh process: 438 -> 163 page faults, ~5 ms less CPU). A 100k-point fit's ~25 MB working set in a fresh
 // process then costs ~500 page faults instead of ~5700: 2 MiB faults instead of 4 KiB ones, on a
 // VM where one fault costs ~10 us (the fit ran in 55-60 instead of 120-130 ms CPU, 2 loaded
 // cores; peak RSS 35 instead of 29 MB: the heap grows in 2 MiB pages). A fit allocates and frees
