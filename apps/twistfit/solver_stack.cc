@@ -1,6 +1,7 @@
 // The solver stack's deferred initialisers (solver_stack.h, cmake/solver_stack_init.ld).
 #include "solver_stack.h"
 
+#include <cstdint>
 #include <cstdlib>
 #include <mutex>
 
@@ -15,6 +16,11 @@ extern const SolverInitFn __twistfit_solver_init_end[] __attribute__((weak, visi
 extern const SolverFiniFn __twistfit_solver_fini_start[] __attribute__((weak, visibility("hidden")));
 extern const SolverFiniFn __twistfit_solver_fini_end[] __attribute__((weak, visibility("hidden")));
 void OPENSSL_cpuid_setup() __attribute__((weak));  // libcrypto, where linked (batch: sha256.cc)
+}
+// glog's minimum log level, as <glog/logging.h> declares it (gflags' DECLARE_int32; not included
+// here, see solver_stack.h's note on start-up).
+namespace fLI {
+extern std::int32_t FLAGS_minloglevel;
 }
 
 namespace twistfit::cli {
@@ -35,13 +41,24 @@ void SolverStackFini() {
   for (const SolverFiniFn* f = __twistfit_solver_fini_end; f != begin;) (*--f)();
 }
 
-void SolverStackInit() {
+void RunDeferredInitialisers() {
   const SolverInitFn *const init = __twistfit_solver_init_start, *const init_end = __twistfit_solver_init_end;
   const SolverFiniFn *const fini = __twistfit_solver_fini_start, *const fini_end = __twistfit_solver_fini_end;
   if (!init) return;  // no linker script: the C runtime ran them
   if (fini != fini_end) std::atexit(SolverStackFini);
   if (OPENSSL_cpuid_setup) OPENSSL_cpuid_setup();  // it ran from .init, before the .init_array entries
   for (const SolverInitFn* f = init; f != init_end; ++f) (*f)(solver_argc, solver_argv, solver_envp);
+}
+
+void SolverStackInit() {
+  RunDeferredInitialisers();
+  // Ceres logs some terminations with LOG(ERROR) whatever Solver::Options::logging_type says
+  // (trust_region_minimizer.cc: "Terminating: Residual and Jacobian evaluation failed", when the
+  // model refuses a trial point, which the fit handles), and glog then writes a timestamped line
+  // and "Logging before InitGoogleLogging()" to the user's stderr: noise a person cannot act on,
+  // and stderr differing from run to run. The fit reports what matters itself (status, reason).
+  // Only FATAL (an abort) is still printed. After the initialisers: glog's flag is one of them.
+  fLI::FLAGS_minloglevel = 3;  // google::GLOG_FATAL
 }
 
 std::once_flag solver_stack_started;

@@ -11,6 +11,10 @@
 // Also the fully static executable's exceptions (apps/twistfit/no_frame_registry.cc): it has the
 // .eh_frame_hdr table (PT_GNU_EH_FRAME) that the unwinder uses instead of libgcc's frame
 // registry, and an exception still ends in its message (CLI11's --help, an unreadable file).
+// Also that Ceres' own glog lines stay off the user's stderr (solver_stack.cc sets glog's
+// minimum level once the initialisers ran): a shared sample whose fit makes Ceres log
+// "Terminating: Residual and Jacobian evaluation failed" at ERROR shows the tool's own
+// messages only (fails without that setting, in both builds).
 #include <elf.h>
 #include <gtest/gtest.h>
 
@@ -19,6 +23,7 @@
 
 #include "fit_examples.h"
 #include "run.h"
+#include "shared_data.h"
 
 namespace twistfit {
 namespace {
@@ -48,6 +53,17 @@ TEST(SolverStackCli, OnlyTheCommandsThatSolveRunItsInitialisers) {
   const auto help = RunWithGompDisplay("help fit");
   EXPECT_EQ(help.exit_code, 0) << help.err;
   EXPECT_NE(help.err.find(kGompSays), std::string::npos) << "help fit did not run libgomp's initialiser: " << help.err;
+}
+
+TEST(SolverStackCli, CeresWritesNoLogLinesOfItsOwnToStderr) {
+  const std::string sample = std::string(TWISTFIT_SHARED_DIR) + "/samples/trios_txt_arg2_multistep.txt";
+  TWISTFIT_REQUIRE_SHARED(sample, "vendor sample");
+  const auto fit = RunTwistfit("fit '" + sample + "' --a 5mm");
+  EXPECT_EQ(fit.exit_code, 1) << fit.err;  // (not ok: the sample is no torsion ramp; a status says why)
+  EXPECT_NE(fit.err.find("warning:"), std::string::npos) << fit.err;  // the tool's own messages still come
+  EXPECT_EQ(fit.err.find("InitGoogleLogging"), std::string::npos) << fit.err;
+  EXPECT_EQ(fit.err.find("trust_region_minimizer"), std::string::npos) << fit.err;
+  EXPECT_EQ(fit.err.find("Terminating:"), std::string::npos) << fit.err;
 }
 
 TEST(SolverStackCli, TheStaticExecutableFindsExceptionsThroughItsEhFrameHdr) {
