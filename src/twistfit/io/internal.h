@@ -82,12 +82,13 @@ class StepBuilder {
   // ScanDecimal reads ('.' decimal), in at most kPlainRowBytes. Adds the row as AddRow(fields of
   // line) would, with the same bits, and returns true; anything else returns false having
   // changed nothing, and the caller hands the split row to AddRow, which decides it with every
-  // message and rule. Not for the first row (AddRow reserves the channels from its length).
+  // message and rule. Not for the first two rows (AddRow reserves the channels from the
+  // second's length).
   bool AddPlainRow(std::string_view line, char delim);
   static constexpr std::size_t kPlainRowBytes = 512;
   Step Finish();
   // The step's data span about this many bytes: channel vectors are reserved once from the
-  // first row's length instead of growing by doubling (page faults dominate otherwise).
+  // second row's length instead of growing by doubling (page faults dominate otherwise).
   void set_size_hint(std::size_t bytes) { size_hint_ = bytes; }
   std::size_t field_count() const { return nfields_; }
   std::size_t rows() const { return step_.rows; }

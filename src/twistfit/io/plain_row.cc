@@ -59,7 +59,8 @@ std::size_t FieldEndsSse2(const char* buf, std::size_t n, char delim, std::uint1
 
 bool StepBuilder::AddPlainRow(std::string_view line, char delim) {
   const std::size_t n = line.size();
-  if (n > kPlainRowBytes || step_.rows == 0 || nused_ == 0 || ctx_.decimal == ',') return false;
+  // (not the first two rows: AddRow reserves the channels from the second's length, columns.cc)
+  if (n > kPlainRowBytes || step_.rows < 2 || nused_ == 0 || ctx_.decimal == ',') return false;
   if (static_cast<unsigned>(delim - '0') < 10) return false;  // (a cell must end at a non-digit)
   const char* const buf = line.data();
   // bounds[0] = -1 (as uint16), then the delimiters, then n: field f is (bounds[f], bounds[f + 1]).
