@@ -206,7 +206,6 @@ std::size_t LineSource::FindEnd(std::size_t from, std::size_t limit) {
 bool LineSource::Next(std::string_view* line) {
   if (pos_ >= text_.size()) return false;
   const std::size_t n = text_.size();
-  if (NextCommon(line)) return true;
   // Looked for one byte past the longest allowed line: not found there means a line too long
   // (or the last line of the text, without a terminator).
   const std::size_t limit = std::min(n, pos_ + kMaxLineBytes + 1);
