@@ -10,14 +10,15 @@
 #include <sys/mman.h>
 
 namespace twistfit {
+namespace {
+constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;  // x86-64 and arm64 (4 KiB base pages)
+}  // namespace
 
 #if defined(__GLIBC__)
 namespace {
 
 constexpr std::size_t kTopPad = std::size_t{64} << 20;     // the heap grows by this beyond a request
 constexpr std::size_t kMmapThreshold = std::size_t{32} << 20;  // the largest glibc allows
-
-constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
 
 // The heap's first bytes are in 4 KiB pages whatever is advised: the 2 MiB page holding the
 // heap's start reaches below it (where the break starts is random, ASLR), and the top header
@@ -63,9 +64,8 @@ void AdviseHugeHeap() {
 
 void AdviseHugePages(void* p, std::size_t bytes) {
 #ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;  // x86-64 and arm64 (4 KiB base pages)
   const auto a = reinterpret_cast<std::uintptr_t>(p);
-  const std::uintptr_t from = (a + kHuge - 1) & ~(kHuge - 1), to = (a + bytes) & ~(kHuge - 1);
+  const std::uintptr_t from = (a + kHugePage - 1) & ~(kHugePage - 1), to = (a + bytes) & ~(kHugePage - 1);
   if (to > from) ::madvise(reinterpret_cast<void*>(from), to - from, MADV_HUGEPAGE);
 #else
   (void)p, (void)bytes;
