@@ -123,9 +123,12 @@ void BM_Format(benchmark::State& state) {
 }
 // Whole rows (common/format.h FormatCellsTo / FormatDecimalCellsTo), per row (items per second):
 // predict's 7 cells (model-like values, omega the same in every row: copied from the row before)
-// and convert's 5 (reader-like short decimals, the rate the same in every row).
+// and convert's 5 (reader-like short decimals, the rate the same in every row). The argument is
+// FormatCellsTo's copy (format.h FormatCopy: 0 the best the CPU has, 1 portable, 2 AVX-512 lanes).
 template <bool kDecimal>
 void BM_FormatRow(benchmark::State& state) {
+  const auto copy = static_cast<twistfit::FormatCopy>(state.range(0));
+  if (!twistfit::FormatCopyAvailable(copy)) return state.SkipWithError("this CPU lacks the copy");
   const std::vector<double> v = FormatInputs(kDecimal);
   constexpr std::size_t kCells = kDecimal ? 5 : 7;
   std::vector<double> rows;
@@ -134,6 +137,7 @@ void BM_FormatRow(benchmark::State& state) {
   const std::size_t n = rows.size() / kCells;
   char buf[8 * (twistfit::kFormatDoubleChars + 1)];
   twistfit::RowMemo memo;
+  memo.copy = copy;
   std::size_t bytes = 0;
   for (auto _ : state) {
     for (std::size_t r = 0; r < n; ++r) {
@@ -147,8 +151,8 @@ void BM_FormatRow(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
   benchmark::DoNotOptimize(bytes);
 }
-BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row");
-BENCHMARK(BM_FormatRow<true>)->Name("BM_FormatDecimalCellsTo_convert_row");
+BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row")->ArgName("copy")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_FormatRow<true>)->Name("BM_FormatDecimalCellsTo_convert_row")->Arg(0);
 BENCHMARK(BM_Format<0>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);
 BENCHMARK(BM_Format<2>)->Name("BM_FormatDecimalTo")->Arg(0)->Arg(1);
 BENCHMARK(BM_Format<1>)->Name("BM_StdToChars")->Arg(0)->Arg(1);

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "twistfit/common/format.h"
+#include "twistfit/common/format_lanes.h"
 #include "twistfit/common/format_writer.h"
 
 namespace twistfit {
@@ -126,7 +127,7 @@ std::string PaddedDigits(const std::string& s) {
 // SixteenDigits): every value of every 4-digit group is seen (asserted), which is every input
 // those steps can get. Fails with one reciprocal off by one, a %f/%e threshold moved by one,
 // a power of ten of FormatDecimalTo's table changed or its exponent range widened (all tried).
-TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
+std::vector<double> ShortestCases() {
   std::mt19937_64 rng(20261215);
   std::uniform_real_distribution<double> unit(0, 1);
   std::vector<double> values;
@@ -182,6 +183,11 @@ TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
   values.insert(values.end(), {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1e22, 1e23, 123456789012345680000.0,
                                std::numeric_limits<double>::max(), std::numeric_limits<double>::infinity(),
                                -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()});
+  return values;
+}
+
+TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
+  const std::vector<double> values = ShortestCases();
   std::vector<std::vector<bool>> groups(4, std::vector<bool>(10000, false));  // [group][value] seen
   int checked = 0;
   for (const double v : values) {
@@ -228,7 +234,22 @@ std::string ExpectedRow(const std::vector<double>& row, bool decimal) {
 // `computed` mask of the decimal form. Fails with the memo's length not updated, its initial
 // text changed, 16 bytes copied instead of 32, the bits compared but not stored, or the
 // decimal form's NaN test dropped (tried).
-TEST(FormatCellsTo, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
+// Every copy of FormatCellsTo (format.h FormatCopy); a copy the CPU lacks is skipped, saying so.
+class FormatCopies : public ::testing::TestWithParam<FormatCopy> {
+ protected:
+  void SetUp() override {
+    if (!FormatCopyAvailable(GetParam())) GTEST_SKIP() << "this CPU lacks the copy (AVX-512 F and DQ)";
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Copies, FormatCopies,
+                         ::testing::Values(FormatCopy::kBest, FormatCopy::kPortable, FormatCopy::kLanes512),
+                         [](const auto& info) {
+                           return std::string(info.param == FormatCopy::kBest       ? "best"
+                                              : info.param == FormatCopy::kPortable ? "portable"
+                                                                                    : "lanes512");
+                         });
+
+TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
   std::mt19937_64 rng(20261216);
   const std::vector<double> pool = {0.0, -0.0, 0.2, 0.0008877333333333333, -2.2250738585072014e-308, 1e-300,
                                     3.918091679684419e-29, 20.0367, 0.004750310000000001, 1e22, 123456789012345680000.0,
@@ -237,6 +258,7 @@ TEST(FormatCellsTo, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
   for (const bool decimal : {false, true}) {
     for (unsigned computed = 0; computed < (decimal ? 32u : 1u); computed += decimal ? 7u : 1u) {
       RowMemo memo;
+      memo.copy = GetParam();
       std::vector<double> row(decimal ? 5 : 7, 0.0);  // the first row: all +0 (the memo's first state)
       for (int r = 0; r < 3000; ++r) {
         char buf[8 * (kFormatDoubleChars + 1)];
@@ -248,6 +270,79 @@ TEST(FormatCellsTo, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
           if (rng() % 3 == 0) c = pool[rng() % pool.size()];
       }
     }
+  }
+}
+
+// The lanes take a row of 1 to 8 numbers in one vector and leave what they cannot settle to the
+// scalar code (format_lanes.h): every value of ShortestCases (random bit patterns, so exponents
+// differ from lane to lane; rare cases among common ones; ties and exact interval ends, which the
+// vector leaves) in rows of every length, the last one partial, with a column repeated from the
+// row before now and then (the memo's copy): each row the text std::to_chars gives each value, for
+// each copy. For the lanes' copy, both routes are asserted taken: lanes done by the vector (most)
+// and Regular lanes it left undecided (the margins; fmt's to_decimal is not reached for those).
+// Fails with the tie margin's 10 dropped, the carry of the 128-bit sum dropped, the beta shift
+// off by one, the two blends swapped, a lane's digits taken from its neighbour, the m threshold
+// of `tens` at 10^16 (tried; see the README).
+TEST_P(FormatCopies, RowsOfEveryLengthAreToCharsText) {
+  const std::vector<double> values = ShortestCases();
+  std::mt19937_64 rng(20261217);
+  RowMemo memo;
+  memo.copy = GetParam();
+  std::vector<double> last(8, 0.0);
+  std::size_t rows = 0, lanes_done = 0, lanes_left = 0;
+  for (std::size_t at = 0; at < values.size(); ++rows) {
+    const std::size_t n = std::min<std::size_t>(1 + rows % 8, values.size() - at);
+    std::vector<double> row(values.begin() + static_cast<std::ptrdiff_t>(at), values.begin() + static_cast<std::ptrdiff_t>(at + n));
+    at += n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (rng() % 5 == 0) row[i] = last[i];  // (the memo's bits; +0 in the first rows)
+    char buf[8 * (kFormatDoubleChars + 1)];
+    std::memset(buf, 'x', sizeof buf);
+    char* end = FormatCellsTo(buf, row.data(), n, memo);
+    ASSERT_EQ(std::string(buf, end), ExpectedRow(row, false)) << "row " << rows;
+    std::copy(row.begin(), row.end(), last.begin());
+    if (GetParam() == FormatCopy::kLanes512) {
+      format_lanes::Digits8 d;
+      const unsigned done = format_lanes::LaneDigits(row.data(), n, &d);
+      ASSERT_EQ(done >> n, 0u) << "a lane past the row";
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &row[i], sizeof bits);
+        const std::uint64_t mag = bits & ~(std::uint64_t{1} << 63);
+        const bool regular = mag >= (std::uint64_t{1} << 52) && mag < (std::uint64_t{1076} << 52) &&
+                             (mag & ((std::uint64_t{1} << 52) - 1)) != 0;
+        if (done >> i & 1) {
+          ASSERT_TRUE(regular) << StdToChars(row[i]);
+          ++lanes_done;
+        } else {
+          lanes_left += regular;
+        }
+      }
+    }
+  }
+  if (GetParam() == FormatCopy::kLanes512) {
+    EXPECT_GT(lanes_done, 2000000u);
+    EXPECT_GT(lanes_left, 100u);
+  }
+}
+
+// Rows whose lanes mix common values (17-digit model values, short decimals) with every rare
+// case at every position: all 256 masks of 8 lanes, rare where the bit is set, for each copy.
+TEST_P(FormatCopies, RareAndCommonCasesInEveryLanePattern) {
+  const std::vector<double> common = {0.0008877333333333333, 20.0367, 1.5707963267948966, 3.918091679684419e-29,
+                                      -0.30000000000000004, 123456.7, 0.1, -2.28};
+  const std::vector<double> rare = {0.0, -0.0, 5e-324, -2.2250738585072014e-308, 0.5, 1024.0, 9007199254740992.0,
+                                    1e23, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN(),
+                                    4503599627370496.5, 2.5};
+  for (unsigned mask = 0; mask < 256; ++mask) {
+    RowMemo memo;
+    memo.copy = GetParam();
+    std::vector<double> row(8);
+    for (std::size_t i = 0; i < 8; ++i) row[i] = mask >> i & 1 ? rare[(mask + i) % rare.size()] : common[(mask * 3 + i) % common.size()];
+    char buf[8 * (kFormatDoubleChars + 1)];
+    std::memset(buf, 'x', sizeof buf);
+    char* end = FormatCellsTo(buf, row.data(), 8, memo);
+    ASSERT_EQ(std::string(buf, end), ExpectedRow(row, false)) << "mask " << mask;
   }
 }
 

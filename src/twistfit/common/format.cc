@@ -26,6 +26,7 @@
 #include <fmt/format.h>
 
 #include "twistfit/common/exact_pow10.h"
+#include "twistfit/common/format_lanes.h"
 
 namespace twistfit {
 namespace {
@@ -412,8 +413,36 @@ template <class Format>
 [[gnu::flatten]] char* FormatDecimalTo(char* out, double v) { return Shortest<true>(out, v); }
 [[gnu::flatten]] char* FormatDoubleTo(char* out, double v) { return Shortest<false>(out, v); }
 
+bool FormatCopyAvailable(FormatCopy copy) {
+  return copy != FormatCopy::kLanes512 || format_lanes::LaneDigitsAvailable();
+}
+
+namespace {
+// The lanes' copy of FormatCellsTo: the digits of the row's numbers (all n, repeats included: the
+// lanes cost the same) from one AVX-512 pass, then each cell's layout; a lane the vector could not
+// settle (format_lanes.h) is formatted by the scalar code, out of line.
+char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
+  format_lanes::Digits8 d;
+  const unsigned done = format_lanes::LaneDigits(v, n, &d);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) *out++ = ',';
+    out = Remembered(out, v[i], memo, i, [&d, done, i](char* o, double x) {
+      if (!(done >> i & 1)) [[unlikely]]
+        return FormatDoubleTo(o, x);
+      *o = '-';
+      o += std::signbit(x);
+      return Layout(o, d.digits[i], static_cast<int>(d.m[i]), static_cast<int>(d.q[i]));
+    });
+  }
+  return out;
+}
+}  // namespace
+
 // (one call a row: the register saves once, not once a number)
 [[gnu::flatten]] char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo) {
+  static const bool lanes = format_lanes::LaneDigitsAvailable();  // (cpuid once per process)
+  if (n <= RowMemo::kCells && (memo.copy == FormatCopy::kLanes512 || (memo.copy == FormatCopy::kBest && lanes)))
+    return CellsByLanes(out, v, n, memo);
   for (std::size_t i = 0; i < n; ++i) {
     if (i) *out++ = ',';
     out = Remembered(out, v[i], memo, i, [](char* o, double x) { return Shortest<false>(o, x); });

@@ -40,13 +40,21 @@ char* FormatDoubleTo(char* out, double v);
 char* FormatDecimalTo(char* out, double v);
 std::string FormatDouble(double v);
 
+// Which copy of FormatCellsTo's code writes a table's rows (the same bytes from each):
+// kBest, the fastest the CPU has; kPortable, the scalar code; kLanes512, the row's numbers' digits
+// in the 8 lanes of one AVX-512 register (format_lanes.h; tests force each copy, and skip one the
+// CPU lacks: FormatCopyAvailable).
+enum class FormatCopy : std::uint8_t { kBest, kPortable, kLanes512 };
+bool FormatCopyAvailable(FormatCopy copy);
+
 // Per column: the bits of the last value written and its text (up to 24 characters; 32 bytes are
-// copied). Starts as +0, "0", which both cell functions print for +0.
+// copied). Starts as +0, "0", which both cell functions print for +0. `copy`: FormatCellsTo's copy.
 struct RowMemo {
   static constexpr std::size_t kCells = 8;
   std::uint64_t bits[kCells] = {};
   std::uint32_t len[kCells] = {1, 1, 1, 1, 1, 1, 1, 1};
   char text[kCells][32] = {"0", "0", "0", "0", "0", "0", "0", "0"};
+  FormatCopy copy = FormatCopy::kBest;
 };
 char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo);
 char* FormatDecimalCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo, unsigned computed);

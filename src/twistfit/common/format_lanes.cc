@@ -1,0 +1,151 @@
+#include "twistfit/common/format_lanes.h"
+
+#include <cstring>
+
+#ifndef FMT_HEADER_ONLY  // (fmt::fmt-header-only defines it)
+#define FMT_HEADER_ONLY
+#endif
+#define FMT_USE_FULL_CACHE_DRAGONBOX 1  // (as in format.cc: the same table, the same inline functions)
+#include <fmt/format.h>
+
+#if defined(__x86_64__)
+// (GCC 12's avx512fintrin.h makes its "undefined" vectors by self-initialisation, which
+// -Wuninitialized reports at every masked intrinsic: GCC bug 105593, fixed in GCC 13)
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#define TWISTFIT_FORMAT_LANES 1
+#endif
+
+namespace twistfit::format_lanes {
+#ifdef TWISTFIT_FORMAT_LANES
+#define TWISTFIT_AVX512 __attribute__((target("avx512f,avx512dq")))
+namespace {
+
+namespace dbx = fmt::detail::dragonbox;
+
+// fmt's 128-bit significands of 10^k (k = min_k ... max_k), high word first, as one array that a
+// gather can index (fmt keeps its table inside a function): 10^k = g x 2^(floor(log2 10^k) - 127),
+// |error| < 1 unit of g.
+struct Pow10Table {
+  static constexpr int kMinK = dbx::float_info<double>::min_k, kMaxK = dbx::float_info<double>::max_k;
+  std::uint64_t word[2 * (kMaxK - kMinK + 1)];
+};
+const Pow10Table& Powers() {
+  static const Pow10Table table = [] {
+    Pow10Table t{};
+    for (int k = Pow10Table::kMinK; k <= Pow10Table::kMaxK; ++k) {
+      const auto g = dbx::cache_accessor<double>::get_cached_power(k);
+      t.word[2 * (k - Pow10Table::kMinK)] = g.high();
+      t.word[2 * (k - Pow10Table::kMinK) + 1] = g.low();
+    }
+    return t;
+  }();
+  return table;
+}
+
+
+
+// The high 64 bits of a x b (unsigned, per lane) from four 32 x 32-bit products; *lo: the low 64.
+TWISTFIT_AVX512 inline __m512i MulHigh(__m512i a, __m512i b, __m512i* lo) {
+  const __m512i m32 = _mm512_set1_epi64(0xFFFFFFFF);
+  const __m512i ah = _mm512_srli_epi64(a, 32), bh = _mm512_srli_epi64(b, 32);
+  const __m512i p00 = _mm512_mul_epu32(a, b), p01 = _mm512_mul_epu32(a, bh);
+  const __m512i p10 = _mm512_mul_epu32(ah, b), p11 = _mm512_mul_epu32(ah, bh);
+  const __m512i mid = _mm512_add_epi64(_mm512_add_epi64(_mm512_srli_epi64(p00, 32), _mm512_and_si512(p01, m32)),
+                                       _mm512_and_si512(p10, m32));
+  if (lo) *lo = _mm512_or_si512(_mm512_slli_epi64(mid, 32), _mm512_and_si512(p00, m32));
+  return _mm512_add_epi64(_mm512_add_epi64(p11, _mm512_srli_epi64(p01, 32)),
+                          _mm512_add_epi64(_mm512_srli_epi64(p10, 32), _mm512_srli_epi64(mid, 32)));
+}
+
+}  // namespace
+
+// v = c x 2^e2 (c: 53 bits with the hidden one, e2 = biased - 1075 <= 0), its rounding interval
+// v +- 2^(e2-1) (not a power of two: symmetric). At the scale 10^k, k = floor(e2 log10 2),
+// X = v / 10^k lies in [2^52, 2^53 x 10) and the interval [X - H, X + H] is 1 <= 2H < 10 wide, so
+// it holds at most one multiple of 10: if it does, that is the shortest (Layout drops the zeros);
+// else every integer in it has X's length and the shortest is the integer nearest X. Computed at
+// the scale 10^(k+1) (Y = X / 10: the multiple is 10 floor(Y + H/10), inside when the fraction of
+// Y + H/10 is below 2H/10; the nearest integer is 10 floor(Y) + round(10 frac(Y))), from the
+// 128-bit g of 10^-(k+1): Y's fraction, H/10 and 2H/10 in 4.60 fixed point, each within 2 units of
+// the truth. A decision those values cannot make with a margin of 4 units (10 x that for X's half)
+// leaves the lane to the scalar code. Every step below is that of the scalar form, lane by lane.
+TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out) {
+  constexpr std::uint64_t kOne = std::uint64_t{1} << 60, kMargin = 4, kFracMask = (std::uint64_t{1} << 52) - 1;
+  const __mmask8 live = static_cast<__mmask8>((1u << n) - 1);
+  const __m512i bits = _mm512_maskz_loadu_epi64(live, v);
+  const __m512i mag = _mm512_and_si512(bits, _mm512_set1_epi64(0x7FFFFFFFFFFFFFFF));
+  const __m512i frac = _mm512_and_si512(mag, _mm512_set1_epi64(kFracMask));
+  // Regular: biased exponent 1 ... 1075 and significand bits not all zero (format.cc Regular)
+  const __mmask8 regular =
+      _mm512_mask_cmplt_epu64_mask(_mm512_test_epi64_mask(frac, frac), _mm512_sub_epi64(mag, _mm512_set1_epi64(kFracMask + 1)),
+                                   _mm512_set1_epi64((std::uint64_t{1076} << 52) - (std::uint64_t{1} << 52))) & live;
+  const __m512i c = _mm512_or_si512(frac, _mm512_set1_epi64(kFracMask + 1));
+  const __m512i e2 = _mm512_sub_epi64(_mm512_srli_epi64(mag, 52), _mm512_set1_epi64(1075));
+  // k = floor(e2 log10 2), beta = e2 + floor(log2 10^-(k+1)) (-4 ... 0): fmt's approximations
+  // (floor_log10_pow2, floor_log2_pow10), exact over these exponents; products below 2^31
+  const __m512i k = _mm512_srai_epi64(_mm512_mul_epi32(e2, _mm512_set1_epi64(315653)), 20);
+  const __m512i nk1 = _mm512_sub_epi64(_mm512_set1_epi64(-1), k);  // -(k+1), -1 ... 323
+  const __m512i beta = _mm512_add_epi64(e2, _mm512_srai_epi64(_mm512_mul_epi32(nk1, _mm512_set1_epi64(1741647)), 19));
+  const __m512i index = _mm512_slli_epi64(_mm512_sub_epi64(nk1, _mm512_set1_epi64(Pow10Table::kMinK)), 1);
+  const long long* table = reinterpret_cast<const long long*>(Powers().word);
+  const __m512i zero = _mm512_setzero_si512();
+  const __m512i gh = _mm512_mask_i64gather_epi64(zero, regular, index, table, 8);
+  const __m512i gl = _mm512_mask_i64gather_epi64(zero, regular, index, table + 1, 8);
+  // cs = c 2^(11 + beta) < 2^64; p = cs x g / 2^64 = Y x 2^74: Y's integer part over 10 fraction
+  // bits in the high word, the fraction in 4.60 from both words
+  const __m512i cs = _mm512_sllv_epi64(c, _mm512_add_epi64(beta, _mm512_set1_epi64(11)));
+  __m512i p_lo;
+  __m512i p_hi = MulHigh(cs, gh, &p_lo);
+  const __m512i cross = MulHigh(cs, gl, nullptr);
+  const __m512i sum = _mm512_add_epi64(p_lo, cross);
+  p_hi = _mm512_mask_add_epi64(p_hi, _mm512_cmplt_epu64_mask(sum, p_lo), p_hi, _mm512_set1_epi64(1));  // the carry
+  p_lo = sum;
+  const __m512i int_y = _mm512_srli_epi64(p_hi, 10);
+  const __m512i frac_y = _mm512_or_si512(_mm512_slli_epi64(_mm512_and_si512(p_hi, _mm512_set1_epi64(1023)), 50),
+                                         _mm512_srli_epi64(p_lo, 14));
+  // 2H/10 x 2^60 = g 2^(beta - 127 + 60) = gh >> (3 - beta); H/10 one bit less
+  const __m512i width = _mm512_srlv_epi64(gh, _mm512_sub_epi64(_mm512_set1_epi64(3), beta));
+  const __m512i upper = _mm512_add_epi64(frac_y, _mm512_srli_epi64(width, 1));  // Y + H/10 - int_y (< 1.5)
+  const __m512i dist = _mm512_and_si512(upper, _mm512_set1_epi64(kOne - 1));       // (X + H - t) / 10
+  const __m512i x10 = _mm512_mullo_epi64(frac_y, _mm512_set1_epi64(10));           // X's last digit, fraction
+  const __m512i x10_frac = _mm512_and_si512(x10, _mm512_set1_epi64(kOne - 1));
+  // undecided: t at an end of the interval, D at 2H, X at a half (within the margins)
+  const __mmask8 near_end = _mm512_cmpgt_epu64_mask(_mm512_sub_epi64(dist, _mm512_set1_epi64(kMargin)),
+                                                    _mm512_set1_epi64(kOne - 2 * kMargin));
+  const __mmask8 near_width =
+      _mm512_cmple_epu64_mask(_mm512_sub_epi64(dist, _mm512_sub_epi64(width, _mm512_set1_epi64(kMargin))),
+                              _mm512_set1_epi64(2 * kMargin));
+  const __mmask8 tie = _mm512_cmple_epu64_mask(_mm512_sub_epi64(x10_frac, _mm512_set1_epi64(kOne / 2 - 10 * kMargin)),
+                                               _mm512_set1_epi64(20 * kMargin));
+  const __mmask8 done = regular & ~(near_end | near_width | tie);
+  const __mmask8 inside = _mm512_cmplt_epu64_mask(dist, width);  // t = 10 tens inside the interval
+  const __m512i tens = _mm512_add_epi64(int_y, _mm512_srli_epi64(upper, 60));
+  const __m512i nearest = _mm512_add_epi64(
+      _mm512_mullo_epi64(int_y, _mm512_set1_epi64(10)),
+      _mm512_add_epi64(_mm512_srli_epi64(x10, 60), _mm512_and_si512(_mm512_srli_epi64(x10, 59), _mm512_set1_epi64(1))));
+  const __m512i digits = _mm512_mask_blend_epi64(inside, nearest, tens);
+  const __m512i one = _mm512_set1_epi64(1);
+  const __m512i q = _mm512_mask_blend_epi64(inside, k, _mm512_add_epi64(k, one));
+  const __mmask8 long_tens = _mm512_cmpge_epu64_mask(tens, _mm512_set1_epi64(1000000000000000));
+  const __mmask8 long_nearest = _mm512_cmpge_epu64_mask(nearest, _mm512_set1_epi64(10000000000000000));
+  const __m512i m_tens = _mm512_mask_add_epi64(_mm512_set1_epi64(15), long_tens, _mm512_set1_epi64(15), one);
+  const __m512i m_nearest = _mm512_mask_add_epi64(_mm512_set1_epi64(16), long_nearest, _mm512_set1_epi64(16), one);
+  _mm512_storeu_si512(out->digits, digits);
+  _mm512_storeu_si512(out->q, q);
+  _mm512_storeu_si512(out->m, _mm512_mask_blend_epi64(inside, m_nearest, m_tens));
+  return done;
+}
+
+bool LaneDigitsAvailable() {
+  __builtin_cpu_init();
+  static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  return have;
+}
+#else
+unsigned LaneDigits(const double*, std::size_t, Digits8*) { return 0; }
+bool LaneDigitsAvailable() { return false; }
+#endif
+
+}  // namespace twistfit::format_lanes

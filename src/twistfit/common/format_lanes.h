@@ -1,0 +1,32 @@
+// twistfit/common/format_lanes.h — internal to common/format.cc (and its tests): the shortest
+// decimal digits of up to 8 doubles at once, one number per 64-bit lane of an AVX-512 register.
+//
+// Contract: LaneDigits(v, n, out) looks at v[0 .. n-1] (n <= 8) and returns a mask whose bit i is
+// set when lane i was done: v[i] is a normal double of magnitude below 2^53 whose significand bits
+// are not all zero (what format.cc calls Regular), and the one 64 x 128-bit product at the scale
+// 10^floor(e2 log10 2) settled its shortest digits with a margin (Schubfach's idea, the same
+// arithmetic as the scalar FastDigits of branch tfmt-fastcore: see format_lanes.cc). Then |v[i]|
+// = out->digits[i] x 10^out->q[i] with 10^(m-1) <= digits < 10^m, m = out->m[i] (15, 16 or 17;
+// trailing zeros allowed): the shortest round-trip digits, the closest when several are
+// shortest, the digits std::to_chars prints. A lane whose bit is clear (0, subnormal, power of two,
+// >= 2^53, non-finite, or a decision within the margin: ties and interval ends at exact decimals,
+// ~0.07 % of random values) is for the scalar code (Dragonbox); its out fields are unspecified.
+// Needs AVX-512 F + DQ (LaneDigitsAvailable()); calling it on a CPU without them is undefined.
+// Thread-safe: the table of powers of ten is built on the first call (a function-local static).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace twistfit::format_lanes {
+
+struct Digits8 {
+  std::uint64_t digits[8];
+  std::int64_t q[8];
+  std::int64_t m[8];
+};
+
+bool LaneDigitsAvailable();  // the CPU has AVX-512 F and DQ (cpuid, once per process)
+unsigned LaneDigits(const double* v, std::size_t n, Digits8* out);
+
+}  // namespace twistfit::format_lanes
