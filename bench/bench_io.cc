@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "twistfit/common/format.h"
+#include "twistfit/common/format_lanes.h"
 #include "twistfit/io/reader.h"
 
 namespace {
@@ -151,8 +152,23 @@ void BM_FormatRow(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
   benchmark::DoNotOptimize(bytes);
 }
+// The lanes' digit step alone (common/format_lanes.h LaneDigits), per call of 7 numbers (predict's
+// row): what the vector part of FormatCellsTo's lanes copy costs.
+void BM_FormatLaneDigits(benchmark::State& state) {
+  if (!twistfit::format_lanes::LaneDigitsAvailable()) return state.SkipWithError("this CPU lacks AVX-512 F/DQ/BW/CD");
+  const std::vector<double> v = FormatInputs(false);
+  twistfit::format_lanes::Digits8 d;
+  for (auto _ : state) {
+    for (std::size_t r = 0; r + 7 <= v.size(); r += 7) {
+      benchmark::DoNotOptimize(twistfit::format_lanes::LaneDigits(v.data() + r, 7, &d));
+      benchmark::DoNotOptimize(d);
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * (v.size() / 7)));
+}
 BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row")->ArgName("copy")->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_FormatRow<true>)->Name("BM_FormatDecimalCellsTo_convert_row")->Arg(0);
+BENCHMARK(BM_FormatLaneDigits);
 BENCHMARK(BM_Format<0>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);
 BENCHMARK(BM_Format<2>)->Name("BM_FormatDecimalTo")->Arg(0)->Arg(1);
 BENCHMARK(BM_Format<1>)->Name("BM_StdToChars")->Arg(0)->Arg(1);

@@ -241,13 +241,11 @@ class FormatCopies : public ::testing::TestWithParam<FormatCopy> {
     if (!FormatCopyAvailable(GetParam())) GTEST_SKIP() << "this CPU lacks the copy (AVX-512 F and DQ)";
   }
 };
+std::string CopyName(const ::testing::TestParamInfo<FormatCopy>& copy) {
+  return copy.param == FormatCopy::kBest ? "best" : copy.param == FormatCopy::kPortable ? "portable" : "lanes512";
+}
 INSTANTIATE_TEST_SUITE_P(Copies, FormatCopies,
-                         ::testing::Values(FormatCopy::kBest, FormatCopy::kPortable, FormatCopy::kLanes512),
-                         [](const auto& info) {
-                           return std::string(info.param == FormatCopy::kBest       ? "best"
-                                              : info.param == FormatCopy::kPortable ? "portable"
-                                                                                    : "lanes512");
-                         });
+                         ::testing::Values(FormatCopy::kBest, FormatCopy::kPortable, FormatCopy::kLanes512), CopyName);
 
 TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
   std::mt19937_64 rng(20261216);

@@ -105,6 +105,7 @@ Digits16 SixteenDigits(std::uint64_t hi, std::uint64_t lo) {
   return _mm_add_epi8(v1, _mm_set1_epi8('0'));
 }
 void Store16(char* p, Digits16 v) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v); }
+Digits16 Load16(const char* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); }
 // 1 + the digits of v up to its last one that is not '0' (v: the 16 after the first).
 int SignificantDigits(Digits16 v) {
   const unsigned nonzero = ~static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(v, _mm_set1_epi8('0')))) & 0xFFFFu;
@@ -122,6 +123,12 @@ Digits16 SixteenDigits(std::uint64_t hi, std::uint64_t lo) {
 void Store16(char* p, Digits16 v) {
   std::memcpy(p, &v.a, 8);
   std::memcpy(p + 8, &v.b, 8);
+}
+Digits16 Load16(const char* p) {
+  Digits16 v;
+  std::memcpy(&v.a, p, 8);
+  std::memcpy(&v.b, p + 8, 8);
+  return v;
 }
 std::uint64_t Low8(Digits16 v) { return v.a; }
 int SignificantDigits(Digits16 v) {
@@ -162,16 +169,9 @@ char* Exponent(char* out, int e) {
 //   e < 0:           %f when -e <= 3 + (n > 1)
 //   0 <= e < n - 1:  %f always
 //   e >= n - 1:      %f when e <= n + (n > 1) + 3
-char* Layout(char* out, std::uint64_t digits, int m, int q) {
-  const int e = m + q - 1;  // exponent of the scientific form
-  const std::uint64_t d17 = digits * kPow10[17 - m];
-  // d17 = top x 10^8 + lo, top = first x 10^8 + hi; top < 10^9, so top / 10^8 =
-  // (top x 1441151881) >> 57 (1441151881 = ceil(2^57 / 10^8), exact below 5.9e9)
-  const std::uint64_t top = d17 / 100000000;
-  const std::uint64_t first = (top * 1441151881) >> 57;
-  const Digits16 v = SixteenDigits(top - first * 100000000, d17 - top * 100000000);
-  const int n = SignificantDigits(v);
-  const char c0 = static_cast<char>('0' + first);
+// Place: the layout itself, from the first digit c0, the 16 after it (v), the count n of
+// significant digits and the exponent e (the lanes' copy computes those for 8 numbers at once).
+[[gnu::always_inline]] inline char* Place(char* out, char c0, Digits16 v, int n, int e) {
   const int more = n > 1;
   if (e < 0) {
     if (-e <= 3 + more) {  // 0.000ddd
@@ -202,6 +202,15 @@ char* Layout(char* out, std::uint64_t digits, int m, int q) {
   Store16(out + 2, v);
   out += n + more;  // "d" or "d.ddd"
   return Exponent(out, e);
+}
+char* Layout(char* out, std::uint64_t digits, int m, int q) {
+  const std::uint64_t d17 = digits * kPow10[17 - m];
+  // d17 = top x 10^8 + lo, top = first x 10^8 + hi; top < 10^9, so top / 10^8 =
+  // (top x 1441151881) >> 57 (1441151881 = ceil(2^57 / 10^8), exact below 5.9e9)
+  const std::uint64_t top = d17 / 100000000;
+  const std::uint64_t first = (top * 1441151881) >> 57;
+  const Digits16 v = SixteenDigits(top - first * 100000000, d17 - top * 100000000);
+  return Place(out, static_cast<char>('0' + first), v, SignificantDigits(v), m + q - 1);  // (e: of the scientific form)
 }
 
 // A value of at most 8 significant digits (FormatDecimalTo's common case): digits x 10^q with
@@ -419,7 +428,7 @@ bool FormatCopyAvailable(FormatCopy copy) {
 
 namespace {
 // The lanes' copy of FormatCellsTo: the digits of the row's numbers (all n, repeats included: the
-// lanes cost the same) from one AVX-512 pass, then each cell's layout; a lane the vector could not
+// lanes cost the same) from one AVX-512 pass, in ASCII, then each cell's layout (Place); a lane the vector could not
 // settle (format_lanes.h) is formatted by the scalar code, out of line.
 char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
   format_lanes::Digits8 d;
@@ -431,7 +440,8 @@ char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
         return FormatDoubleTo(o, x);
       *o = '-';
       o += std::signbit(x);
-      return Layout(o, d.digits[i], static_cast<int>(d.m[i]), static_cast<int>(d.q[i]));
+      return Place(o, static_cast<char>('0' + d.first[i]), Load16(d.rest[i]), static_cast<int>(d.n[i]),
+                   static_cast<int>(d.e[i]));
     });
   }
   return out;

@@ -19,7 +19,7 @@
 
 namespace twistfit::format_lanes {
 #ifdef TWISTFIT_FORMAT_LANES
-#define TWISTFIT_AVX512 __attribute__((target("avx512f,avx512dq")))
+#define TWISTFIT_AVX512 __attribute__((target("avx512f,avx512dq,avx512bw,avx512cd")))
 namespace {
 
 namespace dbx = fmt::detail::dragonbox;
@@ -59,6 +59,54 @@ TWISTFIT_AVX512 inline __m512i MulHigh(__m512i a, __m512i b, __m512i* lo) {
                           _mm512_add_epi64(_mm512_srli_epi64(p10, 32), _mm512_srli_epi64(mid, 32)));
 }
 
+// x < 10^8 in each 64-bit lane -> its 8 ASCII digits, the first in the lowest byte: format.cc's
+// SixteenDigits (W. Mula's method: 8-digit lanes -> 4 x 4 -> 8 x 2 -> 8 x 1 digits by
+// reciprocals exact in these ranges: x/10^4 = (x * 0xd1b71759) >> 45, y/100 = (y * 5243) >> 19,
+// z/10 = (z * 6554) >> 16) on eight lanes.
+TWISTFIT_AVX512 inline __m512i EightAscii(__m512i x) {
+  const __m512i q4 = _mm512_srli_epi64(_mm512_mul_epu32(x, _mm512_set1_epi64(0xd1b71759)), 45);
+  const __m512i r4 = _mm512_sub_epi32(x, _mm512_mul_epu32(q4, _mm512_set1_epi64(10000)));
+  const __m512i v4 = _mm512_or_si512(q4, _mm512_slli_epi64(r4, 32));
+  // (hidden from the optimiser, which would make the multiplications by 100 and 10 shifts and adds)
+  __m512i k100 = _mm512_set1_epi16(100), k10 = _mm512_set1_epi16(10);
+  asm("" : "+v"(k100), "+v"(k10));
+  const __m512i q2 = _mm512_srli_epi16(_mm512_mulhi_epu16(v4, _mm512_set1_epi16(5243)), 3);
+  const __m512i r2 = _mm512_sub_epi16(v4, _mm512_mullo_epi16(q2, k100));
+  const __m512i v2 = _mm512_or_si512(q2, _mm512_slli_epi32(r2, 16));
+  const __m512i q1 = _mm512_mulhi_epu16(v2, _mm512_set1_epi16(6554));
+  const __m512i r1 = _mm512_sub_epi16(v2, _mm512_mullo_epi16(q1, k10));
+  return _mm512_add_epi8(_mm512_or_si512(q1, _mm512_slli_epi16(r1, 8)), _mm512_set1_epi8('0'));
+}
+
+// The digits (m = 15, 16, 17 of them, value = digits x 10^q) laid out as format.cc's Layout does:
+// scaled to 17 digits, split into the first, the next 8 and the last 8, those in ASCII, the count
+// of significant ones from the trailing '0' bytes, e = m + q - 1.
+TWISTFIT_AVX512 inline void Ascii(__m512i digits, __m512i m, __m512i q, Digits8* out) {
+  const __m512i scale = _mm512_permutexvar_epi64(_mm512_sub_epi64(m, _mm512_set1_epi64(15)),
+                                                 _mm512_set_epi64(1, 1, 1, 1, 1, 1, 10, 100));  // 10^(17 - m)
+  const __m512i d17 = _mm512_mullo_epi64(digits, scale);
+  // top = d17 / 10^8 = (d17 x ceil(2^90 / 10^8)) >> 90 (exact for every 64-bit d17); first = top /
+  // 10^8 = (top x 1441151881) >> 57 (top < 10^9; exact below 5.9e9)
+  const __m512i e8 = _mm512_set1_epi64(100000000);
+  const __m512i top = _mm512_srli_epi64(MulHigh(d17, _mm512_set1_epi64(static_cast<long long>(0xABCC77118461CEFDull)), nullptr), 26);
+  const __m512i lo = _mm512_sub_epi64(d17, _mm512_mul_epu32(top, e8));
+  const __m512i first = _mm512_srli_epi64(_mm512_mul_epu32(top, _mm512_set1_epi64(1441151881)), 57);
+  const __m512i hi = _mm512_sub_epi64(top, _mm512_mul_epu32(first, e8));
+  const __m512i a = EightAscii(hi), b = EightAscii(lo);
+  // n = 17 - (leading '0' bytes of b, from its top) / 8 ... or 9 - those of a when b is all '0'
+  // (lzcnt of 0 is 64: a all '0' gives n = 1)
+  const __m512i zeros = _mm512_set1_epi8('0');
+  const __m512i za = _mm512_xor_si512(a, zeros), zb = _mm512_xor_si512(b, zeros);
+  const __m512i na = _mm512_sub_epi64(_mm512_set1_epi64(9), _mm512_srli_epi64(_mm512_lzcnt_epi64(za), 3));
+  const __m512i nb = _mm512_sub_epi64(_mm512_set1_epi64(17), _mm512_srli_epi64(_mm512_lzcnt_epi64(zb), 3));
+  _mm512_storeu_si512(out->n, _mm512_mask_blend_epi64(_mm512_test_epi64_mask(zb, zb), na, nb));
+  _mm512_storeu_si512(out->first, first);
+  _mm512_storeu_si512(out->e, _mm512_add_epi64(m, _mm512_sub_epi64(q, _mm512_set1_epi64(1))));
+  // number i's 16 bytes: a[i] then b[i]
+  _mm512_storeu_si512(out->rest[0], _mm512_permutex2var_epi64(a, _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0), b));
+  _mm512_storeu_si512(out->rest[4], _mm512_permutex2var_epi64(a, _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4), b));
+}
+
 }  // namespace
 
 // v = c x 2^e2 (c: 53 bits with the hidden one, e2 = biased - 1075 <= 0), its rounding interval
@@ -73,6 +121,9 @@ TWISTFIT_AVX512 inline __m512i MulHigh(__m512i a, __m512i b, __m512i* lo) {
 // leaves the lane to the scalar code. Every step below is that of the scalar form, lane by lane.
 TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out) {
   constexpr std::uint64_t kOne = std::uint64_t{1} << 60, kMargin = 4, kFracMask = (std::uint64_t{1} << 52) - 1;
+  // (first: the table's guard and its possible call come before any vector is live, so none is
+  // spilled around them)
+  const long long* table = reinterpret_cast<const long long*>(Powers().word);
   const __mmask8 live = static_cast<__mmask8>((1u << n) - 1);
   const __m512i bits = _mm512_maskz_loadu_epi64(live, v);
   const __m512i mag = _mm512_and_si512(bits, _mm512_set1_epi64(0x7FFFFFFFFFFFFFFF));
@@ -89,7 +140,6 @@ TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out
   const __m512i nk1 = _mm512_sub_epi64(_mm512_set1_epi64(-1), k);  // -(k+1), -1 ... 323
   const __m512i beta = _mm512_add_epi64(e2, _mm512_srai_epi64(_mm512_mul_epi32(nk1, _mm512_set1_epi64(1741647)), 19));
   const __m512i index = _mm512_slli_epi64(_mm512_sub_epi64(nk1, _mm512_set1_epi64(Pow10Table::kMinK)), 1);
-  const long long* table = reinterpret_cast<const long long*>(Powers().word);
   const __m512i zero = _mm512_setzero_si512();
   const __m512i gh = _mm512_mask_i64gather_epi64(zero, regular, index, table, 8);
   const __m512i gl = _mm512_mask_i64gather_epi64(zero, regular, index, table + 1, 8);
@@ -132,15 +182,14 @@ TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out
   const __mmask8 long_nearest = _mm512_cmpge_epu64_mask(nearest, _mm512_set1_epi64(10000000000000000));
   const __m512i m_tens = _mm512_mask_add_epi64(_mm512_set1_epi64(15), long_tens, _mm512_set1_epi64(15), one);
   const __m512i m_nearest = _mm512_mask_add_epi64(_mm512_set1_epi64(16), long_nearest, _mm512_set1_epi64(16), one);
-  _mm512_storeu_si512(out->digits, digits);
-  _mm512_storeu_si512(out->q, q);
-  _mm512_storeu_si512(out->m, _mm512_mask_blend_epi64(inside, m_nearest, m_tens));
+  Ascii(digits, _mm512_mask_blend_epi64(inside, m_nearest, m_tens), q, out);
   return done;
 }
 
 bool LaneDigitsAvailable() {
   __builtin_cpu_init();
-  static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512cd");
   return have;
 }
 #else

@@ -5,14 +5,17 @@
 // set when lane i was done: v[i] is a normal double of magnitude below 2^53 whose significand bits
 // are not all zero (what format.cc calls Regular), and the one 64 x 128-bit product at the scale
 // 10^floor(e2 log10 2) settled its shortest digits with a margin (Schubfach's idea, the same
-// arithmetic as the scalar FastDigits of branch tfmt-fastcore: see format_lanes.cc). Then |v[i]|
-// = out->digits[i] x 10^out->q[i] with 10^(m-1) <= digits < 10^m, m = out->m[i] (15, 16 or 17;
-// trailing zeros allowed): the shortest round-trip digits, the closest when several are
-// shortest, the digits std::to_chars prints. A lane whose bit is clear (0, subnormal, power of two,
-// >= 2^53, non-finite, or a decision within the margin: ties and interval ends at exact decimals,
-// ~0.07 % of random values) is for the scalar code (Dragonbox); its out fields are unspecified.
-// Needs AVX-512 F + DQ (LaneDigitsAvailable()); calling it on a CPU without them is undefined.
-// Thread-safe: the table of powers of ten is built on the first call (a function-local static).
+// arithmetic as the scalar FastDigits of branch tfmt-fastcore: see format_lanes.cc): the shortest
+// round-trip digits of |v[i]|, the closest when several are shortest, the digits std::to_chars
+// prints. They are given laid out for format.cc's Place: out->first[i] the first digit (1-9),
+// out->rest[i] the next 16 in ASCII (zeros after the last significant one), out->n[i] the count of
+// significant digits (1 ... 17), out->e[i] the exponent of the scientific form (|v| = d.ddd x 10^e).
+// A lane whose bit is clear (0, subnormal, power of two, >= 2^53, non-finite, or a decision within
+// the margin: ties and interval ends at exact decimals, ~0.07 % of random values) is for the scalar
+// code (Dragonbox); its out fields are unspecified.
+// Needs AVX-512 F, DQ, BW and CD (LaneDigitsAvailable()); calling it on a CPU without them is
+// undefined. Thread-safe: the table of powers of ten is built on the first call (a function-local
+// static).
 #pragma once
 
 #include <cstddef>
@@ -21,12 +24,13 @@
 namespace twistfit::format_lanes {
 
 struct Digits8 {
-  std::uint64_t digits[8];
-  std::int64_t q[8];
-  std::int64_t m[8];
+  char rest[8][16];
+  std::int64_t first[8];
+  std::int64_t n[8];
+  std::int64_t e[8];
 };
 
-bool LaneDigitsAvailable();  // the CPU has AVX-512 F and DQ (cpuid, once per process)
+bool LaneDigitsAvailable();  // the CPU has AVX-512 F, DQ, BW and CD (cpuid, once per process)
 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out);
 
 }  // namespace twistfit::format_lanes
