@@ -1,4 +1,5 @@
 // twistfit predict — the model on a grid of twist angles (../shared/docs/cli.md, "predict").
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -98,18 +99,22 @@ int RunPredict(const PredictOptions& o) {
   BlockWriter out(o.output);
   out.Put("beta_rad,omega_rad_s,torque_Nm,torque_elastic_Nm,torque_viscous_Nm,stiffness_Nm_per_rad,stick_ratio\n");
   constexpr std::size_t kRowBytes = 7 * (kFormatDoubleChars + 1);  // 7 cells, their commas, the newline
-  static_assert(kRowBytes <= BlockWriter::kBlockBytes);
+  constexpr std::size_t kRows = RowMemo::kBlockRows;  // rows formatted together (a column's numbers at once)
+  static_assert(kRows * kRowBytes <= BlockWriter::kBlockBytes);
   RowMemo memo;  // omega (and a saturated torque, ...) repeats from the row before: copied, not formatted
   std::size_t invalid = 0;
   double first_invalid = NAN;
-  for (std::size_t i = 0; i < beta.n; ++i) {
-    const double b = beta.at(i);
-    const model::Moment m = model::TwistMoment(p, P, b, omega, ev);
-    if (!m.valid && invalid++ == 0) first_invalid = b;
-    const double cells[] = {b, omega, m.total, m.elastic, m.viscous, m.stiffness, m.stick_ratio};
-    char* w = FormatCellsTo(out.Room(kRowBytes), cells, 7, memo);
-    *w++ = '\n';
-    out.Done(w);
+  double block[7 * kRows];  // column-major: cell j of row r at block[j * kRows + r]
+  for (std::size_t i = 0; i < beta.n; i += kRows) {
+    const std::size_t rows = std::min(kRows, beta.n - i);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double b = beta.at(i + r);
+      const model::Moment m = model::TwistMoment(p, P, b, omega, ev);
+      if (!m.valid && invalid++ == 0) first_invalid = b;
+      const double cells[] = {b, omega, m.total, m.elastic, m.viscous, m.stiffness, m.stick_ratio};
+      for (std::size_t j = 0; j < 7; ++j) block[j * kRows + r] = cells[j];
+    }
+    out.Done(FormatRowBlockTo(out.Room(kRows * kRowBytes), block, rows, 7, memo));
   }
   out.Commit();
   if (invalid > 0) {

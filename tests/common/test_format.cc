@@ -246,6 +246,9 @@ std::string CopyName(const ::testing::TestParamInfo<FormatCopy>& copy) {
 }
 INSTANTIATE_TEST_SUITE_P(Copies, FormatCopies,
                          ::testing::Values(FormatCopy::kBest, FormatCopy::kPortable, FormatCopy::kLanes512), CopyName);
+// The long tests run each copy once (the best is one of them).
+class FormatEachCopy : public FormatCopies {};
+INSTANTIATE_TEST_SUITE_P(Copies, FormatEachCopy, ::testing::Values(FormatCopy::kPortable, FormatCopy::kLanes512), CopyName);
 
 TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
   std::mt19937_64 rng(20261216);
@@ -281,7 +284,7 @@ TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
 // Fails with the tie margin's 10 dropped, the carry of the 128-bit sum dropped, the beta shift
 // off by one, the two blends swapped, a lane's digits taken from its neighbour, the m threshold
 // of `tens` at 10^16 (tried; see the README).
-TEST_P(FormatCopies, RowsOfEveryLengthAreToCharsText) {
+TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
   const std::vector<double> values = ShortestCases();
   std::mt19937_64 rng(20261217);
   RowMemo memo;
@@ -341,6 +344,55 @@ TEST_P(FormatCopies, RareAndCommonCasesInEveryLanePattern) {
     std::memset(buf, 'x', sizeof buf);
     char* end = FormatCellsTo(buf, row.data(), 8, memo);
     ASSERT_EQ(std::string(buf, end), ExpectedRow(row, false)) << "mask " << mask;
+  }
+}
+
+// FormatRowBlockTo (predict's blocks of rows; the lanes' copy takes a column of a block in one
+// vector and skips a column that only repeats the memo): the same bytes as the rows' texts and a
+// '\n' each. Every value of ShortestCases in rows of n cells (n = 1 ... 8), blocks of 1 ... 8 rows
+// (the last one partial), cells repeated from the row before (within a block and across a block's
+// start), now and then a whole column equal to the memo's value (the skipped column), for each copy.
+// Fails with the skip taken when only the first row repeats, a column's lanes read from its
+// neighbour column, the rows' newline dropped (tried; see the README).
+TEST_P(FormatEachCopy, RowBlocksAreEachRowsText) {
+  const std::vector<double> values = ShortestCases();
+  std::mt19937_64 rng(20261218);
+  constexpr std::size_t kRows = RowMemo::kBlockRows;
+  for (std::size_t n = 1, at = 0; n <= 8; ++n) {
+    RowMemo memo;
+    memo.copy = GetParam();
+    std::vector<double> last(n, 0.0);  // the row before (the memo's first state: +0)
+    const std::size_t end_at = values.size() * n / 8;
+    for (std::size_t blocks = 0; at < end_at; ++blocks) {
+      const std::size_t rows = blocks % 5 == 4 ? 1 + rng() % kRows : kRows;
+      double block[8 * kRows];
+      std::string want;
+      for (std::size_t r = 0; r < rows; ++r) {
+        std::vector<double> row(n);
+        for (std::size_t j = 0; j < n; ++j) {
+          row[j] = rng() % 6 == 0 ? last[j] : values[at++ % values.size()];
+          block[j * kRows + r] = row[j];
+        }
+        want += ExpectedRow(row, false) + "\n";
+        last = row;
+      }
+      if (blocks % 7 == 3) {  // column j wholly the memo's value: no vector for it
+        const std::size_t j = rng() % n;
+        double memo_value;
+        std::memcpy(&memo_value, &memo.bits[j], sizeof memo_value);
+        want.clear();
+        for (std::size_t r = 0; r < rows; ++r) {
+          block[j * kRows + r] = memo_value;
+          std::vector<double> row(n);
+          for (std::size_t k = 0; k < n; ++k) row[k] = block[k * kRows + r];
+          want += ExpectedRow(row, false) + "\n";
+          last = row;
+        }
+      }
+      std::vector<char> buf(kRows * (8 * (kFormatDoubleChars + 1) + 1), 'x');
+      char* end = FormatRowBlockTo(buf.data(), block, rows, n, memo);
+      ASSERT_EQ(std::string(buf.data(), end), want) << "n " << n << " block " << blocks;
+    }
   }
 }
 

@@ -427,22 +427,39 @@ bool FormatCopyAvailable(FormatCopy copy) {
 }
 
 namespace {
+bool UseLanes(FormatCopy copy) {
+  static const bool lanes = format_lanes::LaneDigitsAvailable();  // (cpuid once per process)
+  return copy == FormatCopy::kLanes512 || (copy == FormatCopy::kBest && lanes);
+}
+
+// Cell x from lane i of the lanes' digits (format_lanes.h): its layout (Place); a lane the vector
+// could not settle is formatted by the scalar code, out of line.
+[[gnu::always_inline]] inline char* LaneCell(char* o, double x, const format_lanes::Digits8& d, unsigned done,
+                                             std::size_t i) {
+  if (!(done >> i & 1)) [[unlikely]]
+    return FormatDoubleTo(o, x);
+  *o = '-';
+  o += std::signbit(x);
+  return Place(o, static_cast<char>('0' + d.first[i]), Load16(d.rest[i]), static_cast<int>(d.n[i]),
+               static_cast<int>(d.e[i]));
+}
+
 // The lanes' copy of FormatCellsTo: the digits of the row's numbers (all n, repeats included: the
-// lanes cost the same) from one AVX-512 pass, in ASCII, then each cell's layout (Place); a lane the vector could not
-// settle (format_lanes.h) is formatted by the scalar code, out of line.
-char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
+// lanes cost the same) from one AVX-512 pass, in ASCII, then each cell's layout.
+[[gnu::always_inline]] inline char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
   format_lanes::Digits8 d;
   const unsigned done = format_lanes::LaneDigits(v, n, &d);
   for (std::size_t i = 0; i < n; ++i) {
     if (i) *out++ = ',';
-    out = Remembered(out, v[i], memo, i, [&d, done, i](char* o, double x) {
-      if (!(done >> i & 1)) [[unlikely]]
-        return FormatDoubleTo(o, x);
-      *o = '-';
-      o += std::signbit(x);
-      return Place(o, static_cast<char>('0' + d.first[i]), Load16(d.rest[i]), static_cast<int>(d.n[i]),
-                   static_cast<int>(d.e[i]));
-    });
+    out = Remembered(out, v[i], memo, i, [&d, done, i](char* o, double x) { return LaneCell(o, x, d, done, i); });
+  }
+  return out;
+}
+
+[[gnu::always_inline]] inline char* CellsPortable(char* out, const double* v, std::size_t n, RowMemo& memo) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) *out++ = ',';
+    out = Remembered(out, v[i], memo, i, [](char* o, double x) { return Shortest<false>(o, x); });
   }
   return out;
 }
@@ -450,12 +467,43 @@ char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
 
 // (one call a row: the register saves once, not once a number)
 [[gnu::flatten]] char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo) {
-  static const bool lanes = format_lanes::LaneDigitsAvailable();  // (cpuid once per process)
-  if (n <= RowMemo::kCells && (memo.copy == FormatCopy::kLanes512 || (memo.copy == FormatCopy::kBest && lanes)))
-    return CellsByLanes(out, v, n, memo);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i) *out++ = ',';
-    out = Remembered(out, v[i], memo, i, [](char* o, double x) { return Shortest<false>(o, x); });
+  if (n <= RowMemo::kCells && UseLanes(memo.copy)) return CellsByLanes(out, v, n, memo);
+  return CellsPortable(out, v, n, memo);
+}
+
+// The lanes' copy takes a column of the block (its rows' values of one cell: predict's grid makes
+// them neighbours, often of one binade) in one vector, and none for a column whose every value
+// repeats the memo's (omega; a saturated torque): all its cells are copies.
+[[gnu::flatten]] char* FormatRowBlockTo(char* out, const double* block, std::size_t rows, std::size_t n, RowMemo& memo) {
+  constexpr std::size_t kRows = RowMemo::kBlockRows;
+  if (!UseLanes(memo.copy)) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      double row[RowMemo::kCells];
+      for (std::size_t j = 0; j < n; ++j) row[j] = block[j * kRows + r];
+      out = CellsPortable(out, row, n, memo);
+      *out++ = '\n';
+    }
+    return out;
+  }
+  format_lanes::Digits8 d[RowMemo::kCells];
+  unsigned done[RowMemo::kCells];
+  for (std::size_t j = 0; j < n; ++j) {
+    const double* column = block + j * kRows;
+    bool repeats = true;
+    for (std::size_t r = 0; r < rows; ++r) {
+      std::uint64_t bits;
+      std::memcpy(&bits, column + r, sizeof bits);
+      repeats &= bits == memo.bits[j];
+    }
+    done[j] = repeats ? 0 : format_lanes::LaneDigits(column, rows, &d[j]);
+  }
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j) *out++ = ',';
+      out = Remembered(out, block[j * kRows + r], memo, j,
+                       [&d, &done, j, r](char* o, double x) { return LaneCell(o, x, d[j], done[j], r); });
+    }
+    *out++ = '\n';
   }
   return out;
 }

@@ -17,6 +17,11 @@
 // whose bits are those of its column in the row before (memo: one per table, used with one of
 // the two functions only: a NaN's text differs) is that row's text copied, not formatted again
 // (a constant rate, a saturated torque, a missing channel).
+// FormatRowBlockTo(out, block, rows, n, memo) writes `rows` (<= RowMemo::kBlockRows) rows of n
+// cells, each as FormatCellsTo writes it and a '\n', from a column-major block: cell j of row r
+// at block[j * RowMemo::kBlockRows + r]; the same bytes as `rows` calls of FormatCellsTo (the memo
+// carries from block to block; rows x (n x (kFormatDoubleChars + 1) + 1) bytes free). For a table
+// written a block of rows at a time (predict): the lanes' copy takes a column's numbers together.
 // FormatHuman(v) rounds to 6 significant digits (printf "%.6g") and writes the exponent without
 // '+' and leading zeros: 4.9999999999999996e-06 -> "5e-6", 999999999.9999993 -> "1e9",
 // 0.0010000000000000002 -> "0.001", 3.42e6 -> "3.42e6", 6658 -> "6658": for messages, warnings
@@ -50,7 +55,7 @@ bool FormatCopyAvailable(FormatCopy copy);
 // Per column: the bits of the last value written and its text (up to 24 characters; 32 bytes are
 // copied). Starts as +0, "0", which both cell functions print for +0. `copy`: FormatCellsTo's copy.
 struct RowMemo {
-  static constexpr std::size_t kCells = 8;
+  static constexpr std::size_t kCells = 8, kBlockRows = 8;
   std::uint64_t bits[kCells] = {};
   std::uint32_t len[kCells] = {1, 1, 1, 1, 1, 1, 1, 1};
   char text[kCells][32] = {"0", "0", "0", "0", "0", "0", "0", "0"};
@@ -58,6 +63,7 @@ struct RowMemo {
 };
 char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo);
 char* FormatDecimalCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo, unsigned computed);
+char* FormatRowBlockTo(char* out, const double* block, std::size_t rows, std::size_t n, RowMemo& memo);
 std::string FormatHuman(double v);
 std::string FormatSignificant(double v, int digits);
 
