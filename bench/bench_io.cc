@@ -4,7 +4,8 @@
 // Step time s, Temperature with the 32768 sentinel, Axial force N, Gap mm).
 // Environment: TWISTFIT_BENCH_IO_MB (file size, default 100). BM_FormatDoubleTo / BM_FormatDecimalTo / BM_StdToChars:
 // the output side, per number (items per second; their ratio survives a loaded machine);
-// BM_FormatCellsTo_predict_row / BM_FormatDecimalCellsTo_convert_row: per row of predict and convert.
+// BM_FormatCellsTo_predict_row / BM_FormatDecimalCellsTo_convert_row: per row of predict and convert;
+// BM_FormatRowBlockTo_predict: predict's rows in its blocks of 8; BM_FormatLaneDigits: the vector step.
 #include <benchmark/benchmark.h>
 
 #include <charconv>
@@ -166,6 +167,34 @@ void BM_FormatLaneDigits(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * (v.size() / 7)));
 }
+// predict's rows as predict writes them (FormatRowBlockTo, blocks of 8 rows, column-major), per row:
+// the same values as BM_FormatCellsTo_predict_row; the argument is the copy, as there.
+void BM_FormatRowBlockTo_predict(benchmark::State& state) {
+  const auto copy = static_cast<twistfit::FormatCopy>(state.range(0));
+  if (!twistfit::FormatCopyAvailable(copy)) return state.SkipWithError("this CPU lacks the copy");
+  const std::vector<double> v = FormatInputs(false);
+  constexpr std::size_t kCells = 7, kRows = twistfit::RowMemo::kBlockRows;
+  const std::size_t blocks = v.size() / (kCells * kRows);
+  std::vector<double> cells(blocks * kCells * kRows);
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t r = 0; r < kRows; ++r)
+      for (std::size_t k = 0; k < kCells; ++k)
+        cells[(b * kCells + k) * kRows + r] = k == 1 ? 0.2 : v[(b * kRows + r) * kCells + k];
+  std::vector<char> buf(kRows * (8 * (twistfit::kFormatDoubleChars + 1) + 1));
+  twistfit::RowMemo memo;
+  memo.copy = copy;
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < blocks; ++b) {
+      char* end = twistfit::FormatRowBlockTo(buf.data(), cells.data() + b * kCells * kRows, kRows, kCells, memo);
+      bytes += static_cast<std::size_t>(end - buf.data());
+      benchmark::DoNotOptimize(buf.data());
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * blocks * kRows));
+  benchmark::DoNotOptimize(bytes);
+}
+BENCHMARK(BM_FormatRowBlockTo_predict)->ArgName("copy")->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row")->ArgName("copy")->Arg(0)->Arg(1)->Arg(2);
 BENCHMARK(BM_FormatRow<true>)->Name("BM_FormatDecimalCellsTo_convert_row")->Arg(0);
 BENCHMARK(BM_FormatLaneDigits);

@@ -281,9 +281,13 @@ TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
 // row before now and then (the memo's copy): each row the text std::to_chars gives each value, for
 // each copy. For the lanes' copy, both routes are asserted taken: lanes done by the vector (most)
 // and Regular lanes it left undecided (the margins; fmt's to_decimal is not reached for those).
-// Fails with the tie margin's 10 dropped, the carry of the 128-bit sum dropped, the beta shift
-// off by one, the two blends swapped, a lane's digits taken from its neighbour, the m threshold
-// of `tens` at 10^16 (tried; see the README).
+// Fails (with the next two tests) with the tie test dropped, the carry of the 128-bit sum dropped,
+// the significand's shift 11 -> 10, beta's log2 10 constant changed, the two candidates' blend
+// swapped, lanes 0 and 1 swapped in the interleave, the digit count of `tens` from 10^16, n's 17
+// -> 16, e = m + q, lanes past the row live, the 1/10^8 and the 1/100 reciprocals off by one, the
+// done mask ignored, the sign dropped (tried). Not caught: the two interval-end margins dropped
+// (an end of the interval exactly at a multiple of 10 cannot occur below 2^53, and one within
+// their 4 units, 2^-58, is ~1e-17 of random values: none here).
 TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
   const std::vector<double> values = ShortestCases();
   std::mt19937_64 rng(20261217);
@@ -352,8 +356,9 @@ TEST_P(FormatCopies, RareAndCommonCasesInEveryLanePattern) {
 // '\n' each. Every value of ShortestCases in rows of n cells (n = 1 ... 8), blocks of 1 ... 8 rows
 // (the last one partial), cells repeated from the row before (within a block and across a block's
 // start), now and then a whole column equal to the memo's value (the skipped column), for each copy.
-// Fails with the skip taken when only the first row repeats, a column's lanes read from its
-// neighbour column, the rows' newline dropped (tried; see the README).
+// Fails with a column's lanes read from the column before, a lane taken from the neighbour row, the
+// rows' newline dropped (tried). A column skipped when only its first row repeats changes no byte
+// (its other cells find no lane done and take the scalar code): a mutation of speed only.
 TEST_P(FormatEachCopy, RowBlocksAreEachRowsText) {
   const std::vector<double> values = ShortestCases();
   std::mt19937_64 rng(20261218);
