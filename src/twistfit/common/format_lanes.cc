@@ -141,8 +141,19 @@ TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out
   const __m512i beta = _mm512_add_epi64(e2, _mm512_srai_epi64(_mm512_mul_epi32(nk1, _mm512_set1_epi64(1741647)), 19));
   const __m512i index = _mm512_slli_epi64(_mm512_sub_epi64(nk1, _mm512_set1_epi64(Pow10Table::kMinK)), 1);
   const __m512i zero = _mm512_setzero_si512();
-  const __m512i gh = _mm512_mask_i64gather_epi64(zero, regular, index, table, 8);
-  const __m512i gl = _mm512_mask_i64gather_epi64(zero, regular, index, table + 1, 8);
+  // One power for every lane when the regular lanes share lane 0's exponent's power (a column of
+  // predict's grid: neighbours, mostly of one binade): two loads and broadcasts instead of the
+  // gathers, whose latency is most of this function's wait.
+  __m512i gh, gl;
+  const __m512i index0 = _mm512_permutexvar_epi64(zero, index);
+  if ((regular & 1) && _mm512_mask_cmpneq_epi64_mask(regular, index, index0) == 0) {
+    const long long i0 = _mm_cvtsi128_si64(_mm512_castsi512_si128(index));
+    gh = _mm512_set1_epi64(table[i0]);
+    gl = _mm512_set1_epi64(table[i0 + 1]);
+  } else {
+    gh = _mm512_mask_i64gather_epi64(zero, regular, index, table, 8);
+    gl = _mm512_mask_i64gather_epi64(zero, regular, index, table + 1, 8);
+  }
   // cs = c 2^(11 + beta) < 2^64; p = cs x g / 2^64 = Y x 2^74: Y's integer part over 10 fraction
   // bits in the high word, the fraction in 4.60 from both words
   const __m512i cs = _mm512_sllv_epi64(c, _mm512_add_epi64(beta, _mm512_set1_epi64(11)));
