@@ -471,20 +471,51 @@ bool UseLanes(FormatCopy copy) {
   return CellsPortable(out, v, n, memo);
 }
 
+namespace {
+// A block's rows, cell(out, x, j, r) formatting cell j of row r where its bits do not repeat.
+// Remembered's memo, but its texts are taken from the output at the block's end, not after each
+// cell: reading a text back right after its many small stores cannot be forwarded from them and
+// waits for them (half the time of this loop in predict, by perf). Within the block a repeat is
+// copied from the column's last text in the output (memmove: for one short cell a row that text
+// ends fewer than 32 bytes before `out`), or from the memo before the column's first write.
+template <class Cell>
+[[gnu::always_inline]] inline char* BlockRows(char* out, const double* block, std::size_t rows, std::size_t n,
+                                              RowMemo& memo, Cell cell) {
+  constexpr std::size_t kRows = RowMemo::kBlockRows;
+  const char* text[RowMemo::kCells];
+  for (std::size_t j = 0; j < n; ++j) text[j] = memo.text[j];
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j) *out++ = ',';
+      const double x = block[j * kRows + r];
+      std::uint64_t bits;
+      std::memcpy(&bits, &x, sizeof bits);
+      if (bits == memo.bits[j]) {
+        std::memmove(out, text[j], sizeof memo.text[j]);
+        out += memo.len[j];
+        continue;
+      }
+      char* const end = cell(out, x, j, r);
+      text[j] = out;
+      memo.bits[j] = bits;
+      memo.len[j] = static_cast<std::uint32_t>(end - out);
+      out = end;
+    }
+    *out++ = '\n';
+  }
+  for (std::size_t j = 0; j < n; ++j)  // (bytes past a text are scratch, inside the caller's room)
+    if (text[j] != memo.text[j]) std::memcpy(memo.text[j], text[j], sizeof memo.text[j]);
+  return out;
+}
+}  // namespace
+
 // The lanes' copy takes a column of the block (its rows' values of one cell: predict's grid makes
 // them neighbours, often of one binade) in one vector, and none for a column whose every value
 // repeats the memo's (omega; a saturated torque): all its cells are copies.
 [[gnu::flatten]] char* FormatRowBlockTo(char* out, const double* block, std::size_t rows, std::size_t n, RowMemo& memo) {
   constexpr std::size_t kRows = RowMemo::kBlockRows;
-  if (!UseLanes(memo.copy)) {
-    for (std::size_t r = 0; r < rows; ++r) {
-      double row[RowMemo::kCells];
-      for (std::size_t j = 0; j < n; ++j) row[j] = block[j * kRows + r];
-      out = CellsPortable(out, row, n, memo);
-      *out++ = '\n';
-    }
-    return out;
-  }
+  if (!UseLanes(memo.copy))
+    return BlockRows(out, block, rows, n, memo, [](char* o, double x, std::size_t, std::size_t) { return Shortest<false>(o, x); });
   format_lanes::Digits8 d[RowMemo::kCells];
   unsigned done[RowMemo::kCells];
   for (std::size_t j = 0; j < n; ++j) {
@@ -497,15 +528,8 @@ bool UseLanes(FormatCopy copy) {
     }
     done[j] = repeats ? 0 : format_lanes::LaneDigits(column, rows, &d[j]);
   }
-  for (std::size_t r = 0; r < rows; ++r) {
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j) *out++ = ',';
-      out = Remembered(out, block[j * kRows + r], memo, j,
-                       [&d, &done, j, r](char* o, double x) { return LaneCell(o, x, d[j], done[j], r); });
-    }
-    *out++ = '\n';
-  }
-  return out;
+  return BlockRows(out, block, rows, n, memo,
+                   [&d, &done](char* o, double x, std::size_t j, std::size_t r) { return LaneCell(o, x, d[j], done[j], r); });
 }
 
 [[gnu::flatten]] char* FormatDecimalCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo,
