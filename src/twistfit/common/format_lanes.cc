@@ -1,7 +1,5 @@
 #include "twistfit/common/format_lanes.h"
 
-#include <cstring>
-
 #ifndef FMT_HEADER_ONLY  // (fmt::fmt-header-only defines it)
 #define FMT_HEADER_ONLY
 #endif
@@ -10,7 +8,7 @@
 
 #if defined(__x86_64__)
 // (GCC 12's avx512fintrin.h makes its "undefined" vectors by self-initialisation, which
-// -Wuninitialized reports at every masked intrinsic: GCC bug 105593, fixed in GCC 13)
+// -Wuninitialized reports at every intrinsic that uses one: a false positive)
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
@@ -43,8 +41,6 @@ const Pow10Table& Powers() {
   }();
   return table;
 }
-
-
 
 // The high 64 bits of a x b (unsigned, per lane) from four 32 x 32-bit products; *lo: the low 64.
 TWISTFIT_AVX512 inline __m512i MulHigh(__m512i a, __m512i b, __m512i* lo) {
