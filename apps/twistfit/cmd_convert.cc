@@ -113,7 +113,7 @@ int RunConvert(ConvertOptions& o) {
 
 void SetupConvert(CLI::App* sub, int* exit_code) {
   auto o = std::make_shared<ConvertOptions>();
-  sub->add_option("FILE", o->file, "Rheometer export")->required();
+  sub->add_option("FILE", o->file, "Rheometer export (- for standard input)")->required();
   sub->add_option("--step", o->read.step, "Step number (1-based, file order) or exact name; default: every step with torque");
   sub->add_option("-o,--output", o->out, "Output CSV (default: stdout); written atomically");
   AddReadOptions(sub, &o->read, &o->delimiter, &o->decimal);

@@ -196,7 +196,7 @@ int RunFit(const FitCliOptions& c) {
 
 void SetupFit(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<FitCliOptions>();
-  sub->add_option("files", opt->files, "Rheometer exports (several: a joint fit)")->required();
+  sub->add_option("files", opt->files, "Rheometer exports (several: a joint fit; - for standard input)")->required();
   sub->add_option("--step", opt->step, "Step to fit: number or exact name (default: every step with angle and torque)");
   sub->add_option("--P", opt->P.text, "Normal force, overriding the file's channel (e.g. 20N)");
   sub->add_option("--a", opt->a.text, "Measured contact radius (fixed, or the mean of a prior with --a-sd)");

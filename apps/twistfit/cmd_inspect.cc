@@ -180,7 +180,7 @@ int RunInspect(InspectOptions& o) {
 
 void SetupInspect(CLI::App* sub, int* exit_code) {
   auto o = std::make_shared<InspectOptions>();
-  sub->add_option("FILE", o->files, "Rheometer exports (one or more)")->required();
+  sub->add_option("FILE", o->files, "Rheometer exports (one or more; - for standard input)")->required();
   sub->add_flag("--json", o->json, "Machine-readable JSON on stdout (an array for several files)");
   AddReadOptions(sub, &o->read, &o->delimiter, &o->decimal);
   sub->callback([o, exit_code] { *exit_code = RunInspect(*o); });

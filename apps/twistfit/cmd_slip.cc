@@ -171,7 +171,7 @@ int RunSlip(const SlipCliOptions& c) {
 
 void SetupSlip(CLI::App* sub, int* exit_code) {
   auto opt = std::make_shared<SlipCliOptions>();
-  sub->add_option("files", opt->files, "Rheometer exports (each test is a repeat)")->required();
+  sub->add_option("files", opt->files, "Rheometer exports (each test is a repeat; - for standard input)")->required();
   sub->add_option("--step", opt->step, "Step to use: number or exact name (default: every step with angle and torque)");
   sub->add_option("--P", opt->P.text, "Normal force, overriding the file's channel (e.g. 20N)");
   sub->add_option("--a", opt->a.text, "Measured contact radius (e.g. 5mm)");

@@ -46,11 +46,13 @@ struct RunResult {
   std::string out, err;
 };
 
-// Runs the twistfit binary with `args` (already shell-quoted where needed).
-inline RunResult RunTwistfit(const std::string& args) {
+// Runs the twistfit binary with `args` (already shell-quoted where needed); with `producer`, a
+// shell command whose output is piped into twistfit's standard input.
+inline RunResult RunTwistfit(const std::string& args, const std::string& producer = "") {
   static int counter = 0;
   const std::string base = TempDir() + "/run" + std::to_string(++counter);
-  const std::string cmd = std::string("'") + ::twistfit::testing::TwistfitBinary() + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
+  const std::string cmd = (producer.empty() ? std::string() : producer + " | ") + "'" +
+                          ::twistfit::testing::TwistfitBinary() + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
   const int st = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;

@@ -99,6 +99,45 @@ TEST(Cli, BadInputExitsTwoWithTheLocatedMessageAndNoOutputFile) {
   EXPECT_EQ(missing.err, "twistfit: error: " + testing::TempDir() + "/nope.csv: cannot open file: No such file or directory\n");
 }
 
+// Protects reading from a stream: `-` (standard input) and a pipe named as a path (/dev/stdin)
+// give what the same bytes give as a regular file, messages name "(standard input)" with the
+// line and column, and a directory is refused by name. (Before, every non-regular file was
+// refused with "expected a regular file".)
+TEST(Cli, StandardInputAndPipesReadLikeAFile) {
+  const std::string path = WriteTemp("piped.csv", kCsv);
+  const auto file = RunTwistfit("convert " + Quote(path));
+  ASSERT_EQ(file.exit_code, 0) << file.err;
+  const auto dash = RunTwistfit("convert - < " + Quote(path));
+  ASSERT_EQ(dash.exit_code, 0) << dash.err;
+  EXPECT_EQ(dash.out, file.out);
+  const auto piped = RunTwistfit("convert /dev/stdin", "cat " + Quote(path));
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.out, file.out);
+
+  const auto j_file = nlohmann::json::parse(RunTwistfit("inspect " + Quote(path) + " --json").out);
+  const auto dash_json = RunTwistfit("inspect - --json", "cat " + Quote(path));
+  ASSERT_EQ(dash_json.exit_code, 0) << dash_json.err;
+  auto j_dash = nlohmann::json::parse(dash_json.out);
+  EXPECT_EQ(j_dash["path"], "(standard input)");
+  j_dash["path"] = j_file["path"];
+  EXPECT_EQ(j_dash, j_file);
+
+  const std::string bad = WriteTemp("piped_bad.csv", "time (s),torque (N.m)\n1,2\n3,abc\n");
+  const auto b = RunTwistfit("convert - < " + Quote(bad));
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_EQ(b.err,
+            "twistfit: error: (standard input):3:2: expected a number in column \"torque\" (torque), found \"abc\" "
+            "[dialect: csv, utf-8, delimiter ',', decimal '.']\n");
+  EXPECT_EQ(b.out, "");
+  const auto empty = RunTwistfit("inspect - < /dev/null");
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_EQ(empty.err, "twistfit: error: (standard input): expected a rheometer export, found an empty file\n");
+
+  const auto dir = RunTwistfit("inspect " + Quote(testing::TempDir()));
+  EXPECT_EQ(dir.exit_code, 2);
+  EXPECT_EQ(dir.err, "twistfit: error: " + testing::TempDir() + ": expected a file, found a directory\n");
+}
+
 TEST(Cli, ConvertWithoutTorqueFails) {
   const std::string path = WriteTemp("notorque.csv", "time (s),Stress (Pa)\n1,2\n");
   const auto r = RunTwistfit("convert " + Quote(path));

@@ -4,8 +4,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <string>
 
 #include "twistfit/common/error.h"
 #include "twistfit/io/internal.h"
@@ -126,15 +128,59 @@ std::string DetectFormat(std::string_view bytes, EncodingInfo enc, const std::st
   return "csv";
 }
 
+// Reads what is left of `fd` (a pipe, a FIFO, a terminal, a socket: no size, no mapping).
+std::string ReadStream(int fd, const std::string& path) {
+  std::string out;
+  std::size_t used = 0;
+  for (;;) {
+    if (out.size() - used < 65536) out.resize(std::max<std::size_t>(2 * out.size(), 1 << 20));
+    const ssize_t got = ::read(fd, out.data() + used, out.size() - used);
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw InputError({path, 0, 0}, std::string("cannot read: ") + std::strerror(errno));
+    }
+    used += static_cast<std::size_t>(got);
+  }
+  out.resize(used);
+  return out;
+}
+
+// A regular file is mapped (and read through the reader's window, fd()); a stream (a pipe,
+// `-` for standard input, /dev/stdin, a FIFO, a character device) is read whole into memory
+// first: it has no size to map, and a reader's sniffers look at its start twice.
 class MappedFile {
  public:
   explicit MappedFile(const std::string& path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw InputError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
+    const bool standard_input = path == "-";
+    fd_ = standard_input ? ::dup(STDIN_FILENO) : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0)
+      throw InputError({path, 0, 0}, std::string(standard_input ? "cannot read standard input: " : "cannot open file: ") +
+                                         std::strerror(errno));
     struct stat st {};
-    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    if (::fstat(fd_, &st) != 0) {
+      const int e = errno;
       ::close(fd_);
-      throw InputError({path, 0, 0}, "expected a regular file, found something else (directory or device?)");
+      throw InputError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(e));
+    }
+    if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode) || S_ISSOCK(st.st_mode)) {
+      try {
+        stream_ = ReadStream(fd_, path);
+      } catch (...) {
+        ::close(fd_);
+        throw;
+      }
+      ::close(fd_);
+      fd_ = -1;
+      data_ = stream_.data();
+      size_ = stream_.size();
+      streamed_ = true;
+      return;
+    }
+    if (!S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw InputError({path, 0, 0}, S_ISDIR(st.st_mode) ? "expected a file, found a directory"
+                                                         : "expected a file or a stream, found a block device");
     }
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ > 0) {
@@ -148,18 +194,20 @@ class MappedFile {
     }
   }
   ~MappedFile() {
-    if (data_) ::munmap(const_cast<char*>(data_), size_);
+    if (data_ && !streamed_) ::munmap(const_cast<char*>(data_), size_);
     if (fd_ >= 0) ::close(fd_);
   }
   MappedFile(const MappedFile&) = delete;
   MappedFile& operator=(const MappedFile&) = delete;
   std::string_view bytes() const { return {data_ ? data_ : "", size_}; }
-  int fd() const { return fd_; }
+  int fd() const { return fd_; }  // -1 for a stream: the reader reads the bytes in memory
 
  private:
   int fd_ = -1;
   const char* data_ = nullptr;
   std::size_t size_ = 0;
+  bool streamed_ = false;
+  std::string stream_;
 };
 
 }  // namespace
@@ -196,7 +244,7 @@ Dataset Read(std::string_view bytes, const std::string& display_path, const Read
 
 Dataset ReadFile(const std::string& path, const ReadOptions& options) {
   MappedFile f(path);
-  return Read(f.bytes(), path, options, f.fd());
+  return Read(f.bytes(), path == "-" ? std::string(kStandardInputName) : path, options, f.fd());
 }
 
 Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, const ReadOptions& options) {

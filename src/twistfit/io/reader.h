@@ -86,7 +86,11 @@ struct ReadOptions {
 // The format names accepted by ReadOptions::format, comma-separated (for help and errors).
 std::string_view FormatNames();
 
-// Reads `path`. Throws InputError (unreadable file, bad input) or UsageError (bad options).
+// Reads `path`: a regular file, or a stream read whole into memory first ("-" for standard
+// input, a pipe such as /dev/stdin or <(...), a FIFO). Messages and Dataset::path name standard
+// input kStandardInputName. A directory or a block device is an InputError. Throws InputError
+// (unreadable file, bad input) or UsageError (bad options).
+inline constexpr std::string_view kStandardInputName = "(standard input)";
 Dataset ReadFile(const std::string& path, const ReadOptions& options = {});
 
 // Reads bytes already in memory; `display_path` is used in messages and Dataset::path.
