@@ -28,12 +28,12 @@
 namespace twistfit {
 namespace {
 
-using namespace twistfit::testing;  // RunBinary, RunTwistfit, ReadFile, kSlow
+using namespace twistfit::testing;  // RunBinary, RunTwistfit, ReadFile, TwistfitBinary, kSlow
 
 const std::string kGompSays = "OPENMP DISPLAY ENVIRONMENT BEGIN";
 
 RunResult RunWithGompDisplay(const std::string& args) {
-  return RunBinary("/usr/bin/env", std::string("OMP_DISPLAY_ENV=true '") + TWISTFIT_BINARY + "' " + args);
+  return RunBinary("/usr/bin/env", "OMP_DISPLAY_ENV=true '" + TwistfitBinary() + "' " + args);
 }
 
 TEST(SolverStackCli, OnlyTheCommandsThatSolveRunItsInitialisers) {
@@ -71,7 +71,7 @@ TEST(SolverStackCli, TheStaticExecutableFindsExceptionsThroughItsEhFrameHdr) {
   GTEST_SKIP() << "not the fully static executable (cmake/StaticDeps.cmake)";
 #endif
   if (!TestingThisTreesBinary()) GTEST_SKIP() << "$TWISTFIT_TEST_BINARY is another build's binary";
-  const std::string elf = ReadFile(TWISTFIT_BINARY);
+  const std::string elf = ReadFile(TwistfitBinary());
   ASSERT_GE(elf.size(), sizeof(Elf64_Ehdr));
   Elf64_Ehdr eh;
   std::memcpy(&eh, elf.data(), sizeof eh);
