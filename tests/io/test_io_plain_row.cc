@@ -35,6 +35,7 @@
 #include "io_test_util.h"
 #include "twistfit/common/error.h"
 #include "twistfit/io/internal.h"
+#include "twistfit/io/line_scan.h"  // LineSource::NextCommon (inline)
 #include "twistfit/io/number_scan.h"
 
 namespace twistfit::io {
@@ -277,9 +278,12 @@ struct Lines {
   std::vector<std::string> text;
   std::vector<std::uint64_t> numbers;
   std::string error;
+  bool mixed_endings = false;
 };
 
-Lines ReadLines(const std::string& text, int fd, std::size_t window, Encoding enc = Encoding::kUtf8) {
+// common: each line as the row reader takes it, NextCommon's inline path first, then Next.
+Lines ReadLines(const std::string& text, int fd, std::size_t window, Encoding enc = Encoding::kUtf8,
+                bool common = false) {
   Lines out;
   const std::size_t offset = 0;
   LineSource src(text, EncodingInfo{enc, 0}, "w.txt");
@@ -287,7 +291,7 @@ Lines ReadLines(const std::string& text, int fd, std::size_t window, Encoding en
   std::string_view line;
   std::size_t start = offset;  // where the line begins in `text`
   try {
-    while (src.Next(&line)) {
+    while ((common && src.NextCommon(&line)) || src.Next(&line)) {
       out.text.emplace_back(line);
       out.numbers.push_back(src.line_number());
       // padded(): the 32 bytes after the line are readable and are the text's, its terminator first.
@@ -301,6 +305,7 @@ Lines ReadLines(const std::string& text, int fd, std::size_t window, Encoding en
   } catch (const InputError& e) {
     out.error = e.what();
   }
+  out.mixed_endings = src.mixed_endings();
   return out;
 }
 
@@ -314,7 +319,8 @@ TEST(PlainRow, WindowedLinesAreTheMappedLines) {
       const std::size_t len = rng() % 8 == 0 ? 100 + rng() % 300 : rng() % 40;
       for (std::size_t i = 0; i < len; ++i)
         text += enc == Encoding::kCp1252 && rng() % 30 == 0 ? '\xB0' : static_cast<char>('a' + rng() % 26);
-      text += ends[rng() % 3];
+      // Files of LF lines only and of CRLF lines only (mixed_endings() false), the rest mixed.
+      text += ends[file % 5 == 0 ? 0 : file % 5 == 1 ? 1 : rng() % 3];
     }
     if (file % 2) text += "last line without terminator";
     const std::string path = testing::WriteTemp("window.txt", text);
@@ -327,7 +333,15 @@ TEST(PlainRow, WindowedLinesAreTheMappedLines) {
       ASSERT_EQ(got.error, "") << "window " << window;
       ASSERT_EQ(got.text, want.text) << "window " << window;
       ASSERT_EQ(got.numbers, want.numbers) << "window " << window;
+      ASSERT_EQ(got.mixed_endings, want.mixed_endings) << "window " << window;
+      // As the row reader reads them (NextCommon's LF and CRLF lines inline, the rest by Next).
+      const Lines row_reader = ReadLines(text, fd, window, enc, true);
+      ASSERT_EQ(row_reader.error, "") << "window " << window;
+      ASSERT_EQ(row_reader.text, want.text) << "window " << window;
+      ASSERT_EQ(row_reader.numbers, want.numbers) << "window " << window;
+      ASSERT_EQ(row_reader.mixed_endings, want.mixed_endings) << "window " << window;
     }
+    EXPECT_EQ(want.mixed_endings, file % 5 > 1) << "file " << file;
     ::close(fd);
   }
 }

@@ -33,21 +33,31 @@ inline const char* FindLineEnd(const char* p, const char* e) {
 }
 }  // namespace internal
 
-// Window mode, the common line: ended by '\n' within the window, with kLinePad bytes after it
-// there, not to be transcoded: what Next()'s general path gives for it, without its cases (CR,
-// CRLF, refills, long lines, cp1252, the end of the text).
+// Window mode, the common line: ended by '\n' or CRLF within the window, with kLinePad bytes
+// after its end there, not to be transcoded: what Next()'s general path gives for it, without
+// its cases (lone CR, refills, long lines, cp1252, the end of the text). CRLF is taken here too:
+// exports written on Windows (most instrument PCs) end every line so, and the general path
+// scanned such a line a second time.
 inline bool LineSource::NextCommon(std::string_view* line) {
   if (fd_ < 0 || cp1252_) return false;
   const char* const b = window_.data() + (pos_ - win_lo_);
   const char* const we = window_.data() + win_len_;
   if (we - b <= static_cast<std::ptrdiff_t>(refill_below_)) return false;
   const char* const hit = internal::FindLineEnd(b, we);
-  if (we - hit <= static_cast<std::ptrdiff_t>(kLinePad) || *hit != '\n' || hit - b > static_cast<std::ptrdiff_t>(kMaxLineBytes))
+  if (we - hit <= static_cast<std::ptrdiff_t>(kLinePad) || hit - b > static_cast<std::ptrdiff_t>(kMaxLineBytes))
     return false;
+  std::size_t terminator = 1;
+  if (*hit == '\n') {
+    seen_lf_ = 1;
+  } else if (hit[1] == '\n') {  // (*hit is '\r'; hit[1] is in the window: kLinePad bytes follow)
+    seen_crlf_ = 1;
+    terminator = 2;
+  } else {
+    return false;  // a lone CR: the general path
+  }
   *line = std::string_view(b, static_cast<std::size_t>(hit - b));
-  pos_ += line->size() + 1;
+  pos_ += line->size() + terminator;
   ++line_no_;
-  seen_lf_ = 1;
   padded_ = true;
   return true;
 }
