@@ -126,7 +126,8 @@ void BM_Format(benchmark::State& state) {
 // Whole rows (common/format.h FormatCellsTo / FormatDecimalCellsTo), per row (items per second):
 // predict's 7 cells (model-like values, omega the same in every row: copied from the row before)
 // and convert's 5 (reader-like short decimals, the rate the same in every row). The argument is
-// FormatCellsTo's copy (format.h FormatCopy: 0 the best the CPU has, 1 portable, 2 AVX-512 lanes).
+// FormatCellsTo's copy (format.h FormatCopy: 0 the best the CPU has, 1 portable, 2 AVX-512 lanes,
+// 3 AVX2 lanes).
 template <bool kDecimal>
 void BM_FormatRow(benchmark::State& state) {
   const auto copy = static_cast<twistfit::FormatCopy>(state.range(0));
@@ -194,8 +195,8 @@ void BM_FormatRowBlockTo_predict(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * blocks * kRows));
   benchmark::DoNotOptimize(bytes);
 }
-BENCHMARK(BM_FormatRowBlockTo_predict)->ArgName("copy")->Arg(0)->Arg(1)->Arg(2);
-BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row")->ArgName("copy")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_FormatRowBlockTo_predict)->ArgName("copy")->Arg(0)->Arg(1)->Arg(2)->Arg(3);
+BENCHMARK(BM_FormatRow<false>)->Name("BM_FormatCellsTo_predict_row")->ArgName("copy")->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 BENCHMARK(BM_FormatRow<true>)->Name("BM_FormatDecimalCellsTo_convert_row")->Arg(0);
 BENCHMARK(BM_FormatLaneDigits);
 BENCHMARK(BM_Format<0>)->Name("BM_FormatDoubleTo")->Arg(0)->Arg(1);

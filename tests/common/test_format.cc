@@ -238,17 +238,24 @@ std::string ExpectedRow(const std::vector<double>& row, bool decimal) {
 class FormatCopies : public ::testing::TestWithParam<FormatCopy> {
  protected:
   void SetUp() override {
-    if (!FormatCopyAvailable(GetParam())) GTEST_SKIP() << "this CPU lacks the copy (AVX-512 F and DQ)";
+    if (!FormatCopyAvailable(GetParam()))
+      GTEST_SKIP() << "this CPU lacks the copy (" << (GetParam() == FormatCopy::kLanes512 ? "AVX-512 F, DQ, BW, CD" : "AVX2") << ")";
   }
 };
 std::string CopyName(const ::testing::TestParamInfo<FormatCopy>& copy) {
-  return copy.param == FormatCopy::kBest ? "best" : copy.param == FormatCopy::kPortable ? "portable" : "lanes512";
+  return copy.param == FormatCopy::kBest       ? "best"
+         : copy.param == FormatCopy::kPortable ? "portable"
+         : copy.param == FormatCopy::kLanes512 ? "lanes512"
+                                               : "lanes256";
 }
 INSTANTIATE_TEST_SUITE_P(Copies, FormatCopies,
-                         ::testing::Values(FormatCopy::kBest, FormatCopy::kPortable, FormatCopy::kLanes512), CopyName);
+                         ::testing::Values(FormatCopy::kBest, FormatCopy::kPortable, FormatCopy::kLanes512,
+                                           FormatCopy::kLanes256),
+                         CopyName);
 // The long tests run each copy once (the best is one of them).
 class FormatEachCopy : public FormatCopies {};
-INSTANTIATE_TEST_SUITE_P(Copies, FormatEachCopy, ::testing::Values(FormatCopy::kPortable, FormatCopy::kLanes512), CopyName);
+INSTANTIATE_TEST_SUITE_P(Copies, FormatEachCopy,
+                         ::testing::Values(FormatCopy::kPortable, FormatCopy::kLanes512, FormatCopy::kLanes256), CopyName);
 
 TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
   std::mt19937_64 rng(20261216);
@@ -306,9 +313,10 @@ TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
     char* end = FormatCellsTo(buf, row.data(), n, memo);
     ASSERT_EQ(std::string(buf, end), ExpectedRow(row, false)) << "row " << rows;
     std::copy(row.begin(), row.end(), last.begin());
-    if (GetParam() == FormatCopy::kLanes512) {
+    if (GetParam() != FormatCopy::kPortable) {
       format_lanes::Digits8 d;
-      const unsigned done = format_lanes::LaneDigits(row.data(), n, &d);
+      const unsigned done = GetParam() == FormatCopy::kLanes512 ? format_lanes::LaneDigits(row.data(), n, &d)
+                                                                : format_lanes::LaneDigits256(row.data(), n, &d);
       ASSERT_EQ(done >> n, 0u) << "a lane past the row";
       for (std::size_t i = 0; i < n; ++i) {
         std::uint64_t bits;
@@ -325,7 +333,7 @@ TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
       }
     }
   }
-  if (GetParam() == FormatCopy::kLanes512) {
+  if (GetParam() != FormatCopy::kPortable) {
     EXPECT_GT(lanes_done, 2000000u);
     EXPECT_GT(lanes_left, 100u);
   }

@@ -423,13 +423,21 @@ template <class Format>
 [[gnu::flatten]] char* FormatDoubleTo(char* out, double v) { return Shortest<false>(out, v); }
 
 bool FormatCopyAvailable(FormatCopy copy) {
-  return copy != FormatCopy::kLanes512 || format_lanes::LaneDigitsAvailable();
+  return copy == FormatCopy::kLanes512   ? format_lanes::LaneDigitsAvailable()
+         : copy == FormatCopy::kLanes256 ? format_lanes::LaneDigits256Available()
+                                         : true;
 }
 
 namespace {
-bool UseLanes(FormatCopy copy) {
-  static const bool lanes = format_lanes::LaneDigitsAvailable();  // (cpuid once per process)
-  return copy == FormatCopy::kLanes512 || (copy == FormatCopy::kBest && lanes);
+// The copy that runs: kBest resolved by cpuid (once per process).
+FormatCopy Resolved(FormatCopy copy) {
+  static const FormatCopy best = format_lanes::LaneDigitsAvailable()      ? FormatCopy::kLanes512
+                                 : format_lanes::LaneDigits256Available() ? FormatCopy::kLanes256
+                                                                          : FormatCopy::kPortable;
+  return copy == FormatCopy::kBest ? best : copy;
+}
+unsigned LaneDigits(FormatCopy copy, const double* v, std::size_t n, format_lanes::Digits8* d) {
+  return copy == FormatCopy::kLanes512 ? format_lanes::LaneDigits(v, n, d) : format_lanes::LaneDigits256(v, n, d);
 }
 
 // Cell x from lane i of the lanes' digits (format_lanes.h): its layout (Place); a lane the vector
@@ -446,9 +454,10 @@ bool UseLanes(FormatCopy copy) {
 
 // The lanes' copy of FormatCellsTo: the digits of the row's numbers (all n, repeats included: the
 // lanes cost the same) from one AVX-512 pass, in ASCII, then each cell's layout.
-[[gnu::always_inline]] inline char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo) {
+[[gnu::always_inline]] inline char* CellsByLanes(char* out, const double* v, std::size_t n, RowMemo& memo,
+                                                 FormatCopy copy) {
   format_lanes::Digits8 d;
-  const unsigned done = format_lanes::LaneDigits(v, n, &d);
+  const unsigned done = LaneDigits(copy, v, n, &d);
   for (std::size_t i = 0; i < n; ++i) {
     if (i) *out++ = ',';
     out = Remembered(out, v[i], memo, i, [&d, done, i](char* o, double x) { return LaneCell(o, x, d, done, i); });
@@ -467,7 +476,8 @@ bool UseLanes(FormatCopy copy) {
 
 // (one call a row: the register saves once, not once a number)
 [[gnu::flatten]] char* FormatCellsTo(char* out, const double* v, std::size_t n, RowMemo& memo) {
-  if (n <= RowMemo::kCells && UseLanes(memo.copy)) return CellsByLanes(out, v, n, memo);
+  const FormatCopy copy = Resolved(memo.copy);
+  if (n <= RowMemo::kCells && copy != FormatCopy::kPortable) return CellsByLanes(out, v, n, memo, copy);
   return CellsPortable(out, v, n, memo);
 }
 
@@ -514,7 +524,8 @@ template <class Cell>
 // repeats the memo's (omega; a saturated torque): all its cells are copies.
 [[gnu::flatten]] char* FormatRowBlockTo(char* out, const double* block, std::size_t rows, std::size_t n, RowMemo& memo) {
   constexpr std::size_t kRows = RowMemo::kBlockRows;
-  if (!UseLanes(memo.copy))
+  const FormatCopy copy = Resolved(memo.copy);
+  if (copy == FormatCopy::kPortable)
     return BlockRows(out, block, rows, n, memo, [](char* o, double x, std::size_t, std::size_t) { return Shortest<false>(o, x); });
   format_lanes::Digits8 d[RowMemo::kCells];
   unsigned done[RowMemo::kCells];
@@ -526,7 +537,7 @@ template <class Cell>
       std::memcpy(&bits, column + r, sizeof bits);
       repeats &= bits == memo.bits[j];
     }
-    done[j] = repeats ? 0 : format_lanes::LaneDigits(column, rows, &d[j]);
+    done[j] = repeats ? 0 : LaneDigits(copy, column, rows, &d[j]);
   }
   return BlockRows(out, block, rows, n, memo,
                    [&d, &done](char* o, double x, std::size_t j, std::size_t r) { return LaneCell(o, x, d[j], done[j], r); });

@@ -46,10 +46,10 @@ char* FormatDecimalTo(char* out, double v);
 std::string FormatDouble(double v);
 
 // Which copy of FormatCellsTo's code writes a table's rows (the same bytes from each):
-// kBest, the fastest the CPU has; kPortable, the scalar code; kLanes512, the row's numbers' digits
-// in the 8 lanes of one AVX-512 register (format_lanes.h; tests force each copy, and skip one the
-// CPU lacks: FormatCopyAvailable).
-enum class FormatCopy : std::uint8_t { kBest, kPortable, kLanes512 };
+// kBest, the fastest the CPU has; kPortable, the scalar code; kLanes512, up to 8 numbers' digits
+// in the 8 lanes of one AVX-512 register; kLanes256, the same in two AVX2 registers of 4 lanes
+// (format_lanes.h; tests force each copy, and skip one the CPU lacks: FormatCopyAvailable).
+enum class FormatCopy : std::uint8_t { kBest, kPortable, kLanes512, kLanes256 };
 bool FormatCopyAvailable(FormatCopy copy);
 
 // Per column: the bits of the last value written and its text (up to 24 characters; 32 bytes are

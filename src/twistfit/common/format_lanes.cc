@@ -193,6 +193,141 @@ TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out
   return done;
 }
 
+// The AVX2 copy: the same steps on 4 lanes of a ymm (two calls for 8 numbers). AVX2 has no
+// unsigned 64-bit compare (signed compares of values with the sign bit flipped), no 64-bit
+// multiplication by a constant (shifts and adds for x10 and x100), no 64-bit arithmetic shift (the
+// products for k and beta fit 32 bits: a 32-bit shift of each half gives the sign-extended 64-bit
+// result) and no lzcnt (the count of significant digits from a byte mask, per lane).
+#define TWISTFIT_AVX2 __attribute__((target("avx2")))
+namespace {
+
+TWISTFIT_AVX2 inline __m256i MulHigh4(__m256i a, __m256i b, __m256i* lo) {
+  const __m256i m32 = _mm256_set1_epi64x(0xFFFFFFFF);
+  const __m256i ah = _mm256_srli_epi64(a, 32), bh = _mm256_srli_epi64(b, 32);
+  const __m256i p00 = _mm256_mul_epu32(a, b), p01 = _mm256_mul_epu32(a, bh);
+  const __m256i p10 = _mm256_mul_epu32(ah, b), p11 = _mm256_mul_epu32(ah, bh);
+  const __m256i mid = _mm256_add_epi64(_mm256_add_epi64(_mm256_srli_epi64(p00, 32), _mm256_and_si256(p01, m32)),
+                                       _mm256_and_si256(p10, m32));
+  if (lo) *lo = _mm256_or_si256(_mm256_slli_epi64(mid, 32), _mm256_and_si256(p00, m32));
+  return _mm256_add_epi64(_mm256_add_epi64(p11, _mm256_srli_epi64(p01, 32)),
+                          _mm256_add_epi64(_mm256_srli_epi64(p10, 32), _mm256_srli_epi64(mid, 32)));
+}
+TWISTFIT_AVX2 inline __m256i GreaterU(__m256i a, __m256i b) {  // a > b unsigned: all ones per lane
+  const __m256i flip = _mm256_set1_epi64x(static_cast<long long>(0x8000000000000000ull));
+  return _mm256_cmpgt_epi64(_mm256_xor_si256(a, flip), _mm256_xor_si256(b, flip));
+}
+TWISTFIT_AVX2 inline __m256i Set(std::uint64_t x) { return _mm256_set1_epi64x(static_cast<long long>(x)); }
+TWISTFIT_AVX2 inline __m256i Times10(__m256i x) {
+  return _mm256_add_epi64(_mm256_slli_epi64(x, 3), _mm256_slli_epi64(x, 1));
+}
+TWISTFIT_AVX2 inline __m256i EightAscii4(__m256i x) {
+  const __m256i q4 = _mm256_srli_epi64(_mm256_mul_epu32(x, Set(0xd1b71759)), 45);
+  const __m256i r4 = _mm256_sub_epi32(x, _mm256_mul_epu32(q4, Set(10000)));
+  const __m256i v4 = _mm256_or_si256(q4, _mm256_slli_epi64(r4, 32));
+  __m256i k100 = _mm256_set1_epi16(100), k10 = _mm256_set1_epi16(10);
+  asm("" : "+x"(k100), "+x"(k10));
+  const __m256i q2 = _mm256_srli_epi16(_mm256_mulhi_epu16(v4, _mm256_set1_epi16(5243)), 3);
+  const __m256i r2 = _mm256_sub_epi16(v4, _mm256_mullo_epi16(q2, k100));
+  const __m256i v2 = _mm256_or_si256(q2, _mm256_slli_epi32(r2, 16));
+  const __m256i q1 = _mm256_mulhi_epu16(v2, _mm256_set1_epi16(6554));
+  const __m256i r1 = _mm256_sub_epi16(v2, _mm256_mullo_epi16(q1, k10));
+  return _mm256_add_epi8(_mm256_or_si256(q1, _mm256_slli_epi16(r1, 8)), _mm256_set1_epi8('0'));
+}
+
+// Lanes at..at+3 of out from v[0 .. n-1] (n <= 4); returns their done bits (bit i: v[i]).
+TWISTFIT_AVX2 unsigned Lanes4(const double* v, std::size_t n, Digits8* out, std::size_t at) {
+  constexpr std::uint64_t kOne = std::uint64_t{1} << 60, kMargin = 4, kFracMask = (std::uint64_t{1} << 52) - 1;
+  const long long* table = reinterpret_cast<const long long*>(Powers().word);
+  const __m256i live = _mm256_cmpgt_epi64(Set(n), _mm256_set_epi64x(3, 2, 1, 0));
+  const __m256i bits = _mm256_maskload_epi64(reinterpret_cast<const long long*>(v), live);
+  const __m256i mag = _mm256_and_si256(bits, Set(0x7FFFFFFFFFFFFFFF));
+  const __m256i frac = _mm256_and_si256(mag, Set(kFracMask));
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i regular = _mm256_andnot_si256(
+      _mm256_cmpeq_epi64(frac, zero),
+      _mm256_and_si256(live, GreaterU(Set((std::uint64_t{1076} << 52) - (std::uint64_t{1} << 52)), _mm256_sub_epi64(mag, Set(kFracMask + 1)))));
+  const __m256i c = _mm256_or_si256(frac, Set(kFracMask + 1));
+  const __m256i e2 = _mm256_sub_epi64(_mm256_srli_epi64(mag, 52), Set(1075));
+  const __m256i k = _mm256_srai_epi32(_mm256_mul_epi32(e2, Set(315653)), 20);
+  const __m256i nk1 = _mm256_sub_epi64(Set(~std::uint64_t{0}), k);
+  const __m256i beta = _mm256_add_epi64(e2, _mm256_srai_epi32(_mm256_mul_epi32(nk1, Set(1741647)), 19));
+  const __m256i index = _mm256_slli_epi64(_mm256_sub_epi64(nk1, Set(static_cast<std::uint64_t>(Pow10Table::kMinK))), 1);
+  const unsigned regular_bits = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(regular)));
+  const __m256i index0 = _mm256_permute4x64_epi64(index, 0);
+  const unsigned same = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_cmpeq_epi64(index, index0))));
+  __m256i gh, gl;
+  if ((regular_bits & 1) && (regular_bits & ~same) == 0) {
+    const long long i0 = _mm_cvtsi128_si64(_mm256_castsi256_si128(index));
+    gh = _mm256_set1_epi64x(table[i0]);
+    gl = _mm256_set1_epi64x(table[i0 + 1]);
+  } else {
+    gh = _mm256_mask_i64gather_epi64(zero, table, index, regular, 8);
+    gl = _mm256_mask_i64gather_epi64(zero, table + 1, index, regular, 8);
+  }
+  const __m256i cs = _mm256_sllv_epi64(c, _mm256_add_epi64(beta, Set(11)));
+  __m256i p_lo;
+  __m256i p_hi = MulHigh4(cs, gh, &p_lo);
+  const __m256i sum = _mm256_add_epi64(p_lo, MulHigh4(cs, gl, nullptr));
+  p_hi = _mm256_sub_epi64(p_hi, GreaterU(p_lo, sum));  // the carry (all ones = -1)
+  p_lo = sum;
+  const __m256i int_y = _mm256_srli_epi64(p_hi, 10);
+  const __m256i frac_y = _mm256_or_si256(_mm256_slli_epi64(_mm256_and_si256(p_hi, Set(1023)), 50), _mm256_srli_epi64(p_lo, 14));
+  const __m256i width = _mm256_srlv_epi64(gh, _mm256_sub_epi64(Set(3), beta));
+  const __m256i upper = _mm256_add_epi64(frac_y, _mm256_srli_epi64(width, 1));
+  const __m256i dist = _mm256_and_si256(upper, Set(kOne - 1));
+  const __m256i x10 = Times10(frac_y);
+  const __m256i x10_frac = _mm256_and_si256(x10, Set(kOne - 1));
+  const __m256i near_end = GreaterU(_mm256_sub_epi64(dist, Set(kMargin)), Set(kOne - 2 * kMargin));
+  const __m256i near_width = GreaterU(Set(2 * kMargin + 1), _mm256_sub_epi64(dist, _mm256_sub_epi64(width, Set(kMargin))));
+  const __m256i tie = GreaterU(Set(20 * kMargin + 1), _mm256_sub_epi64(x10_frac, Set(kOne / 2 - 10 * kMargin)));
+  const __m256i undecided = _mm256_or_si256(near_end, _mm256_or_si256(near_width, tie));
+  const unsigned done = static_cast<unsigned>(_mm256_movemask_pd(_mm256_castsi256_pd(_mm256_andnot_si256(undecided, regular))));
+  const __m256i inside = GreaterU(width, dist);
+  const __m256i tens = _mm256_add_epi64(int_y, _mm256_srli_epi64(upper, 60));
+  const __m256i nearest = _mm256_add_epi64(
+      Times10(int_y), _mm256_add_epi64(_mm256_srli_epi64(x10, 60), _mm256_and_si256(_mm256_srli_epi64(x10, 59), Set(1))));
+  const __m256i digits = _mm256_blendv_epi8(nearest, tens, inside);
+  const __m256i q = _mm256_sub_epi64(k, inside);  // k + 1 inside
+  const __m256i m = _mm256_blendv_epi8(_mm256_sub_epi64(Set(16), GreaterU(nearest, Set(9999999999999999))),
+                                       _mm256_sub_epi64(Set(15), GreaterU(tens, Set(999999999999999))), inside);
+  // the ASCII step, as Ascii above
+  const __m256i d10 = Times10(digits);
+  const __m256i d17 = _mm256_blendv_epi8(_mm256_blendv_epi8(digits, d10, _mm256_cmpeq_epi64(m, Set(16))), Times10(d10),
+                                         _mm256_cmpeq_epi64(m, Set(15)));
+  const __m256i e8 = Set(100000000);
+  const __m256i top = _mm256_srli_epi64(MulHigh4(d17, Set(0xABCC77118461CEFDull), nullptr), 26);
+  const __m256i lo = _mm256_sub_epi64(d17, _mm256_mul_epu32(top, e8));
+  const __m256i first = _mm256_srli_epi64(_mm256_mul_epu32(top, Set(1441151881)), 57);
+  const __m256i hi = _mm256_sub_epi64(top, _mm256_mul_epu32(first, e8));
+  const __m256i a = EightAscii4(hi), b = EightAscii4(lo);
+  const __m256i zeros = _mm256_set1_epi8('0');
+  const unsigned nz_a = ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(a, zeros)));
+  const unsigned nz_b = ~static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(b, zeros)));
+  for (std::size_t i = 0; i < 4; ++i) {  // n: 10 + the last non-'0' byte of b, else 2 + that of a, else 1
+    const unsigned bb = nz_b >> (8 * i) & 0xFF, ba = nz_a >> (8 * i) & 0xFF;
+    out->n[at + i] = bb ? 41 - __builtin_clz(bb) : ba ? 33 - __builtin_clz(ba) : 1;
+  }
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->first + at), first);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->e + at), _mm256_add_epi64(m, _mm256_sub_epi64(q, Set(1))));
+  const __m256i t0 = _mm256_unpacklo_epi64(a, b), t1 = _mm256_unpackhi_epi64(a, b);  // [a0 b0 | a2 b2], [a1 b1 | a3 b3]
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->rest[at]), _mm256_permute2x128_si256(t0, t1, 0x20));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out->rest[at + 2]), _mm256_permute2x128_si256(t0, t1, 0x31));
+  return done;
+}
+
+}  // namespace
+
+TWISTFIT_AVX2 unsigned LaneDigits256(const double* v, std::size_t n, Digits8* out) {
+  const unsigned low = Lanes4(v, n < 4 ? n : 4, out, 0);
+  return n > 4 ? low | Lanes4(v + 4, n - 4, out, 4) << 4 : low;
+}
+
+bool LaneDigits256Available() {
+  __builtin_cpu_init();
+  static const bool have = __builtin_cpu_supports("avx2");
+  return have;
+}
+
 bool LaneDigitsAvailable() {
   __builtin_cpu_init();
   static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
@@ -202,6 +337,8 @@ bool LaneDigitsAvailable() {
 #else
 unsigned LaneDigits(const double*, std::size_t, Digits8*) { return 0; }
 bool LaneDigitsAvailable() { return false; }
+unsigned LaneDigits256(const double*, std::size_t, Digits8*) { return 0; }
+bool LaneDigits256Available() { return false; }
 #endif
 
 }  // namespace twistfit::format_lanes

@@ -32,5 +32,9 @@ struct Digits8 {
 
 bool LaneDigitsAvailable();  // the CPU has AVX-512 F, DQ, BW and CD (cpuid, once per process)
 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out);
+// The same contract (the same mask, the same fields for the lanes done) in two halves of 4 lanes
+// of an AVX2 ymm: for CPUs without AVX-512. Needs AVX2 (LaneDigits256Available()).
+bool LaneDigits256Available();
+unsigned LaneDigits256(const double* v, std::size_t n, Digits8* out);
 
 }  // namespace twistfit::format_lanes
