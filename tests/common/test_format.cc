@@ -292,7 +292,8 @@ TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
 // the significand's shift 11 -> 10, beta's log2 10 constant changed, the two candidates' blend
 // swapped, lanes 0 and 1 swapped in the interleave, the digit count of `tens` from 10^16, n's 17
 // -> 16, e = m + q, lanes past the row live, the 1/10^8 and the 1/100 reciprocals off by one, the
-// done mask ignored, the sign dropped (tried). Not caught: the two interval-end margins dropped
+// done mask ignored, the sign dropped, and in the AVX2 copy the carry's sign, the tie test, n, the
+// interleave, the live lanes, the broadcast test, the second half's bits, k's shift (tried). Not caught: the two interval-end margins dropped
 // (an end of the interval exactly at a multiple of 10 cannot occur below 2^53, and one within
 // their 4 units, 2^-58, is ~1e-17 of random values: none here).
 TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
