@@ -282,7 +282,7 @@ TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
 }
 
 // The lanes take a row of 1 to 8 numbers in one vector and leave what they cannot settle to the
-// scalar code (format_lanes.h): every value of ShortestCases (random bit patterns, so exponents
+// scalar code (format_lanes.h): every value of LaneCases (random bit patterns, so exponents
 // differ from lane to lane; rare cases among common ones; ties and exact interval ends, which the
 // vector leaves) in rows of every length, the last one partial, with a column repeated from the
 // row before now and then (the memo's copy): each row the text std::to_chars gives each value, for
@@ -296,8 +296,16 @@ TEST_P(FormatCopies, RowsAreEachValuesOwnTextWhateverTheRowBefore) {
 // interleave, the live lanes, the broadcast test, the second half's bits, k's shift (tried). Not caught: the two interval-end margins dropped
 // (an end of the interval exactly at a multiple of 10 cannot occur below 2^53, and one within
 // their 4 units, 2^-58, is ~1e-17 of random values: none here).
+// ShortestCases with 500k of its 2M random bit patterns (its first 2M values): the row and block
+// tests run once per copy, and keep the suite's time (ASan build included) in seconds.
+std::vector<double> LaneCases() {
+  std::vector<double> values = ShortestCases();
+  values.erase(values.begin() + 500000, values.begin() + 2000000);
+  return values;
+}
+
 TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
-  const std::vector<double> values = ShortestCases();
+  const std::vector<double> values = LaneCases();
   std::mt19937_64 rng(20261217);
   RowMemo memo;
   memo.copy = GetParam();
@@ -335,7 +343,7 @@ TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
     }
   }
   if (GetParam() != FormatCopy::kPortable) {
-    EXPECT_GT(lanes_done, 2000000u);
+    EXPECT_GT(lanes_done, 1000000u);
     EXPECT_GT(lanes_left, 100u);
   }
 }
@@ -362,14 +370,14 @@ TEST_P(FormatCopies, RareAndCommonCasesInEveryLanePattern) {
 
 // FormatRowBlockTo (predict's blocks of rows; the lanes' copy takes a column of a block in one
 // vector and skips a column that only repeats the memo): the same bytes as the rows' texts and a
-// '\n' each. Every value of ShortestCases in rows of n cells (n = 1 ... 8), blocks of 1 ... 8 rows
+// '\n' each. Every value of LaneCases in rows of n cells (n = 1 ... 8), blocks of 1 ... 8 rows
 // (the last one partial), cells repeated from the row before (within a block and across a block's
 // start), now and then a whole column equal to the memo's value (the skipped column), for each copy.
 // Fails with a column's lanes read from the column before, a lane taken from the neighbour row, the
 // rows' newline dropped (tried). A column skipped when only its first row repeats changes no byte
 // (its other cells find no lane done and take the scalar code): a mutation of speed only.
 TEST_P(FormatEachCopy, RowBlocksAreEachRowsText) {
-  const std::vector<double> values = ShortestCases();
+  const std::vector<double> values = LaneCases();
   std::mt19937_64 rng(20261218);
   constexpr std::size_t kRows = RowMemo::kBlockRows;
   for (std::size_t n = 1, at = 0; n <= 8; ++n) {
