@@ -42,37 +42,45 @@ const Pow10Table& Powers() {
   return table;
 }
 
-// The high 64 bits of a x b (unsigned, per lane) from four 32 x 32-bit products; *lo: the low 64.
-TWISTFIT_AVX512 inline __m512i MulHigh(__m512i a, __m512i b, __m512i* lo) {
-  const __m512i m32 = _mm512_set1_epi64(0xFFFFFFFF);
-  const __m512i ah = _mm512_srli_epi64(a, 32), bh = _mm512_srli_epi64(b, 32);
-  const __m512i p00 = _mm512_mul_epu32(a, b), p01 = _mm512_mul_epu32(a, bh);
-  const __m512i p10 = _mm512_mul_epu32(ah, b), p11 = _mm512_mul_epu32(ah, bh);
-  const __m512i mid = _mm512_add_epi64(_mm512_add_epi64(_mm512_srli_epi64(p00, 32), _mm512_and_si512(p01, m32)),
-                                       _mm512_and_si512(p10, m32));
-  if (lo) *lo = _mm512_or_si512(_mm512_slli_epi64(mid, 32), _mm512_and_si512(p00, m32));
-  return _mm512_add_epi64(_mm512_add_epi64(p11, _mm512_srli_epi64(p01, 32)),
-                          _mm512_add_epi64(_mm512_srli_epi64(p10, 32), _mm512_srli_epi64(mid, 32)));
-}
-
-// x < 10^8 in each 64-bit lane -> its 8 ASCII digits, the first in the lowest byte: format.cc's
-// SixteenDigits (W. Mula's method: 8-digit lanes -> 4 x 4 -> 8 x 2 -> 8 x 1 digits by
+// Two steps written once for both widths (P: the intrinsics' prefix, _mm512 or _mm256; V: the
+// vector type; S: the suffix of the whole-register operations, si512 or si256; SET64: the 64-bit
+// broadcast; NAME, ATTR: the function and its target).
+// MulHigh: the high 64 bits of a x b (unsigned, per lane) from four 32 x 32-bit products; *lo: the
+// low 64.
+#define TWISTFIT_MUL_HIGH(NAME, ATTR, P, V, S, SET64)                                                   \
+  ATTR inline V NAME(V a, V b, V* lo) {                                                                 \
+    const V m32 = SET64(0xFFFFFFFF);                                                                    \
+    const V ah = P##_srli_epi64(a, 32), bh = P##_srli_epi64(b, 32);                                     \
+    const V p00 = P##_mul_epu32(a, b), p01 = P##_mul_epu32(a, bh);                                      \
+    const V p10 = P##_mul_epu32(ah, b), p11 = P##_mul_epu32(ah, bh);                                    \
+    const V mid = P##_add_epi64(P##_add_epi64(P##_srli_epi64(p00, 32), P##_and_##S(p01, m32)),          \
+                                P##_and_##S(p10, m32));                                                 \
+    if (lo) *lo = P##_or_##S(P##_slli_epi64(mid, 32), P##_and_##S(p00, m32));                           \
+    return P##_add_epi64(P##_add_epi64(p11, P##_srli_epi64(p01, 32)),                                   \
+                         P##_add_epi64(P##_srli_epi64(p10, 32), P##_srli_epi64(mid, 32)));              \
+  }
+// EightAscii: x < 10^8 in each 64-bit lane -> its 8 ASCII digits, the first in the lowest byte:
+// format.cc's SixteenDigits (W. Mula's method: 8-digit lanes -> 4 x 4 -> 8 x 2 -> 8 x 1 digits by
 // reciprocals exact in these ranges: x/10^4 = (x * 0xd1b71759) >> 45, y/100 = (y * 5243) >> 19,
-// z/10 = (z * 6554) >> 16) on eight lanes.
-TWISTFIT_AVX512 inline __m512i EightAscii(__m512i x) {
-  const __m512i q4 = _mm512_srli_epi64(_mm512_mul_epu32(x, _mm512_set1_epi64(0xd1b71759)), 45);
-  const __m512i r4 = _mm512_sub_epi32(x, _mm512_mul_epu32(q4, _mm512_set1_epi64(10000)));
-  const __m512i v4 = _mm512_or_si512(q4, _mm512_slli_epi64(r4, 32));
-  // (hidden from the optimiser, which would make the multiplications by 100 and 10 shifts and adds)
-  __m512i k100 = _mm512_set1_epi16(100), k10 = _mm512_set1_epi16(10);
-  asm("" : "+v"(k100), "+v"(k10));
-  const __m512i q2 = _mm512_srli_epi16(_mm512_mulhi_epu16(v4, _mm512_set1_epi16(5243)), 3);
-  const __m512i r2 = _mm512_sub_epi16(v4, _mm512_mullo_epi16(q2, k100));
-  const __m512i v2 = _mm512_or_si512(q2, _mm512_slli_epi32(r2, 16));
-  const __m512i q1 = _mm512_mulhi_epu16(v2, _mm512_set1_epi16(6554));
-  const __m512i r1 = _mm512_sub_epi16(v2, _mm512_mullo_epi16(q1, k10));
-  return _mm512_add_epi8(_mm512_or_si512(q1, _mm512_slli_epi16(r1, 8)), _mm512_set1_epi8('0'));
-}
+// z/10 = (z * 6554) >> 16) on every lane. (k100 and k10 are hidden from the optimiser, which would
+// make the multiplications by 100 and 10 shifts and adds.)
+#define TWISTFIT_EIGHT_ASCII(NAME, ATTR, P, V, S, SET64)                                                \
+  ATTR inline V NAME(V x) {                                                                             \
+    const V q4 = P##_srli_epi64(P##_mul_epu32(x, SET64(0xd1b71759)), 45);                               \
+    const V r4 = P##_sub_epi32(x, P##_mul_epu32(q4, SET64(10000)));                                     \
+    const V v4 = P##_or_##S(q4, P##_slli_epi64(r4, 32));                                                \
+    V k100 = P##_set1_epi16(100), k10 = P##_set1_epi16(10);                                             \
+    asm("" : "+v"(k100), "+v"(k10));                                                                    \
+    const V q2 = P##_srli_epi16(P##_mulhi_epu16(v4, P##_set1_epi16(5243)), 3);                          \
+    const V r2 = P##_sub_epi16(v4, P##_mullo_epi16(q2, k100));                                          \
+    const V v2 = P##_or_##S(q2, P##_slli_epi32(r2, 16));                                                \
+    const V q1 = P##_mulhi_epu16(v2, P##_set1_epi16(6554));                                             \
+    const V r1 = P##_sub_epi16(v2, P##_mullo_epi16(q1, k10));                                           \
+    return P##_add_epi8(P##_or_##S(q1, P##_slli_epi16(r1, 8)), P##_set1_epi8('0'));                    \
+  }
+TWISTFIT_MUL_HIGH(MulHigh, TWISTFIT_AVX512, _mm512, __m512i, si512, _mm512_set1_epi64)
+TWISTFIT_EIGHT_ASCII(EightAscii, TWISTFIT_AVX512, _mm512, __m512i, si512, _mm512_set1_epi64)
+
 
 // The digits (m = 15, 16, 17 of them, value = digits x 10^q) laid out as format.cc's Layout does:
 // scaled to 17 digits, split into the first, the next 8 and the last 8, those in ASCII, the count
@@ -201,17 +209,7 @@ TWISTFIT_AVX512 unsigned LaneDigits(const double* v, std::size_t n, Digits8* out
 #define TWISTFIT_AVX2 __attribute__((target("avx2")))
 namespace {
 
-TWISTFIT_AVX2 inline __m256i MulHigh4(__m256i a, __m256i b, __m256i* lo) {
-  const __m256i m32 = _mm256_set1_epi64x(0xFFFFFFFF);
-  const __m256i ah = _mm256_srli_epi64(a, 32), bh = _mm256_srli_epi64(b, 32);
-  const __m256i p00 = _mm256_mul_epu32(a, b), p01 = _mm256_mul_epu32(a, bh);
-  const __m256i p10 = _mm256_mul_epu32(ah, b), p11 = _mm256_mul_epu32(ah, bh);
-  const __m256i mid = _mm256_add_epi64(_mm256_add_epi64(_mm256_srli_epi64(p00, 32), _mm256_and_si256(p01, m32)),
-                                       _mm256_and_si256(p10, m32));
-  if (lo) *lo = _mm256_or_si256(_mm256_slli_epi64(mid, 32), _mm256_and_si256(p00, m32));
-  return _mm256_add_epi64(_mm256_add_epi64(p11, _mm256_srli_epi64(p01, 32)),
-                          _mm256_add_epi64(_mm256_srli_epi64(p10, 32), _mm256_srli_epi64(mid, 32)));
-}
+TWISTFIT_MUL_HIGH(MulHigh4, TWISTFIT_AVX2, _mm256, __m256i, si256, _mm256_set1_epi64x)
 TWISTFIT_AVX2 inline __m256i GreaterU(__m256i a, __m256i b) {  // a > b unsigned: all ones per lane
   const __m256i flip = _mm256_set1_epi64x(static_cast<long long>(0x8000000000000000ull));
   return _mm256_cmpgt_epi64(_mm256_xor_si256(a, flip), _mm256_xor_si256(b, flip));
@@ -220,19 +218,7 @@ TWISTFIT_AVX2 inline __m256i Set(std::uint64_t x) { return _mm256_set1_epi64x(st
 TWISTFIT_AVX2 inline __m256i Times10(__m256i x) {
   return _mm256_add_epi64(_mm256_slli_epi64(x, 3), _mm256_slli_epi64(x, 1));
 }
-TWISTFIT_AVX2 inline __m256i EightAscii4(__m256i x) {
-  const __m256i q4 = _mm256_srli_epi64(_mm256_mul_epu32(x, Set(0xd1b71759)), 45);
-  const __m256i r4 = _mm256_sub_epi32(x, _mm256_mul_epu32(q4, Set(10000)));
-  const __m256i v4 = _mm256_or_si256(q4, _mm256_slli_epi64(r4, 32));
-  __m256i k100 = _mm256_set1_epi16(100), k10 = _mm256_set1_epi16(10);
-  asm("" : "+x"(k100), "+x"(k10));
-  const __m256i q2 = _mm256_srli_epi16(_mm256_mulhi_epu16(v4, _mm256_set1_epi16(5243)), 3);
-  const __m256i r2 = _mm256_sub_epi16(v4, _mm256_mullo_epi16(q2, k100));
-  const __m256i v2 = _mm256_or_si256(q2, _mm256_slli_epi32(r2, 16));
-  const __m256i q1 = _mm256_mulhi_epu16(v2, _mm256_set1_epi16(6554));
-  const __m256i r1 = _mm256_sub_epi16(v2, _mm256_mullo_epi16(q1, k10));
-  return _mm256_add_epi8(_mm256_or_si256(q1, _mm256_slli_epi16(r1, 8)), _mm256_set1_epi8('0'));
-}
+TWISTFIT_EIGHT_ASCII(EightAscii4, TWISTFIT_AVX2, _mm256, __m256i, si256, _mm256_set1_epi64x)
 
 // Lanes at..at+3 of out from v[0 .. n-1] (n <= 4); returns their done bits (bit i: v[i]).
 TWISTFIT_AVX2 unsigned Lanes4(const double* v, std::size_t n, Digits8* out, std::size_t at) {
