@@ -81,7 +81,6 @@ const Pow10Table& Powers() {
 TWISTFIT_MUL_HIGH(MulHigh, TWISTFIT_AVX512, _mm512, __m512i, si512, _mm512_set1_epi64)
 TWISTFIT_EIGHT_ASCII(EightAscii, TWISTFIT_AVX512, _mm512, __m512i, si512, _mm512_set1_epi64)
 
-
 // The digits (m = 15, 16, 17 of them, value = digits x 10^q) laid out as format.cc's Layout does:
 // scaled to 17 digits, split into the first, the next 8 and the last 8, those in ASCII, the count
 // of significant ones from the trailing '0' bytes, e = m + q - 1.
