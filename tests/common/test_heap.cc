@@ -5,6 +5,13 @@
 // advised part, not from the heap's first pages, which stay 4 KiB pages (the pad of heap.cc:
 // 440 -> 160 page faults in that fit). glibc only, and not under a sanitizer (its
 // allocator replaces glibc's heap); skipped where the kernel has no transparent huge pages.
+//
+// What it checks depends on the heap's state when KeepFreedMemory runs (a fresh process, as in
+// twistfit's main): after the other tests of this executable the heap's top is no longer where
+// the pad expects it, and the block lands elsewhere. So the checks run in a fresh exec of this
+// binary filtered to this test (what ctest runs too); the test in the calling process only starts
+// it and expects it to pass. Checked both ways: the whole executable in one process passes, and
+// with the pad taken out of heap.cc (the old behaviour) it fails, run alone and run whole.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -15,14 +22,43 @@
 #include "twistfit/common/heap.h"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <vector>
 #define TWISTFIT_TEST_HEAP 1
+extern char** environ;
 #endif
 
 namespace twistfit {
 namespace {
 
 #ifdef TWISTFIT_TEST_HEAP
+constexpr char kFresh[] = "TWISTFIT_TEST_HEAP_FRESH=1";  // set in the fresh exec's environment
+
+bool InFreshProcess() {
+  const char* v = std::getenv("TWISTFIT_TEST_HEAP_FRESH");
+  return v != nullptr && std::string(v) == "1";
+}
+
+// Runs this test alone in a fresh exec of this binary (its output goes to ours); its exit status.
+int RunInFreshProcess() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string filter = std::string("--gtest_filter=") + info->test_suite_name() + "." + info->name();
+  std::string exe = "/proc/self/exe";
+  std::vector<char*> argv{exe.data(), filter.data(), nullptr};
+  std::string fresh = kFresh;
+  std::vector<char*> envp{fresh.data()};
+  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0) return -1;
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 bool KernelHasHugePages() {
   std::ifstream in("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string line;
@@ -70,6 +106,11 @@ TEST(Heap, KeepsFreedMemoryAndAdvisesHugePages) {
 #ifndef TWISTFIT_TEST_HEAP
   GTEST_SKIP() << "glibc's heap only (not under a sanitizer)";
 #else
+  if (!InFreshProcess()) {
+    if (!KernelHasHugePages()) GTEST_SKIP() << "no transparent huge pages in this kernel";
+    ASSERT_EQ(RunInFreshProcess(), 0) << "the checks failed in a fresh process (its output is above)";
+    return;
+  }
   KeepFreedMemory();
   // 8 MiB, below M_MMAP_THRESHOLD: from the heap. With glibc's default M_TRIM_THRESHOLD (128 kB)
   // its free hands the top of the heap back to the kernel (sbrk(0) falls).
