@@ -45,7 +45,8 @@ bool InFreshProcess() {
 // Runs this test alone in a fresh exec of this binary (its output goes to ours); its exit status.
 int RunInFreshProcess() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string filter = std::string("--gtest_filter=") + info->test_suite_name() + "." + info->name();
+  std::string filter =
+      std::string("--gtest_filter=") + info->test_suite_name() + "." + info->name();
   std::string exe = "/proc/self/exe";
   std::vector<char*> argv{exe.data(), filter.data(), nullptr};
   std::string fresh = kFresh;
@@ -108,7 +109,8 @@ TEST(Heap, KeepsFreedMemoryAndAdvisesHugePages) {
 #else
   if (!InFreshProcess()) {
     if (!KernelHasHugePages()) GTEST_SKIP() << "no transparent huge pages in this kernel";
-    ASSERT_EQ(RunInFreshProcess(), 0) << "the checks failed in a fresh process (its output is above)";
+    ASSERT_EQ(RunInFreshProcess(), 0)
+        << "the checks failed in a fresh process (its output is above)";
     return;
   }
   KeepFreedMemory();
