@@ -6,7 +6,9 @@
 #define FMT_USE_FULL_CACHE_DRAGONBOX 1  // (as in format.cc: the same table, the same inline functions)
 #include <fmt/format.h>
 
-#if defined(__x86_64__)
+// TWISTFIT_FORMAT_NO_LANES: built as for a CPU other than x86-64 (the #else at the end: no lanes),
+// for the suite's portable object of format.cc (tests/common/CMakeLists.txt).
+#if defined(__x86_64__) && !defined(TWISTFIT_FORMAT_NO_LANES)
 // (GCC 12's avx512fintrin.h makes its "undefined" vectors by self-initialisation, which
 // -Wuninitialized reports at every intrinsic that uses one: a false positive)
 #pragma GCC diagnostic ignored "-Wuninitialized"
