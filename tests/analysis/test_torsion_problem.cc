@@ -7,9 +7,10 @@
 // with one division where the fit multiplies by 1/(mu P), so the two agree to a few ulps of x,
 // not bit for bit: 32 eps of the largest |moment| or |column entry| (an error in a formula, a
 // sign or a factor of 2 shows as 1e-3 or more).
-// The plain-chunk loop is compiled twice (portable SSE2 and AVX2, run-time dispatch): on an AVX2
-// machine the portable copy runs only when asked (Evaluation::portable_only), and the
-// PortableCopy tests hold it to the same reference and to the AVX2 copy's bits, entry by entry.
+// The plain-chunk loop and the master curve's columns are compiled more than once (portable
+// SSE2, AVX2, AVX-512; run-time dispatch): a copy narrower than the CPU's best runs only when
+// asked (Evaluation::copy), and the ...CopyAgrees tests hold each to the same reference and to
+// the portable copy's bits, entry by entry (a copy the CPU lacks is skipped, saying so).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -72,14 +73,14 @@ void PointByPoint(const TestSeries& b, const model::Params& p, Reference& ref) {
   }
 }
 
-void ExpectAgrees(const TestSeries& b, bool with_offset, bool portable_only = false) {
+void ExpectAgrees(const TestSeries& b, bool with_offset, model::SimdCopy copy = model::SimdCopy::kBest) {
   const model::Params p{0.31, 2.9e6, 7400.0, 5.3e-3};  // near, not at, the data's truth
   const double offset = with_offset ? 2e-4 : 0.0;
   Layout L(1);
   for (int k = 0; k < 4; ++k) L.index[k][0] = k;
   if (with_offset) L.offset[0] = 4;
   const std::vector<TestSeries> series{b};
-  const Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast, portable_only};
+  const Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast, copy};
   const std::size_t n = b.dbeta.size(), np = with_offset ? 5 : 4;
   const double th[5] = {p.mu, p.G, p.eta, p.a, offset};
   std::vector<double> r(n), J(n * np, 7.0), r_only(n);
@@ -127,9 +128,10 @@ TEST(TorsionProblem, LoadUnloadAgreesWithTheModelPointByPoint) {
   ExpectAgrees(b, true);
 }
 
-// The two compiled copies of the plain-chunk loop give the same bits: every residual and
-// Jacobian entry, with and without the Jacobian, virgin and Masing chunks, with an offset.
-void ExpectSameBitsBothCopies(const TestSeries& b) {
+// A compiled copy of the plain-chunk loop and of the master curve's columns gives the portable
+// copy's bits: every residual and Jacobian entry, with and without the Jacobian, virgin and
+// Masing chunks, with an offset.
+void ExpectSameBitsAsPortable(const TestSeries& b, model::SimdCopy copy) {
   const model::Params p{0.31, 2.9e6, 7400.0, 5.3e-3};
   Layout L(1);
   for (int k = 0; k < 4; ++k) L.index[k][0] = k;
@@ -139,7 +141,7 @@ void ExpectSameBitsBothCopies(const TestSeries& b) {
   const double th[5] = {p.mu, p.G, p.eta, p.a, 2e-4};
   std::vector<double> r[2], J[2], r_only[2];
   for (int c = 0; c < 2; ++c) {
-    const Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast, c == 1};
+    const Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast, c == 1 ? model::SimdCopy::kPortable : copy};
     r[c].assign(n, 0.0), J[c].assign(n * np, 7.0), r_only[c].assign(n, 0.0);
     ASSERT_TRUE(eval.Eval(th, r[c].data(), J[c].data(), n));
     ASSERT_TRUE(eval.Eval(th, r_only[c].data(), nullptr, n));
@@ -147,8 +149,8 @@ void ExpectSameBitsBothCopies(const TestSeries& b) {
   int differ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     differ += r[0][i] != r[1][i] || r_only[0][i] != r_only[1][i];
-    EXPECT_EQ(r[0][i], r[1][i]) << "point " << i << ": AVX2 and portable residuals differ";
-    EXPECT_EQ(r_only[0][i], r_only[1][i]) << "point " << i << ": AVX2 and portable residuals (no Jacobian) differ";
+    EXPECT_EQ(r[0][i], r[1][i]) << "point " << i << ": vector and portable residuals differ";
+    EXPECT_EQ(r_only[0][i], r_only[1][i]) << "point " << i << ": vector and portable residuals (no Jacobian) differ";
     for (std::size_t k = 0; k < np; ++k) {
       differ += J[0][k * n + i] != J[1][k * n + i];
       EXPECT_EQ(J[0][k * n + i], J[1][k * n + i]) << "point " << i << ", parameter " << k;
@@ -157,18 +159,29 @@ void ExpectSameBitsBothCopies(const TestSeries& b) {
   }
 }
 
-TEST(TorsionProblem, PortableCopyAgreesWithTheModelAndTheAvx2Copy) {
+// Each copy against the model point by point and against the portable copy's bits; a copy the
+// CPU lacks is skipped.
+void ExpectCopyAgrees(model::SimdCopy copy) {
+  if (!model::CpuHasCopy(copy)) {
+    GTEST_SKIP() << "this CPU lacks the instructions of this copy: not tested here";
+  }
   const TestSeries ramp =
       BuildSeries(FromHistory(testing::RampHistory(0.2, 0.3, 1000)), BranchMode::kAuto, std::nullopt);
   const TestSeries unload =
       BuildSeries(FromHistory(testing::PiecewiseHistory({0.3, 0.1}, 0.2, 1000)), BranchMode::kAuto, std::nullopt);
   ASSERT_EQ(unload.turns.size(), 1u);
   for (const TestSeries* b : {&ramp, &unload}) {
-    ExpectAgrees(*b, false, true);
-    ExpectAgrees(*b, true, true);
-    ExpectSameBitsBothCopies(*b);
+    ExpectAgrees(*b, false, copy);
+    ExpectAgrees(*b, true, copy);
+    if (copy != model::SimdCopy::kPortable) ExpectSameBitsAsPortable(*b, copy);
   }
 }
+
+TEST(TorsionProblem, PortableCopyAgreesWithTheModelAndTheAvx2Copy) {
+  ExpectCopyAgrees(model::SimdCopy::kPortable);
+  ExpectCopyAgrees(model::SimdCopy::kAvx2);
+}
+TEST(TorsionProblem, Avx512CopyAgreesWithTheModelAndThePortableCopy) { ExpectCopyAgrees(model::SimdCopy::kAvx512); }
 
 }  // namespace
 }  // namespace twistfit::analysis

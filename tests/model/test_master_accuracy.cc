@@ -475,53 +475,6 @@ TEST(MasterEdges, BatchEqualsScalar) {
   }
 }
 
-// EvaluateMasterColumns (master_curve.h), the form the fit's point loop reads, gives the bits of
-// the batch form above: f, f' and f'', bit for bit (the sign of a zero included), with and
-// without f'' (`fast` then takes another path: half its table's lanes, two points a vector with
-// AVX2, the tail without f''), in the AVX2 and the portable copy of `fast`'s loop. The points:
-// the reference table's, every piece of `fast`'s table at its ends and inside, the tail up to the
-// plateau at 400 and beyond, negatives, +-0, a subnormal, +-inf and NaN, in an order that puts
-// every kind of point beside every other (the AVX2 copy pairs neighbours) and an odd count.
-TEST(MasterEdges, ColumnsEqualBatch) {
-  std::vector<double> xs;
-  for (const RefRow& r : Table()) xs.push_back(r.x);
-  for (int i = 0; i <= 52 * 16; ++i) {  // every piece (width 1/16) at 16 points, and its ends
-    const double x = i / 256.0;
-    for (const double v : {x, std::nextafter(x, 0.0), std::nextafter(x, 10.0)}) xs.push_back(v), xs.push_back(-v);
-  }
-  for (int i = 0; i < 400; ++i) xs.push_back(3.25 + i * 0.0625), xs.push_back(-(3.3 + i));  // the tail
-  for (const double v : {0.0, -0.0, 1e-310, -1e-310, 399.999, 400.0, 1e6, -1e300, HUGE_VAL, -HUGE_VAL,
-                         std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()})
-    xs.push_back(v);
-  // Every kind beside every other: each point of a short list of kinds next to each of them.
-  const std::vector<double> kinds{0.01, -0.3, 0.05, 1.7, 3.2, 3.3, -50, 500, 0.0, -0.0, HUGE_VAL,
-                                  std::numeric_limits<double>::quiet_NaN()};
-  for (const double a : kinds)
-    for (const double b : kinds) xs.push_back(a), xs.push_back(b);
-  if (xs.size() % 2 == 0) xs.push_back(0.7);
-  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
-  for (Evaluator e : {Evaluator::kFast, Evaluator::kExact, Evaluator::kSeries}) {
-    std::vector<MasterPoint> out(xs.size());
-    EvaluateMaster(e, xs, out);
-    for (const bool portable : {false, true})
-      for (const bool with_f2 : {true, false}) {
-        const std::size_t n = xs.size();
-        std::vector<double> f(n, 7.0), f1(n, 7.0), f2(n, 7.0);
-        EvaluateMasterColumns(e, xs, f.data(), f1.data(), with_f2 ? f2.data() : nullptr, portable);
-        long bad = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-          const bool ok = bits(f[i]) == bits(out[i].f) && bits(f1[i]) == bits(out[i].dfdx) &&
-                          (!with_f2 ? f2[i] == 7.0 : bits(f2[i]) == bits(out[i].d2fdx2));
-          if (!ok && bad++ < 5)
-            ADD_FAILURE() << EvaluatorName(e) << (portable ? " portable" : "") << (with_f2 ? ", with f''" : ", no f''")
-                          << ": columns differ from the batch form at x = " << xs[i] << " (point " << i << "): f "
-                          << f[i] << " / " << out[i].f << ", f' " << f1[i] << " / " << out[i].dfdx << ", f'' "
-                          << f2[i] << " / " << out[i].d2fdx2;
-        }
-        EXPECT_EQ(bad, 0);
-      }
-  }
-}
-
+// (EvaluateMasterColumns against this batch form, in every compiled copy: test_master_columns.cc.)
 }  // namespace
 }  // namespace twistfit::model

@@ -119,12 +119,13 @@ __attribute__((target("avx2"))) bool SimpleChunkAvx2(const TestSeries& b, std::s
 
 template <bool kJ>
 bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const Columns& mc,
-                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows, bool portable_only) {
+                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows,
+                 model::SimdCopy copy) {
 #ifdef TWISTFIT_CHUNK_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2");  // once per process (thread-safe static)
-  if (avx2 && !portable_only) return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+  if (model::ResolveCopy(copy) != model::SimdCopy::kPortable)
+    return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 #else
-  (void)portable_only;
+  (void)copy;
 #endif
   return SimpleChunkPortable<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
@@ -191,11 +192,11 @@ bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, 
         const double* __restrict ip = b.inv_P.data() + c0;
         for (std::size_t q = 0; q < len; ++q) x[q] = Ga * (v[3] * db[q]) * (imf * ip[q]);
         model::EvaluateMasterColumns(ev, std::span<const double>(x, len), cf, cf1, kJ ? cf2 : nullptr,
-                                     self.portable_only);
+                                     self.copy);
         const int o = b.origin[c0];
         const ChunkConsts k{mu, G, eta, v[3], fac, pick(inv_fac_mu, fac, 1 / (fac * mu)), inv_G, offset,
                             o >= 0 ? &turn[o] : nullptr, idx, i0, ioff};
-        if (!SimpleChunk<kJ>(b, c0, len, x, Columns{cf, cf1, cf2}, k, r, J, row, rows, self.portable_only))
+        if (!SimpleChunk<kJ>(b, c0, len, x, Columns{cf, cf1, cf2}, k, r, J, row, rows, self.copy))
           return false;
         row += len;
         continue;

@@ -51,10 +51,10 @@ struct Evaluation {
   const Layout* layout = nullptr;
   std::optional<HertzTie> hertz;
   model::Evaluator ev = model::Evaluator::kFast;
-  // Tests only: run the portable (SSE2) copies of the vectorised plain-chunk loop and of the
-  // master curve's columns (model::EvaluateMasterColumns) even where the CPU has AVX2 (each is
-  // compiled twice; both copies must give the same bits).
-  bool portable_only = false;
+  // Tests only: which compiled copy (portable SSE2, AVX2, AVX-512) of the vectorised plain-chunk
+  // loop and of the master curve's columns (model::EvaluateMasterColumns) runs; kBest = the
+  // widest the CPU has. Every copy must give the same bits.
+  model::SimdCopy copy = model::SimdCopy::kBest;
   // J: column-major, leading dimension `rows` (the engine's Model contract); nullptr = none.
   bool Eval(const double* th, double* r, double* J, std::size_t rows) const;
 };

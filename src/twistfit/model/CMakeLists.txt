@@ -24,4 +24,8 @@ add_library(twistfit_model
   torsion.cc
   masing.cc)
 add_library(twistfit::model ALIAS twistfit_model)
+# The vector copies of the fast evaluator's loops (AVX2, AVX-512 by run-time dispatch) must give
+# the portable copy's bits: no contraction of a * b + c into an FMA (GCC's default for C++ is
+# -ffp-contract=fast, and avx512f brings FMA instructions with it).
+set_source_files_properties(master_fast.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(twistfit_model PUBLIC twistfit::common PRIVATE twistfit_model_exact GSL::gsl twistfit_warnings)

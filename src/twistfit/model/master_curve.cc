@@ -35,8 +35,8 @@ void EvaluateMaster(Evaluator e, std::span<const double> x, std::span<MasterPoin
 }
 
 void EvaluateMasterColumns(Evaluator e, std::span<const double> x, double* f, double* dfdx, double* d2fdx2,
-                           bool portable_only) {
-  if (e == Evaluator::kFast) return internal::FastMasterColumns(x.data(), f, dfdx, d2fdx2, x.size(), portable_only);
+                           SimdCopy copy) {
+  if (e == Evaluator::kFast) return internal::FastMasterColumns(x.data(), f, dfdx, d2fdx2, x.size(), copy);
   for (std::size_t i = 0; i < x.size(); ++i) {
     const MasterPoint p = EvaluateMaster(e, x[i]);
     f[i] = p.f, dfdx[i] = p.dfdx;

@@ -70,14 +70,21 @@ struct MasterPoint {
 MasterPoint EvaluateMaster(Evaluator e, double x);
 // Batch form: out[i] = EvaluateMaster(e, x[i]); out.size() must equal x.size().
 void EvaluateMaster(Evaluator e, std::span<const double> x, std::span<MasterPoint> out);
+// The compiled copies of a vectorised loop (run-time dispatch): kBest runs the widest the CPU
+// has; tests ask for each of the others, which must give the same bits. Asked for a copy the CPU
+// lacks (CpuHasCopy false), a loop runs the widest it has below it (ResolveCopy).
+enum class SimdCopy { kBest, kPortable, kAvx2, kAvx512 };
+bool CpuHasCopy(SimdCopy c);      // kBest and kPortable: always; kAvx2: avx2; kAvx512: avx512f
+SimdCopy ResolveCopy(SimdCopy c);  // the copy that runs when c is asked for (never kBest)
+
 // The batch form a fit's point loop reads: f[i] = out[i].f, dfdx[i] = out[i].dfdx and, when
 // d2fdx2 is not null, d2fdx2[i] = out[i].d2fdx2 of the batch form above, bit for bit, as plain
 // arrays of x.size() values each; kp and valid are not formed. (Residuals need f and f' only:
-// `fast` then evaluates half the lanes of its table, two points a vector with AVX2, and skips
-// f'' beyond x = 3.25.) portable_only (tests): `fast`'s portable loop even where the CPU has
-// AVX2; both give the same bits.
+// `fast` then evaluates half the lanes of its table and skips f'' beyond x = 3.25.) `fast` takes
+// consecutive points that lie in one piece of its table 4 (AVX2) or 8 (AVX-512) at a time, one
+// point a lane. copy (tests): which compiled copy of `fast`'s loop runs; all give the same bits.
 void EvaluateMasterColumns(Evaluator e, std::span<const double> x, double* f, double* dfdx, double* d2fdx2,
-                           bool portable_only = false);
+                           SimdCopy copy = SimdCopy::kBest);
 
 // The exact curve by the parameter instead of by x (for tests and tables):
 // x(kp) and f(kp) for kp in [0, 1].

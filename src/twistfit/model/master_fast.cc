@@ -17,6 +17,10 @@
 #include "master_fast_internal.h"
 #include "master_internal.h"
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace twistfit::model::internal {
 namespace {
 
@@ -41,15 +45,17 @@ const Table& GetTable() { return kFastTable; }
 // instead of n, so consecutive points overlap in the pipeline. Coefficient k is c[k * stride].
 // (The result goes through a reference: a V4 returned by value changes the ABI without AVX.)
 // T is double (one point: t broadcast to every lane) or a vector (two points a vector: each
-// point's t in its own lanes; by reference, as V4 values change the ABI without AVX).
-template <class V, class T>
-inline __attribute__((always_inline)) void Estrin(const V* c, int stride, const T& t, const T& t2, const T& t4, const T& t8,
-                                                  V& out) {
+// point's t in its own lanes; by reference, as V4 values change the ABI without AVX); C is the
+// lanes' vector (a point's lanes) or double (one lane's coefficients broadcast to a block of
+// points, ColumnsBlock), R the result's vector.
+template <class C, class T, class R>
+inline __attribute__((always_inline)) void Estrin(const C* c, int stride, const T& t, const T& t2, const T& t4, const T& t8,
+                                                  R& out) {
   static_assert(kN == 12, "Estrin below is written for 12 coefficients");
   const int s = stride;
-  const V p01 = c[0] + c[s] * t, p23 = c[2 * s] + c[3 * s] * t, p45 = c[4 * s] + c[5 * s] * t;
-  const V p67 = c[6 * s] + c[7 * s] * t, p89 = c[8 * s] + c[9 * s] * t, pab = c[10 * s] + c[11 * s] * t;
-  const V p03 = p01 + p23 * t2, p47 = p45 + p67 * t2, p8b = p89 + pab * t2;
+  const R p01 = c[0] + c[s] * t, p23 = c[2 * s] + c[3 * s] * t, p45 = c[4 * s] + c[5 * s] * t;
+  const R p67 = c[6 * s] + c[7 * s] * t, p89 = c[8 * s] + c[9 * s] * t, pab = c[10 * s] + c[11 * s] * t;
+  const R p03 = p01 + p23 * t2, p47 = p45 + p67 * t2, p8b = p89 + pab * t2;
   out = (p03 + p47 * t4) + p8b * t8;
 }
 
@@ -177,12 +183,11 @@ namespace twistfit::model::internal {
 
 namespace {
 
-// The columns' loop (FastMasterColumns), compiled for the portable baseline and for AVX2; with
-// AVX2 and without f'', two points a vector wherever two neighbours both lie on the table.
+// Points one at a time (ColumnsPoint) or, with AVX2 and without f'', two neighbours a vector
+// wherever both lie on the table (ColumnsPair): the points a block (below) does not take.
 template <bool kWide, bool kF2>
-inline __attribute__((always_inline)) void ColumnsLoop(const double* x, double* f, double* f1, double* f2,
-                                                       std::size_t n) {
-  const Table& tab = GetTable();
+inline __attribute__((always_inline)) void ColumnsRange(const double* x, double* f, double* f1, double* f2,
+                                                        std::size_t n, const Table& tab) {
   std::size_t i = 0;
   if constexpr (kWide && !kF2) {
     for (; i + 1 < n; i += 2) {
@@ -197,6 +202,58 @@ inline __attribute__((always_inline)) void ColumnsLoop(const double* x, double* 
   for (; i < n; ++i) ColumnsPoint<kWide, kF2>(x[i], tab, f + i, f1 + i, kF2 ? f2 + i : nullptr);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+#define TWISTFIT_FAST_AVX2 1
+// Blocks of W consecutive points, one a lane (W = 4: AVX2, ymm; W = 8: AVX-512, zmm). A fit's
+// points are a ramp or an oscillation in twist, so neighbours nearly always lie in one piece of
+// the table (1000 points over x in [0, 5]: ~13 a piece): for the leading lanes of a block that
+// share lane 0's piece, that piece's coefficients are broadcasts and each lane runs Locate,
+// Estrin on the lanes f, f' (and with kF2 f'') of the coefficients, the piece-0 rule f = x v and
+// the sign exactly as ColumnsPoint does for its point, the same operations in the same order
+// (no FMA contraction: -ffp-contract=off for this file, CMakeLists), so the same bits. Those
+// lanes are stored (masked), the block moves on by their number; leading points off the table
+// (|x| >= 3.25, inf, NaN) go to ColumnsRange (the tail's glibc exp stays scalar: a vector exp
+// would move bits). Lanes past n are neither loaded nor stored (masked).
+//
+// The two loops (AVX2, AVX-512) are written out in their own target functions below (an intrinsic
+// may be called only from a function compiled for its target); what they share is here.
+// BlockLanes: xv holds the block's points (lanes past the array: 0, never stored); the piece p of
+// lane 0 is given. Returns the lanes f, f' and, with kF2, f'' for every lane as if it lay in piece
+// p (right for the lanes that do, which alone are stored).
+template <class D, class L, bool kF2>
+inline __attribute__((always_inline)) void BlockLanes(const D& xv, int p, const Table& tab, D& vf, D& v1, D& v2) {
+  constexpr long long kSign = std::numeric_limits<long long>::min();
+  const L sign = reinterpret_cast<L>(xv) & kSign;
+  const D ax = reinterpret_cast<D>(reinterpret_cast<L>(xv) & ~kSign);
+  const D t = (ax * kInvWidth - static_cast<double>(p)) * 2.0 - 1.0;  // Locate's t, t2, t4, t8
+  const D t2 = t * t, t4 = t2 * t2, t8 = t4 * t4;
+  const double* c = reinterpret_cast<const double*>(tab.piece[p].c);  // lane q of coefficient j: c[4 j + q]
+  Estrin(c, 4, t, t2, t4, t8, vf);
+  Estrin(c + 1, 4, t, t2, t4, t8, v1);
+  if (p == 0) vf = ax * vf;
+  vf = reinterpret_cast<D>(reinterpret_cast<L>(vf) ^ sign);
+  if constexpr (kF2) {
+    Estrin(c + 2, 4, t, t2, t4, t8, v2);
+    v2 = reinterpret_cast<D>(reinterpret_cast<L>(v2) ^ sign);
+  }
+}
+
+// The number of lanes a block takes: bit q of `in` says whether lane q lies in lane 0's piece
+// (lanes past the array excluded); lane 0 on the table always does, so k >= 1. A block whose lane
+// 0 is off the table takes its leading points off the table (bits of `on`: lanes on the table)
+// one at a time through ColumnsRange, and reports k = 0 after advancing i itself.
+inline __attribute__((always_inline)) unsigned LeadingOnes(unsigned in) {
+  return static_cast<unsigned>(__builtin_ctz(~in));
+}
+template <bool kF2>
+inline __attribute__((always_inline)) void OffTable(const double* x, double* f, double* f1, double* f2, unsigned on,
+                                                    unsigned m, std::size_t& i, const Table& tab) {
+  const unsigned k = static_cast<unsigned>(__builtin_ctz(on | (1u << m)));
+  ColumnsRange<true, kF2>(x + i, f + i, f1 + i, kF2 ? f2 + i : nullptr, k, tab);
+  i += k;
+}
+#endif
+
 constexpr MasterPoint kAtInfinity{kFullSlipF, 0, 0, 0, true};
 
 // The batch loop, compiled twice: for the portable baseline and for AVX2 (see V4 above).
@@ -207,14 +264,9 @@ inline __attribute__((always_inline)) void SpanLoop(const double* x, MasterPoint
   for (std::size_t i = 0; i < n; ++i) out[i] = WithSymmetry(x[i], kAtInfinity, eval);
 }
 void SpanPortable(const double* x, MasterPoint* out, std::size_t n) { SpanLoop<false>(x, out, n); }
-#if defined(__x86_64__) || defined(__i386__)
-#define TWISTFIT_FAST_AVX2 1
+#ifdef TWISTFIT_FAST_AVX2
 __attribute__((target("avx2"))) void SpanAvx2(const double* x, MasterPoint* out, std::size_t n) {
   SpanLoop<true>(x, out, n);
-}
-bool HaveAvx2() {
-  __builtin_cpu_init();  // (needed only before main, e.g. from a static initialiser; harmless after)
-  return __builtin_cpu_supports("avx2");
 }
 #endif
 
@@ -226,9 +278,7 @@ MasterPoint FastMaster(double x) {
 
 void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
 #ifdef TWISTFIT_FAST_AVX2
-  // Once per process (thread-safe static): whether the CPU has AVX2 (cpuid, via libgcc).
-  static const bool avx2 = HaveAvx2();
-  if (avx2) return SpanAvx2(x, out, n);
+  if (ResolveCopy(SimdCopy::kBest) != SimdCopy::kPortable) return SpanAvx2(x, out, n);
 #endif
   SpanPortable(x, out, n);
 }
@@ -236,25 +286,107 @@ void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n) {
 namespace {
 template <bool kF2>
 void ColumnsPortable(const double* x, double* f, double* f1, double* f2, std::size_t n) {
-  ColumnsLoop<false, kF2>(x, f, f1, f2, n);
+  ColumnsRange<false, kF2>(x, f, f1, f2, n, GetTable());
 }
 #ifdef TWISTFIT_FAST_AVX2
+// Bit q: lane q is in the array (q < m) and lo <= s < hi (false for NaN).
+__attribute__((target("avx2"), always_inline)) inline unsigned Within(__m256d s, double lo, double hi, unsigned m) {
+  const __m256d in = _mm256_and_pd(_mm256_cmp_pd(s, _mm256_set1_pd(lo), _CMP_GE_OQ),
+                                   _mm256_cmp_pd(s, _mm256_set1_pd(hi), _CMP_LT_OQ));
+  return static_cast<unsigned>(_mm256_movemask_pd(in)) & ((1u << m) - 1);
+}
+__attribute__((target("avx512f"), always_inline)) inline unsigned Within(__m512d s, double lo, double hi, unsigned m) {
+  const __mmask8 ge = _mm512_cmp_pd_mask(s, _mm512_set1_pd(lo), _CMP_GE_OQ) & static_cast<__mmask8>((1u << m) - 1);
+  return static_cast<unsigned>(_mm512_mask_cmp_pd_mask(ge, s, _mm512_set1_pd(hi), _CMP_LT_OQ));
+}
 template <bool kF2>
 __attribute__((target("avx2"))) void ColumnsAvx2(const double* x, double* f, double* f1, double* f2, std::size_t n) {
-  ColumnsLoop<true, kF2>(x, f, f1, f2, n);
+  const Table& tab = GetTable();
+  const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
+  for (std::size_t i = 0; i < n;) {
+    const unsigned m = n - i < 4 ? static_cast<unsigned>(n - i) : 4;  // lanes in the array
+    const __m256i mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(m), lane);
+    const __m256d xv = m == 4 ? _mm256_loadu_pd(x + i) : _mm256_maskload_pd(x + i, mask);
+    const __m256d s = _mm256_andnot_pd(_mm256_set1_pd(-0.0), xv) * kInvWidth;
+    const double ax0 = std::fabs(x[i]);
+    if (!(ax0 < kFastMaxX)) {
+      OffTable<kF2>(x, f, f1, f2, Within(s, 0, kPieces, m), m, i, tab);
+      continue;
+    }
+    const int p = static_cast<int>(ax0 * kInvWidth);
+    const unsigned k = LeadingOnes(Within(s, p, p + 1, m));
+    const __m256i store = _mm256_cmpgt_epi64(_mm256_set1_epi64x(k), lane);
+    __m256d vf, v1, v2;
+    BlockLanes<__m256d, __m256i, kF2>(xv, p, tab, vf, v1, v2);
+    _mm256_maskstore_pd(f + i, store, vf);
+    _mm256_maskstore_pd(f1 + i, store, v1);
+    if constexpr (kF2) _mm256_maskstore_pd(f2 + i, store, v2);
+    i += k;
+  }
+}
+template <bool kF2>
+__attribute__((target("avx512f"))) void ColumnsAvx512(const double* x, double* f, double* f1, double* f2,
+                                                     std::size_t n) {
+  const Table& tab = GetTable();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned m = n - i < 8 ? static_cast<unsigned>(n - i) : 8;  // lanes in the array
+    const __mmask8 mask = static_cast<__mmask8>((1u << m) - 1);
+    const __m512d xv = _mm512_maskz_loadu_pd(mask, x + i);
+    const __m512d s = _mm512_abs_pd(xv) * kInvWidth;
+    const double ax0 = std::fabs(x[i]);
+    if (!(ax0 < kFastMaxX)) {
+      OffTable<kF2>(x, f, f1, f2, Within(s, 0, kPieces, m), m, i, tab);
+      continue;
+    }
+    const int p = static_cast<int>(ax0 * kInvWidth);
+    const unsigned k = LeadingOnes(Within(s, p, p + 1, m));
+    const __mmask8 store = static_cast<__mmask8>((1u << k) - 1);
+    __m512d vf, v1, v2;
+    BlockLanes<__m512d, __m512i, kF2>(xv, p, tab, vf, v1, v2);
+    _mm512_mask_storeu_pd(f + i, store, vf);
+    _mm512_mask_storeu_pd(f1 + i, store, v1);
+    if constexpr (kF2) _mm512_mask_storeu_pd(f2 + i, store, v2);
+    i += k;
+  }
 }
 #endif
 }  // namespace
 
-void FastMasterColumns(const double* x, double* f, double* dfdx, double* d2fdx2, std::size_t n, bool portable_only) {
+void FastMasterColumns(const double* x, double* f, double* dfdx, double* d2fdx2, std::size_t n, SimdCopy copy) {
+  switch (ResolveCopy(copy)) {
 #ifdef TWISTFIT_FAST_AVX2
-  static const bool avx2 = HaveAvx2();
-  if (avx2 && !portable_only)
-    return d2fdx2 ? ColumnsAvx2<true>(x, f, dfdx, d2fdx2, n) : ColumnsAvx2<false>(x, f, dfdx, nullptr, n);
-#else
-  (void)portable_only;
+    case SimdCopy::kAvx512:
+      return d2fdx2 ? ColumnsAvx512<true>(x, f, dfdx, d2fdx2, n) : ColumnsAvx512<false>(x, f, dfdx, nullptr, n);
+    case SimdCopy::kAvx2:
+      return d2fdx2 ? ColumnsAvx2<true>(x, f, dfdx, d2fdx2, n) : ColumnsAvx2<false>(x, f, dfdx, nullptr, n);
 #endif
-  d2fdx2 ? ColumnsPortable<true>(x, f, dfdx, d2fdx2, n) : ColumnsPortable<false>(x, f, dfdx, nullptr, n);
+    default:
+      return d2fdx2 ? ColumnsPortable<true>(x, f, dfdx, d2fdx2, n) : ColumnsPortable<false>(x, f, dfdx, nullptr, n);
+  }
 }
 
 }  // namespace twistfit::model::internal
+
+namespace twistfit::model {
+
+// What the CPU has: cpuid via libgcc, once per process (thread-safe statics; __builtin_cpu_init
+// is needed only before main, e.g. from a static initialiser, and harmless after). libgcc's
+// avx512f also checks that the OS saves the zmm state.
+bool CpuHasCopy(SimdCopy c) {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool avx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
+  static const bool avx512 = (__builtin_cpu_init(), __builtin_cpu_supports("avx512f"));
+  return c == SimdCopy::kAvx512 ? avx512 : c == SimdCopy::kAvx2 ? avx2 : true;
+#else
+  return c == SimdCopy::kBest || c == SimdCopy::kPortable;
+#endif
+}
+
+SimdCopy ResolveCopy(SimdCopy c) {
+  if (c == SimdCopy::kBest) c = SimdCopy::kAvx512;
+  if (c == SimdCopy::kAvx512 && !CpuHasCopy(c)) c = SimdCopy::kAvx2;
+  if (c == SimdCopy::kAvx2 && !CpuHasCopy(c)) c = SimdCopy::kPortable;
+  return c;
+}
+
+}  // namespace twistfit::model

@@ -17,8 +17,8 @@ MasterPoint FastMaster(double x);
 // loop in the table's translation unit, so the per-point work inlines and pipelines.
 void FastMasterSpan(const double* x, MasterPoint* out, std::size_t n);
 // The columns of EvaluateMasterColumns (master_curve.h) for `fast`: f, f' and (d2fdx2 not null)
-// f'' of FastMasterSpan's points, bit for bit; portable_only: the portable copy of the loop.
-void FastMasterColumns(const double* x, double* f, double* dfdx, double* d2fdx2, std::size_t n, bool portable_only);
+// f'' of FastMasterSpan's points, bit for bit; copy: which compiled copy of the loop runs.
+void FastMasterColumns(const double* x, double* f, double* dfdx, double* d2fdx2, std::size_t n, SimdCopy copy);
 MasterPoint LubkinMaster(double x);
 MasterPoint SeriesMaster(double x);
 
