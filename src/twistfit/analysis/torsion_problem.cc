@@ -100,8 +100,9 @@ inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, 
 }
 
 // The body compiled for the portable baseline (SSE2: two points a vector) and, where the CPU has
-// it, for AVX2 (four; run-time dispatch, as the fast master curve's batch loop). AVX2 only, not
-// FMA: no contraction, so both give the same bits.
+// them, for AVX2 (four) and AVX-512 (eight; run-time dispatch, as the fast master curve's
+// columns). No contraction into FMA (AVX2 without FMA; -ffp-contract=off for this file, as
+// avx512f brings FMA instructions): every copy gives the same bits.
 template <bool kJ>
 bool SimpleChunkPortable(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const Columns& mc,
                          const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
@@ -115,6 +116,12 @@ __attribute__((target("avx2"))) bool SimpleChunkAvx2(const TestSeries& b, std::s
                                                      double* r, double* J, std::size_t row0, std::size_t rows) {
   return SimpleChunkBody<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
+template <bool kJ>
+__attribute__((target("avx512f"))) bool SimpleChunkAvx512(const TestSeries& b, std::size_t c0, std::size_t len,
+                                                         const double* x, const Columns& mc, const ChunkConsts& k,
+                                                         double* r, double* J, std::size_t row0, std::size_t rows) {
+  return SimpleChunkBody<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+}
 #endif
 
 template <bool kJ>
@@ -122,8 +129,9 @@ bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const dou
                  const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows,
                  model::SimdCopy copy) {
 #ifdef TWISTFIT_CHUNK_AVX2
-  if (model::ResolveCopy(copy) != model::SimdCopy::kPortable)
-    return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+  const model::SimdCopy run = model::ResolveCopy(copy);
+  if (run == model::SimdCopy::kAvx512) return SimpleChunkAvx512<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+  if (run == model::SimdCopy::kAvx2) return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 #else
   (void)copy;
 #endif
