@@ -248,7 +248,9 @@ inline __attribute__((always_inline)) unsigned LeadingOnes(unsigned in) {
 template <bool kF2>
 inline __attribute__((always_inline)) void OffTable(const double* x, double* f, double* f1, double* f2, unsigned on,
                                                     unsigned m, std::size_t& i, const Table& tab) {
-  const unsigned k = static_cast<unsigned>(__builtin_ctz(on | (1u << m)));
+  // (Lane 0 is off the table by the caller's scalar test: bit 0 is cleared so that k >= 1 even
+  // if the vector test ever disagreed, and the loop always advances.)
+  const unsigned k = static_cast<unsigned>(__builtin_ctz((on & ~1u) | (1u << m)));
   ColumnsRange<true, kF2>(x + i, f + i, f1 + i, kF2 ? f2 + i : nullptr, k, tab);
   i += k;
 }
