@@ -291,65 +291,82 @@ void ColumnsPortable(const double* x, double* f, double* f1, double* f2, std::si
   ColumnsRange<false, kF2>(x, f, f1, f2, n, GetTable());
 }
 #ifdef TWISTFIT_FAST_AVX2
-// Bit q: lane q is in the array (q < m) and lo <= s < hi (false for NaN).
-__attribute__((target("avx2"), always_inline)) inline unsigned Within(__m256d s, double lo, double hi, unsigned m) {
-  const __m256d in = _mm256_and_pd(_mm256_cmp_pd(s, _mm256_set1_pd(lo), _CMP_GE_OQ),
-                                   _mm256_cmp_pd(s, _mm256_set1_pd(hi), _CMP_LT_OQ));
-  return static_cast<unsigned>(_mm256_movemask_pd(in)) & ((1u << m) - 1);
-}
-__attribute__((target("avx512f"), always_inline)) inline unsigned Within(__m512d s, double lo, double hi, unsigned m) {
-  const __mmask8 ge = _mm512_cmp_pd_mask(s, _mm512_set1_pd(lo), _CMP_GE_OQ) & static_cast<__mmask8>((1u << m) - 1);
-  return static_cast<unsigned>(_mm512_mask_cmp_pd_mask(ge, s, _mm512_set1_pd(hi), _CMP_LT_OQ));
-}
-template <bool kF2>
-__attribute__((target("avx2"))) void ColumnsAvx2(const double* x, double* f, double* f1, double* f2, std::size_t n) {
+// The vector operations of each width, each compiled for its target (an intrinsic may be called
+// only from a function compiled for it): not always_inline, so that the shared loop below, which
+// has no target of its own, may call them; the loop's two entry points are `flatten`, which
+// inlines them there, where the target matches. Load: lanes q < m of x (the rest 0); Within: bit
+// q for a lane q < m with lo <= s < hi (false for NaN); Store: lanes q < k of v.
+struct Lanes4 {
+  using D = __m256d;
+  using L = __m256i;
+  static constexpr unsigned kW = 4;
+  __attribute__((target("avx2"))) static inline __m256i Mask(unsigned m) {
+    return _mm256_cmpgt_epi64(_mm256_set1_epi64x(m), _mm256_setr_epi64x(0, 1, 2, 3));
+  }
+  __attribute__((target("avx2"))) static inline void Load(const double* x, unsigned m, D& v) {
+    v = m == 4 ? _mm256_loadu_pd(x) : _mm256_maskload_pd(x, Mask(m));
+  }
+  __attribute__((target("avx2"))) static inline unsigned Within(const D& s, double lo, double hi, unsigned m) {
+    const __m256d in = _mm256_and_pd(_mm256_cmp_pd(s, _mm256_set1_pd(lo), _CMP_GE_OQ),
+                                     _mm256_cmp_pd(s, _mm256_set1_pd(hi), _CMP_LT_OQ));
+    return static_cast<unsigned>(_mm256_movemask_pd(in)) & ((1u << m) - 1);
+  }
+  __attribute__((target("avx2"))) static inline void Store(double* y, const D& v, unsigned k) {
+    _mm256_maskstore_pd(y, Mask(k), v);
+  }
+};
+struct Lanes8 {
+  using D = __m512d;
+  using L = __m512i;
+  static constexpr unsigned kW = 8;
+  __attribute__((target("avx512f"))) static inline void Load(const double* x, unsigned m, D& v) {
+    v = _mm512_maskz_loadu_pd(static_cast<__mmask8>((1u << m) - 1), x);
+  }
+  __attribute__((target("avx512f"))) static inline unsigned Within(const D& s, double lo, double hi, unsigned m) {
+    const __mmask8 ge = _mm512_cmp_pd_mask(s, _mm512_set1_pd(lo), _CMP_GE_OQ) & static_cast<__mmask8>((1u << m) - 1);
+    return static_cast<unsigned>(_mm512_mask_cmp_pd_mask(ge, s, _mm512_set1_pd(hi), _CMP_LT_OQ));
+  }
+  __attribute__((target("avx512f"))) static inline void Store(double* y, const D& v, unsigned k) {
+    _mm512_mask_storeu_pd(y, static_cast<__mmask8>((1u << k) - 1), v);
+  }
+};
+
+template <class Ln, bool kF2>
+inline __attribute__((always_inline)) void ColumnsBlocks(const double* x, double* f, double* f1, double* f2,
+                                                         std::size_t n) {
+  using D = typename Ln::D;
+  using L = typename Ln::L;
+  constexpr long long kSign = std::numeric_limits<long long>::min();
   const Table& tab = GetTable();
-  const __m256i lane = _mm256_setr_epi64x(0, 1, 2, 3);
   for (std::size_t i = 0; i < n;) {
-    const unsigned m = n - i < 4 ? static_cast<unsigned>(n - i) : 4;  // lanes in the array
-    const __m256i mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(m), lane);
-    const __m256d xv = m == 4 ? _mm256_loadu_pd(x + i) : _mm256_maskload_pd(x + i, mask);
-    const __m256d s = _mm256_andnot_pd(_mm256_set1_pd(-0.0), xv) * kInvWidth;
+    const unsigned m = n - i < Ln::kW ? static_cast<unsigned>(n - i) : Ln::kW;  // lanes in the array
+    D xv;
+    Ln::Load(x + i, m, xv);
+    const D s = reinterpret_cast<D>(reinterpret_cast<L>(xv) & ~kSign) * kInvWidth;
     const double ax0 = std::fabs(x[i]);
     if (!(ax0 < kFastMaxX)) {
-      OffTable<kF2>(x, f, f1, f2, Within(s, 0, kPieces, m), m, i, tab);
+      OffTable<kF2>(x, f, f1, f2, Ln::Within(s, 0, kPieces, m), m, i, tab);
       continue;
     }
     const int p = static_cast<int>(ax0 * kInvWidth);
-    const unsigned k = LeadingOnes(Within(s, p, p + 1, m));
-    const __m256i store = _mm256_cmpgt_epi64(_mm256_set1_epi64x(k), lane);
-    __m256d vf, v1, v2;
-    BlockLanes<__m256d, __m256i, kF2>(xv, p, tab, vf, v1, v2);
-    _mm256_maskstore_pd(f + i, store, vf);
-    _mm256_maskstore_pd(f1 + i, store, v1);
-    if constexpr (kF2) _mm256_maskstore_pd(f2 + i, store, v2);
+    const unsigned k = LeadingOnes(Ln::Within(s, p, p + 1, m));
+    D vf, v1, v2;
+    BlockLanes<D, L, kF2>(xv, p, tab, vf, v1, v2);
+    Ln::Store(f + i, vf, k);
+    Ln::Store(f1 + i, v1, k);
+    if constexpr (kF2) Ln::Store(f2 + i, v2, k);
     i += k;
   }
 }
 template <bool kF2>
-__attribute__((target("avx512f"))) void ColumnsAvx512(const double* x, double* f, double* f1, double* f2,
-                                                     std::size_t n) {
-  const Table& tab = GetTable();
-  for (std::size_t i = 0; i < n;) {
-    const unsigned m = n - i < 8 ? static_cast<unsigned>(n - i) : 8;  // lanes in the array
-    const __mmask8 mask = static_cast<__mmask8>((1u << m) - 1);
-    const __m512d xv = _mm512_maskz_loadu_pd(mask, x + i);
-    const __m512d s = _mm512_abs_pd(xv) * kInvWidth;
-    const double ax0 = std::fabs(x[i]);
-    if (!(ax0 < kFastMaxX)) {
-      OffTable<kF2>(x, f, f1, f2, Within(s, 0, kPieces, m), m, i, tab);
-      continue;
-    }
-    const int p = static_cast<int>(ax0 * kInvWidth);
-    const unsigned k = LeadingOnes(Within(s, p, p + 1, m));
-    const __mmask8 store = static_cast<__mmask8>((1u << k) - 1);
-    __m512d vf, v1, v2;
-    BlockLanes<__m512d, __m512i, kF2>(xv, p, tab, vf, v1, v2);
-    _mm512_mask_storeu_pd(f + i, store, vf);
-    _mm512_mask_storeu_pd(f1 + i, store, v1);
-    if constexpr (kF2) _mm512_mask_storeu_pd(f2 + i, store, v2);
-    i += k;
-  }
+__attribute__((target("avx2"), flatten)) void ColumnsAvx2(const double* x, double* f, double* f1, double* f2,
+                                                         std::size_t n) {
+  ColumnsBlocks<Lanes4, kF2>(x, f, f1, f2, n);
+}
+template <bool kF2>
+__attribute__((target("avx512f"), flatten)) void ColumnsAvx512(const double* x, double* f, double* f1, double* f2,
+                                                              std::size_t n) {
+  ColumnsBlocks<Lanes8, kF2>(x, f, f1, f2, n);
 }
 #endif
 }  // namespace
