@@ -12,6 +12,7 @@
 // the neglected term < 1e-20 there.
 #include <limits>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "master_fast_internal.h"
@@ -239,20 +240,46 @@ inline __attribute__((always_inline)) void BlockLanes(const D& xv, int p, const 
 }
 
 // The number of lanes a block takes: bit q of `in` says whether lane q lies in lane 0's piece
-// (lanes past the array excluded); lane 0 on the table always does, so k >= 1. A block whose lane
-// 0 is off the table takes its leading points off the table (bits of `on`: lanes on the table)
-// one at a time through ColumnsRange, and reports k = 0 after advancing i itself.
+// (lanes past the array excluded); lane 0 on the table always does, so k >= 1.
 inline __attribute__((always_inline)) unsigned LeadingOnes(unsigned in) {
   return static_cast<unsigned>(__builtin_ctz(~in));
 }
-template <bool kF2>
-inline __attribute__((always_inline)) void OffTable(const double* x, double* f, double* f1, double* f2, unsigned on,
-                                                    unsigned m, std::size_t& i, const Table& tab) {
-  // (Lane 0 is off the table by the caller's scalar test: bit 0 is cleared so that k >= 1 even
-  // if the vector test ever disagreed, and the loop always advances.)
-  const unsigned k = static_cast<unsigned>(__builtin_ctz((on & ~1u) | (1u << m)));
-  ColumnsRange<true, kF2>(x + i, f + i, f1 + i, kF2 ? f2 + i : nullptr, k, tab);
-  i += k;
+
+// The leading lanes of a block whose lane 0 is off the table: their number k from `on` (bits:
+// lanes on the table; lane 0 is off by the caller's scalar test, so its bit is cleared and k >= 1
+// even if the vector test ever disagreed: the loop always advances).
+inline __attribute__((always_inline)) unsigned OffTableCount(unsigned on, unsigned m) {
+  return static_cast<unsigned>(__builtin_ctz((on & ~1u) | (1u << m)));
+}
+
+// The tail for lanes with 3.25 <= |x| < 400 (TailOf's asymptote): TailOf's operations in its
+// order, lane by lane, with glibc's exp called once a lane (a vector exp would move bits);
+// f = +-3 pi/16 and the sign as ColumnsPoint gives them. All lanes are formed, the caller stores
+// the first k.
+template <class D, class L, bool kF2>
+inline __attribute__((always_inline)) void TailLanes(const D& xv, unsigned k, D& vf, D& v1, D& v2) {
+  constexpr long long kSign = std::numeric_limits<long long>::min();
+  constexpr unsigned kW = sizeof(D) / sizeof(double);
+  const L sign = reinterpret_cast<L>(xv) & kSign;
+  const D ax = reinterpret_cast<D>(reinterpret_cast<L>(xv) & ~kSign);
+  constexpr double kC = 4 * std::numbers::pi / 3;
+  const D L0 = kC * ax + 1.0;
+  double e[kW];
+  const D minus_L0 = -L0;
+  std::memcpy(e, &minus_L0, sizeof e);
+  for (unsigned q = 0; q < k; ++q) e[q] = std::exp(e[q]);
+  D ev;
+  std::memcpy(&ev, e, sizeof ev);
+  const D kp0 = 4.0 * ev;
+  const D kp = kp0 * (1.0 - L0 * kp0 * kp0 / 4.0);
+  const D kp3 = kp * kp * kp;
+  v1 = 16.0 * kp3 / 3.0;
+  vf = reinterpret_cast<D>(reinterpret_cast<L>(D{} + kFullSlipF) ^ sign);
+  if constexpr (kF2) {
+    const D q = kp * kp;
+    const D E = 1.0 + q / 2.0 * (L0 - 0.5);
+    v2 = reinterpret_cast<D>(reinterpret_cast<L>(-64 * std::numbers::pi * kp3 / (3.0 * E)) ^ sign);
+  }
 }
 #endif
 
@@ -344,8 +371,19 @@ inline __attribute__((always_inline)) void ColumnsBlocks(const double* x, double
     Ln::Load(x + i, m, xv);
     const D s = reinterpret_cast<D>(reinterpret_cast<L>(xv) & ~kSign) * kInvWidth;
     const double ax0 = std::fabs(x[i]);
-    if (!(ax0 < kFastMaxX)) {
-      OffTable<kF2>(x, f, f1, f2, Ln::Within(s, 0, kPieces, m), m, i, tab);
+    if (!(ax0 < kFastMaxX)) {  // the leading points off the table
+      const unsigned k = OffTableCount(Ln::Within(s, 0, kPieces, m), m);
+      constexpr double kTailEnd = kExactPlateauX * kInvWidth;  // s of x = 400 (exact)
+      if (LeadingOnes(Ln::Within(s, kPieces, kTailEnd, m)) >= k) {  // all in the tail proper
+        D vf, v1, v2;
+        TailLanes<D, L, kF2>(xv, k, vf, v1, v2);
+        Ln::Store(f + i, vf, k);
+        Ln::Store(f1 + i, v1, k);
+        if constexpr (kF2) Ln::Store(f2 + i, v2, k);
+      } else {  // NaN, inf, x >= 400 among them: one at a time
+        ColumnsRange<true, kF2>(x + i, f + i, f1 + i, kF2 ? f2 + i : nullptr, k, tab);
+      }
+      i += k;
       continue;
     }
     const int p = static_cast<int>(ax0 * kInvWidth);
