@@ -20,6 +20,9 @@
 //                           the batch master curve and the vectorised point loop), 1000 residuals
 //                           and the Jacobian of mu, G, eta, a: what a solver iteration costs the model
 //   problem/residuals       the same without the Jacobian: one of the Wald check's evaluations
+//   problem/copy/jacobian:J/copy:C  the same through one compiled copy of the vector loops
+//                           (C = 1 portable, 2 AVX2, 3 AVX-512; model::SimdCopy): their ratios in
+//                           one process, which survive the load better than two binaries' times
 // Counters: the winning solve's iterations, residual and Jacobian evaluations (Ceres's counts),
 // and the deterministic restarts FitTorsion ran after the data start.
 //
@@ -127,13 +130,17 @@ void BM_ModelResidualsJacobian(benchmark::State& state) {
 }
 
 // One evaluation of the fit's problem at the truth (torsion_problem.h), with or without the
-// Jacobian (state.range(0) = 1 / 0).
+// Jacobian (state.range(0) = 1 / 0), through the compiled copy state.range(1) of the vector loops
+// (model::SimdCopy: 0 the best the CPU has, 1 portable, 2 AVX2, 3 AVX-512; a copy the CPU lacks
+// is reported as an error, not run).
 void BM_Problem(benchmark::State& state) {
+  const auto copy = static_cast<model::SimdCopy>(state.range(1));
+  if (!model::CpuHasCopy(copy)) return state.SkipWithError("this CPU lacks the instructions of this copy");
   const analysis::TestSeries b = analysis::BuildSeries(MakeTest(false), analysis::BranchMode::kAuto, std::nullopt);
   const std::vector<analysis::TestSeries> series{b};
   analysis::Layout L(1);
   for (int k = 0; k < 4; ++k) L.index[k][0] = k;
-  const analysis::Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast};
+  const analysis::Evaluation eval{&series, &L, std::nullopt, model::Evaluator::kFast, copy};
   const double th[4] = {kTruth.mu, kTruth.G, kTruth.eta, kTruth.a};
   const std::size_t n = b.dbeta.size();
   std::vector<double> r(n), J(4 * n);
@@ -156,8 +163,13 @@ BENCHMARK(BM_Auto)->Name("torsion_fit/auto")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_WaldFast)->Name("torsion_fit/wald_fast")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Oscillation)->Name("torsion_fit/oscillation")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ModelResidualsJacobian)->Name("model/residuals_jacobian")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Problem)->Name("problem/jacobian")->Arg(1)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Problem)->Name("problem/residuals")->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Problem)->Name("problem/jacobian")->Args({1, 0})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Problem)->Name("problem/residuals")->Args({0, 0})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Problem)
+    ->Name("problem/copy")
+    ->ArgNames({"jacobian", "copy"})
+    ->ArgsProduct({{1, 0}, {1, 2, 3}})
+    ->Unit(benchmark::kMicrosecond);
 
 // TWISTFIT_BENCH_KEEP_HEAP=1: run with the heap policy of twistfit's main (common/heap.h);
 // otherwise glibc's default malloc (what a library user gets).
