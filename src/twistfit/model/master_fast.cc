@@ -212,12 +212,12 @@ inline __attribute__((always_inline)) void ColumnsRange(const double* x, double*
 // Estrin on the lanes f, f' (and with kF2 f'') of the coefficients, the piece-0 rule f = x v and
 // the sign exactly as ColumnsPoint does for its point, the same operations in the same order
 // (no FMA contraction: -ffp-contract=off for this file, CMakeLists), so the same bits. Those
-// lanes are stored (masked), the block moves on by their number; leading points off the table
-// (|x| >= 3.25, inf, NaN) go to ColumnsRange (the tail's glibc exp stays scalar: a vector exp
-// would move bits). Lanes past n are neither loaded nor stored (masked).
+// lanes are stored (masked), the block moves on by their number. Leading points off the table
+// go to TailLanes when all are in the tail proper (3.25 <= |x| < 400; glibc's exp once a lane: a
+// vector exp would move bits), else (NaN, inf, x >= 400 among them) to ColumnsRange. Lanes past
+// n are neither loaded nor stored (masked). The loop, ColumnsBlocks, is shared by both widths
+// (Lanes4, Lanes8 below).
 //
-// The two loops (AVX2, AVX-512) are written out in their own target functions below (an intrinsic
-// may be called only from a function compiled for its target); what they share is here.
 // BlockLanes: xv holds the block's points (lanes past the array: 0, never stored); the piece p of
 // lane 0 is given. Returns the lanes f, f' and, with kF2, f'' for every lane as if it lay in piece
 // p (right for the lanes that do, which alone are stored).
