@@ -100,8 +100,9 @@ inline __attribute__((always_inline)) bool SimpleChunkBody(const TestSeries& b, 
 }
 
 // The body compiled for the portable baseline (SSE2: two points a vector) and, where the CPU has
-// it, for AVX2 (four; run-time dispatch, as the fast master curve's batch loop). AVX2 only, not
-// FMA: no contraction, so both give the same bits.
+// them, for AVX2 (four) and AVX-512 (eight; run-time dispatch, as the fast master curve's
+// columns). No contraction into FMA (AVX2 without FMA; -ffp-contract=off for this file, as
+// avx512f brings FMA instructions): every copy gives the same bits.
 template <bool kJ>
 bool SimpleChunkPortable(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const Columns& mc,
                          const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows) {
@@ -115,16 +116,24 @@ __attribute__((target("avx2"))) bool SimpleChunkAvx2(const TestSeries& b, std::s
                                                      double* r, double* J, std::size_t row0, std::size_t rows) {
   return SimpleChunkBody<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
+template <bool kJ>
+__attribute__((target("avx512f"))) bool SimpleChunkAvx512(const TestSeries& b, std::size_t c0, std::size_t len,
+                                                         const double* x, const Columns& mc, const ChunkConsts& k,
+                                                         double* r, double* J, std::size_t row0, std::size_t rows) {
+  return SimpleChunkBody<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+}
 #endif
 
 template <bool kJ>
 bool SimpleChunk(const TestSeries& b, std::size_t c0, std::size_t len, const double* x, const Columns& mc,
-                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows, bool portable_only) {
+                 const ChunkConsts& k, double* r, double* J, std::size_t row0, std::size_t rows,
+                 model::SimdCopy copy) {
 #ifdef TWISTFIT_CHUNK_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2");  // once per process (thread-safe static)
-  if (avx2 && !portable_only) return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+  const model::SimdCopy run = model::ResolveCopy(copy);
+  if (run == model::SimdCopy::kAvx512) return SimpleChunkAvx512<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
+  if (run == model::SimdCopy::kAvx2) return SimpleChunkAvx2<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 #else
-  (void)portable_only;
+  (void)copy;
 #endif
   return SimpleChunkPortable<kJ>(b, c0, len, x, mc, k, r, J, row0, rows);
 }
@@ -191,11 +200,11 @@ bool EvalPoints(const Evaluation& self, const double* th, double* r, double* J, 
         const double* __restrict ip = b.inv_P.data() + c0;
         for (std::size_t q = 0; q < len; ++q) x[q] = Ga * (v[3] * db[q]) * (imf * ip[q]);
         model::EvaluateMasterColumns(ev, std::span<const double>(x, len), cf, cf1, kJ ? cf2 : nullptr,
-                                     self.portable_only);
+                                     self.copy);
         const int o = b.origin[c0];
         const ChunkConsts k{mu, G, eta, v[3], fac, pick(inv_fac_mu, fac, 1 / (fac * mu)), inv_G, offset,
                             o >= 0 ? &turn[o] : nullptr, idx, i0, ioff};
-        if (!SimpleChunk<kJ>(b, c0, len, x, Columns{cf, cf1, cf2}, k, r, J, row, rows, self.portable_only))
+        if (!SimpleChunk<kJ>(b, c0, len, x, Columns{cf, cf1, cf2}, k, r, J, row, rows, self.copy))
           return false;
         row += len;
         continue;
