@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "twistfit/analysis/parameters.h"
 #include "twistfit/analysis/torsion_fit.h"
@@ -59,7 +60,7 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
       if (nd->has_value) PutIfFinite(q, "value", p.value);
       q["status"] = "not_determined";
       q["reason"] = nd->reason;
-      params[p.name] = q;
+      params[p.name] = std::move(q);
       continue;
     }
     PutIfFinite(q, "value", p.value);
@@ -84,14 +85,14 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
         if (rg.name == p.name) q["identifiable"] = false, q["range_along_null_direction"] = {rg.lo, rg.hi};
       if (!p.note.empty()) q["note"] = p.note;
     }
-    params[p.name] = q;
+    params[p.name] = std::move(q);
   }
   if (!params.contains("a") && r.a_reference) params["a"] = {{"value", *r.a_reference}, {"status", "fixed"}};
   if (!params.contains("a") && r.hertz_a) {  // a from Hertz with E* given (hertz_fit.h)
     params["a"] = Derived(*r.hertz_a, "delta", key);
     params["a"]["status"] = "derived";
   }
-  j["parameters"] = params;
+  j["parameters"] = std::move(params);
   if (r.a_reference) j["a_reference_m"] = *r.a_reference;
   const char* method = "delta";
   j["derived"] = {{"torque_max_Nm", Derived(r.torque_max, method, key)},
@@ -104,17 +105,17 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
                      {"torque_max_Nm", Derived(d.torque_max, method, key)},
                      {"stiffness0_Nm_per_rad", Derived(d.stiffness0, method, key)},
                      {"time_constant_s", Derived(d.time_constant, method, key)}});
-    j["derived"]["per_test"] = per;
+    j["derived"]["per_test"] = std::move(per);
   }
   j["sse"] = c.sse;
   j["sigma"] = c.sigma;
   if (c.r2) j["r2"] = *c.r2;
   if (c.aicc) j["aicc"] = *c.aicc;
   PutIfFinite(j, "bic", c.bic);
-  const Json engine = fit::ToOrderedJson(c);
-  j["residuals"] = engine.contains("residuals") ? engine["residuals"] : Json::object();
-  j["identifiability"] = engine.contains("identifiability") ? engine["identifiability"] : Json::object();
-  j["solver"] = engine.contains("solver") ? engine["solver"] : Json::object();
+  // The engine's objects alone (fit_json.h), not the whole FitResult's JSON to pick three from.
+  j["residuals"] = fit::ResidualsJson(c);
+  j["identifiability"] = fit::IdentifiabilityJson(c);
+  j["solver"] = fit::SolverJson(c);
   if (r.lack_of_fit.noise.sd > 0) {
     const LackOfFit& l = r.lack_of_fit;
     j["lack_of_fit"] = {{"noise_sd_Nm", l.noise.sd},         {"noise_lag1_correlation", l.noise.rho},
@@ -126,12 +127,12 @@ Json ToJson(const TorsionFitResult& r, const std::vector<std::string>& files) {
   if (r.wald_check.ran)
     iv["wald_check"] = {{"min_rise", r.wald_check.min_rise}, {"parameter", r.wald_check.parameter},
                         {"limit", kMinWaldRise}, {"off", r.wald_check.off()}};
-  j["intervals"] = iv;
+  j["intervals"] = std::move(iv);
   Json br = Json::array();
   for (const auto& b : r.branches)
     br.push_back({{"kind", ToString(b.kind)}, {"first_row", b.first}, {"last_row", b.last}, {"beta0_rad", b.beta0},
                   {"torque0_Nm", b.torque0}});
-  j["branches"] = br;
+  j["branches"] = std::move(br);
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "twistfit/analysis/parameters.h"
 
@@ -83,9 +84,9 @@ Json OptionsJson(const TorsionFitOptions& o) {
       p["upper"] = s->upper.value_or(std::string(name) == "a" && o.a_max ? *o.a_max : d.upper);
       if (s->start) p["start"] = *s->start;
     }
-    params[name] = p;
+    params[name] = std::move(p);
   }
-  j["parameters"] = params;
+  j["parameters"] = std::move(params);
   if (o.a_prior_mean) {
     j["a_prior"]["mean"] = *o.a_prior_mean;
     if (o.a_prior_sd) j["a_prior"]["sd"] = *o.a_prior_sd;
@@ -125,17 +126,18 @@ Json TestsJson(const std::vector<TorsionTest>& tests, const TorsionFitResult& r)
       j["P_N"] = ChannelUse(x.P_N, first, last, x.P_source);
       j["omega_rad_s"] = ChannelUse(x.omega_rad_s, first, last, x.omega_source);
     }
-    out.push_back(j);
+    out.push_back(std::move(j));
   }
   return out;
 }
 
 Json ReportJson(const TorsionFitResult& r, const std::vector<std::string>& files, const std::vector<TorsionTest>& tests,
                 const TorsionFitOptions& o, const std::string& version) {
-  const Json base = ToJson(r, files);
+  Json base = ToJson(r, files);
   Json j;
-  for (const auto& [key, value] : base.items()) {
-    j[key] = value;
+  for (auto&& item : base.items()) {  // moved, not copied: base is dropped after
+    const std::string& key = item.key();
+    j[key] = std::move(item.value());
     if (key == "schema") j["twistfit_version"] = version;
     if (key == "derived") {
       const Correlation c = FreeParameterCorrelation(r.core);
@@ -143,7 +145,7 @@ Json ReportJson(const TorsionFitResult& r, const std::vector<std::string>& files
         Json m = Json::array();
         for (std::size_t i = 0; i < c.names.size(); ++i)
           m.push_back(std::vector<double>(c.matrix.begin() + i * c.names.size(), c.matrix.begin() + (i + 1) * c.names.size()));
-        j["correlation"] = {{"parameters", c.names}, {"matrix", m}};
+        j["correlation"] = {{"parameters", c.names}, {"matrix", std::move(m)}};
       }
     }
   }

@@ -1,6 +1,7 @@
 #include "twistfit/fit/fit_json.h"
 
 #include <cmath>
+#include <utility>
 
 namespace twistfit::fit {
 namespace {
@@ -9,6 +10,52 @@ template <class J>
 J NumberAs(double v) {
   if (std::isfinite(v)) return v;
   return nullptr;
+}
+
+// The residual diagnostics, identifiability and solver objects (also alone: SolverJson & c.).
+template <class J>
+J ResidualsImpl(const ResidualDiagnostics& d) {
+  J res;
+  res["durbin_watson"] = NumberAs<J>(d.durbin_watson);
+  res["lag1_autocorrelation"] = NumberAs<J>(d.lag1_autocorrelation);
+  res["autocorrelated"] = d.autocorrelated;
+  res["effective_n"] = NumberAs<J>(d.effective_n);
+  res["correction"] = ToString(d.correction);
+  res["covariance_inflation"] = NumberAs<J>(d.covariance_inflation);
+  if (d.block_length > 0) res["block_length"] = d.block_length;
+  return res;
+}
+
+template <class J>
+J IdentifiabilityImpl(const Identifiability& id) {
+  J idj;
+  J sv = J::array();
+  for (double v : id.singular_values) sv.push_back(NumberAs<J>(v));
+  idj["singular_values"] = std::move(sv);
+  idj["order"] = id.order;
+  idj["condition_number"] = NumberAs<J>(id.condition_number);
+  idj["rank"] = id.rank;
+  J nds = J::array();
+  for (const NullDirection& nd : id.null_directions) {
+    J x;
+    x["singular_value"] = NumberAs<J>(nd.singular_value);
+    J comp = J::object();
+    for (std::size_t k = 0; k < nd.names.size(); ++k) comp[nd.names[k]] = NumberAs<J>(nd.components[k]);
+    x["parameters"] = std::move(comp);
+    nds.push_back(std::move(x));
+  }
+  idj["null_directions"] = std::move(nds);
+  return idj;
+}
+
+template <class J>
+J SolverImpl(const SolverReport& s) {
+  return {{"termination", s.termination},       {"message", s.message},
+          {"iterations", s.iterations},         {"starts", s.starts},
+          {"starts_agreeing", s.starts_agreeing}, {"prior_passes", s.prior_passes}, {"polish_steps", s.polish_steps},
+          {"householder_evaluations", s.householder_evaluations},
+          {"initial_objective", NumberAs<J>(s.initial_objective)},
+          {"gradient_max_norm", NumberAs<J>(s.gradient_max_norm)}};
 }
 
 template <class J>
@@ -39,12 +86,12 @@ J ToJsonImpl(const FitResult& r) {
       J f;
       f["reason"] = p.profile_failure->reason;
       if (p.profile_failure->stopped_at) f["stopped_at"] = Number(*p.profile_failure->stopped_at);
-      q["profile_failure"] = f;
+      q["profile_failure"] = std::move(f);
     }
     if (!p.note.empty()) q["note"] = p.note;
-    params[p.name] = q;
+    params[p.name] = std::move(q);
   }
-  j["parameters"] = params;
+  j["parameters"] = std::move(params);
   j["sse"] = Number(r.sse);
   j["s2"] = Number(r.s2);
   j["sigma"] = Number(r.sigma);
@@ -56,35 +103,8 @@ J ToJsonImpl(const FitResult& r) {
   j["interval_dof"] = Number(r.interval_dof);
   j["t_quantile"] = Number(r.t_quantile);
   j["t_quantile_one_sided"] = Number(r.t_quantile_one_sided);
-  const ResidualDiagnostics& d = r.residual_diagnostics;
-  J res;
-  res["durbin_watson"] = Number(d.durbin_watson);
-  res["lag1_autocorrelation"] = Number(d.lag1_autocorrelation);
-  res["autocorrelated"] = d.autocorrelated;
-  res["effective_n"] = Number(d.effective_n);
-  res["correction"] = ToString(d.correction);
-  res["covariance_inflation"] = Number(d.covariance_inflation);
-  if (d.block_length > 0) res["block_length"] = d.block_length;
-  j["residuals"] = res;
-  const Identifiability& id = r.identifiability;
-  J idj;
-  J sv = J::array();
-  for (double v : id.singular_values) sv.push_back(Number(v));
-  idj["singular_values"] = sv;
-  idj["order"] = id.order;
-  idj["condition_number"] = Number(id.condition_number);
-  idj["rank"] = id.rank;
-  J nds = J::array();
-  for (const NullDirection& nd : id.null_directions) {
-    J x;
-    x["singular_value"] = Number(nd.singular_value);
-    J comp = J::object();
-    for (std::size_t k = 0; k < nd.names.size(); ++k) comp[nd.names[k]] = Number(nd.components[k]);
-    x["parameters"] = comp;
-    nds.push_back(x);
-  }
-  idj["null_directions"] = nds;
-  j["identifiability"] = idj;
+  j["residuals"] = ResidualsImpl<J>(r.residual_diagnostics);
+  j["identifiability"] = IdentifiabilityImpl<J>(r.identifiability);
   if (!r.covariance.empty()) {
     const std::size_t p = r.parameters.size();
     J order = J::array();
@@ -93,17 +113,11 @@ J ToJsonImpl(const FitResult& r) {
     for (std::size_t a = 0; a < p; ++a) {
       J row = J::array();
       for (std::size_t b = 0; b < p; ++b) row.push_back(Number(r.covariance[a * p + b]));
-      m.push_back(row);
+      m.push_back(std::move(row));
     }
-    j["covariance"] = {{"order", order}, {"matrix", m}};
+    j["covariance"] = {{"order", std::move(order)}, {"matrix", std::move(m)}};
   }
-  const SolverReport& s = r.solver;
-  j["solver"] = {{"termination", s.termination},       {"message", s.message},
-                 {"iterations", s.iterations},         {"starts", s.starts},
-                 {"starts_agreeing", s.starts_agreeing}, {"prior_passes", s.prior_passes}, {"polish_steps", s.polish_steps},
-                 {"householder_evaluations", s.householder_evaluations},
-                 {"initial_objective", Number(s.initial_objective)},
-                 {"gradient_max_norm", Number(s.gradient_max_norm)}};
+  j["solver"] = SolverImpl<J>(r.solver);
   return j;
 }
 }  // namespace
@@ -112,5 +126,10 @@ nlohmann::json ToJson(const FitResult& r) { return ToJsonImpl<nlohmann::json>(r)
 nlohmann::ordered_json ToOrderedJson(const FitResult& r) {
   return ToJsonImpl<nlohmann::ordered_json>(r);
 }
+nlohmann::ordered_json ResidualsJson(const FitResult& r) { return ResidualsImpl<nlohmann::ordered_json>(r.residual_diagnostics); }
+nlohmann::ordered_json IdentifiabilityJson(const FitResult& r) {
+  return IdentifiabilityImpl<nlohmann::ordered_json>(r.identifiability);
+}
+nlohmann::ordered_json SolverJson(const FitResult& r) { return SolverImpl<nlohmann::ordered_json>(r.solver); }
 
 }  // namespace twistfit::fit

@@ -26,5 +26,10 @@ namespace twistfit::fit {
 nlohmann::json ToJson(const FitResult& result);
 // The same, with the keys in the order listed above.
 nlohmann::ordered_json ToOrderedJson(const FitResult& result);
+// ToOrderedJson's "residuals", "identifiability" and "solver" objects alone, the same bytes: for a
+// report that carries those three and writes the rest itself (analysis/torsion_json.cc).
+nlohmann::ordered_json ResidualsJson(const FitResult& result);
+nlohmann::ordered_json IdentifiabilityJson(const FitResult& result);
+nlohmann::ordered_json SolverJson(const FitResult& result);
 
 }  // namespace twistfit::fit
