@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <limits>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -131,6 +134,42 @@ TEST(ModelFreeNoise, ScatterIsItsDefinitionBitForBit) {
   EXPECT_EQ(np.sd_lag1, ScatterByTheDefinition(all, 1));
   EXPECT_EQ(np.sd_lag2, ScatterByTheDefinition(all, 2));
   EXPECT_GT(np.sd_lag1, 0);
+}
+
+// ModelFreeScatterOfSequence (BuildSeries's angle check: the twist against its point index) is
+// the definition with beta_i = i, bit for bit: sequences of every parity and length (the SSE2
+// pairs and the scalar last point), ramps with noise, jumps, repeats, huge and tiny values, a
+// NaN and an infinity (the same e's, so the same selection and sum).
+TEST(ModelFreeNoise, ScatterOfSequenceIsTheDefinitionWithIndexAbscissae) {
+  std::mt19937_64 g(91);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::vector<double>> ys;
+  for (const int n : {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 64, 301, 1000, 1001}) {
+    std::vector<double> y(static_cast<std::size_t>(n));
+    double x = 0;
+    for (auto& v : y) {
+      const double r = u(g);
+      x += r < 0.1 ? 0.0 : r < 0.15 ? -3 * r : r < 0.17 ? 50 : 1e-3 * r;  // repeats, steps back, jumps
+      v = x + 1e-4 * (u(g) - 0.5);
+    }
+    ys.push_back(y);
+    for (auto& v : y) v *= 1e200;
+    ys.push_back(y);
+    for (auto& v : y) v = v * 1e-200 * 1e-200;  // tiny values, ~1e-204 .. 1e-198
+    ys.push_back(y);
+  }
+  std::vector<double> special{0.0, 1.0, 2.5, std::nan(""), 3.0, 4.0, -1.0, 7.0, 7.0, 2.0};
+  ys.push_back(special);
+  special[3] = std::numeric_limits<double>::infinity();
+  ys.push_back(special);
+  for (const auto& y : ys) {
+    std::vector<double> index(y.size());
+    for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
+    const std::vector<BranchSeries> one{{index.data(), y.data(), y.size()}};
+    const double want = ScatterByTheDefinition(one, 1), got = ModelFreeScatterOfSequence(y.data(), y.size());
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << y.size() << " points: " << got << " vs " << want;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(ModelFreeScatter(one))) << y.size() << " points";
+  }
 }
 
 TEST(LackOfFit, RightDataStayOkWithWhiteAndAr1Noise) {

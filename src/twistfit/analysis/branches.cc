@@ -13,11 +13,7 @@ namespace {
 
 // The angle's own scatter: the twist against the point index, each point about the line
 // through its neighbours (lack_of_fit.h); 0 for a smooth record.
-double AngleScatter(const std::vector<double>& beta) {
-  std::vector<double> index(beta.size());
-  for (std::size_t i = 0; i < index.size(); ++i) index[i] = static_cast<double>(i);
-  return ModelFreeScatter({{index.data(), beta.data(), beta.size()}});
-}
+double AngleScatter(const std::vector<double>& beta) { return ModelFreeScatterOfSequence(beta.data(), beta.size()); }
 
 // Positions (in `beta`) of the confirmed turning points: the extreme of a run, once the twist has
 // retreated from it by more than max(2 % of the run's travel, 5 angle sd).

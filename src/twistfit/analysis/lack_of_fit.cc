@@ -68,6 +68,38 @@ void ScatterBranch(const double* beta, const double* y, std::size_t n, std::size
   for (; i + h < n; ++i) e[i - h] = ScatterPoint(beta, y, i, h);
 }
 
+// ScatterBranch with lag 1 for beta_i = i (0, 1, 2, ...): span = 2, w = 1/2 exactly (the
+// division and the clamp give 0.5), so every e_i is |0.5 y_{i+1} + 0.5 y_{i-1} - y_i| / sqrt(1.5)
+// by the same operations in the same order, the same bits, without the abscissae.
+void ScatterEvenLag1(const double* y, std::size_t n, double* e) {
+  constexpr double w = 0.5, u = 1 - w;
+  const double den = std::sqrt(1 + w * w + u * u);
+  std::size_t i = 1;
+#ifdef __SSE2__
+  const __m128d wv = _mm_set1_pd(w), uv = _mm_set1_pd(u), denv = _mm_set1_pd(den);
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  for (; i + 2 < n; i += 2) {
+    const __m128d line = _mm_add_pd(_mm_mul_pd(wv, _mm_loadu_pd(y + i + 1)), _mm_mul_pd(uv, _mm_loadu_pd(y + i - 1)));
+    const __m128d num = _mm_and_pd(_mm_sub_pd(line, _mm_loadu_pd(y + i)), abs_mask);
+    _mm_storeu_pd(e + (i - 1), _mm_div_pd(num, denv));
+  }
+#endif
+  for (; i + 1 < n; ++i) e[i - 1] = std::fabs(w * y[i + 1] + u * y[i - 1] - y[i]) / den;
+}
+
+// sqrt of the lower 80 % mean square of e[0, total) over 0.4377246 (reorders e); 0 below 3.
+double TrimmedScatter(double* e, std::size_t total) {
+  if (total < 3) return 0;
+  // Mean square of the lower 80 % (the largest fifth are where the curve bends or jumps):
+  // for Gaussian noise E[z^2 | |z| < z_0.9] = (0.8 - 2 z_0.9 phi(z_0.9))/0.8 = 0.4377246
+  // (python3 statistics.NormalDist).
+  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.8 * static_cast<double>(total)));
+  std::nth_element(e, e + keep - 1, e + total);
+  double ss = 0;
+  for (const double* it = e; it != e + keep; ++it) ss += *it * *it;
+  return std::sqrt(ss / static_cast<double>(keep) / 0.4377245949036391);
+}
+
 double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h) {
   std::size_t total = 0;
   for (const auto& b : branches) total += b.n > 2 * h ? b.n - 2 * h : 0;
@@ -80,19 +112,18 @@ double PseudoResidualSd(const std::vector<BranchSeries>& branches, std::size_t h
     ScatterBranch(b.beta, b.torque, b.n, h, e + k);
     k += b.n - 2 * h;
   }
-  if (total < 3) return 0;
-  // Mean square of the lower 80 % (the largest fifth are where the curve bends or jumps):
-  // for Gaussian noise E[z^2 | |z| < z_0.9] = (0.8 - 2 z_0.9 phi(z_0.9))/0.8 = 0.4377246
-  // (python3 statistics.NormalDist).
-  const auto keep = static_cast<std::ptrdiff_t>(std::ceil(0.8 * static_cast<double>(total)));
-  std::nth_element(e, e + keep - 1, e + total);
-  double ss = 0;
-  for (const double* it = e; it != e + keep; ++it) ss += *it * *it;
-  return std::sqrt(ss / static_cast<double>(keep) / 0.4377245949036391);
+  return TrimmedScatter(e, total);
 }
 }  // namespace
 
 double ModelFreeScatter(const std::vector<BranchSeries>& branches) { return PseudoResidualSd(branches, 1); }
+
+double ModelFreeScatterOfSequence(const double* y, std::size_t n) {
+  const std::size_t total = n > 2 ? n - 2 : 0;
+  const std::unique_ptr<double[]> buf = std::make_unique_for_overwrite<double[]>(total);
+  ScatterEvenLag1(y, n, buf.get());
+  return TrimmedScatter(buf.get(), total);
+}
 
 NoiseProfile ModelFreeNoise(const std::vector<BranchSeries>& branches) {
   NoiseProfile np;

@@ -69,6 +69,10 @@ NoiseProfile ModelFreeNoise(const std::vector<BranchSeries>& branches);
 // ModelFreeNoise(branches).sd_lag1 alone (the same value), without the lag-2 scatter and the
 // fit of rho: for a caller that needs only the scatter (BuildSeries's angle check).
 double ModelFreeScatter(const std::vector<BranchSeries>& branches);
+// ModelFreeScatter({{index, y, n}}) with index = 0, 1, ..., n-1 (y against its point index: the
+// same value, bit for bit, since evenly spaced abscissae give w = 1/2 exactly; n < 2^53), without
+// building the index (BuildSeries's angle check).
+double ModelFreeScatterOfSequence(const double* y, std::size_t n);
 
 struct LackOfFit {
   NoiseProfile noise;
