@@ -235,8 +235,12 @@ TEST(StabilityRegression, ReversedTimeStampsAreFlagged) {
 
 // §7: duplicate rows (every 10th written twice): harmless numerically, but nothing said.
 TEST(StabilityRegression, DuplicateRowsAreFlagged) {
-  const auto d = ExpectHonest(DuplicateRows(BaseRamp(Base(12)), 10), "duplicate rows");
+  const auto base = BaseRamp(Base(12));
+  const auto d = ExpectHonest(DuplicateRows(base, 10), "duplicate rows");
   EXPECT_TRUE(Says(d, "duplicate rows")) << "duplicate rows: nothing said";
+  // The count said is the rows written twice (rows 0, 10, 20, ...).
+  const std::size_t twice = (base.beta_rad.size() + 9) / 10;
+  EXPECT_TRUE(Says(d, ": " + std::to_string(twice) + " duplicate rows (")) << twice << " duplicates expected";
 }
 
 // §5: data that barely leave stick (x_max 0.01): mu 5x low with a tight interval and nothing said.

@@ -43,14 +43,19 @@ TorsionTest CleanTest(const TorsionTest& in, DataCheck& out) {
                              " steps (first at row " + std::to_string(first_back + 1) +
                              "): the rows are fitted in file order; check the export");
     }
-    // Consecutive duplicates (same time, twist and torque): a logger repeating a sample.
-    std::vector<std::size_t> keep{0};
-    keep.reserve(n);  // one allocation, not ~log2(n) copies (issue 14)
-    for (std::size_t i = 1; i < n; ++i)
-      if (!(t.time_s[i] == t.time_s[i - 1] && t.beta_rad[i] == t.beta_rad[i - 1] && t.torque_Nm[i] == t.torque_Nm[i - 1]))
-        keep.push_back(i);
-    if (keep.size() < n) {
-      out.warnings.push_back(t.source + ": " + std::to_string(n - keep.size()) +
+    // Consecutive duplicates (same time, twist and torque): a logger repeating a sample. Counted
+    // first: the list of rows kept is built only when there is one to drop (issue 14).
+    const auto repeats = [&t](std::size_t i) {
+      return t.time_s[i] == t.time_s[i - 1] && t.beta_rad[i] == t.beta_rad[i - 1] && t.torque_Nm[i] == t.torque_Nm[i - 1];
+    };
+    std::size_t dups = 0;
+    for (std::size_t i = 1; i < n; ++i) dups += repeats(i);
+    if (dups > 0) {
+      std::vector<std::size_t> keep{0};
+      keep.reserve(n - dups);
+      for (std::size_t i = 1; i < n; ++i)
+        if (!repeats(i)) keep.push_back(i);
+      out.warnings.push_back(t.source + ": " + std::to_string(dups) +
                              " duplicate rows (same time, twist and torque as the row before) dropped");
       Permute(t, keep);
     }
