@@ -233,14 +233,25 @@ TEST(StabilityRegression, ReversedTimeStampsAreFlagged) {
   }
 }
 
-// §7: duplicate rows (every 10th written twice): harmless numerically, but nothing said.
+// §7: duplicate rows (every 10th written twice): harmless numerically, but nothing said; and
+// (fourth session of 16 December) said dropped but fitted all the same (checks.cc, Permute).
 TEST(StabilityRegression, DuplicateRowsAreFlagged) {
   const auto base = BaseRamp(Base(12));
   const auto d = ExpectHonest(DuplicateRows(base, 10), "duplicate rows");
   EXPECT_TRUE(Says(d, "duplicate rows")) << "duplicate rows: nothing said";
-  // The count said is the rows written twice (rows 0, 10, 20, ...).
+  // The count said is the rows written twice (rows 0, 10, 20, ...), and what is fitted is the
+  // record without them: the same parameters, bit for bit, as the fit of the same five channels
+  // (those DuplicateRows copies) written once.
   const std::size_t twice = (base.beta_rad.size() + 9) / 10;
   EXPECT_TRUE(Says(d, ": " + std::to_string(twice) + " duplicate rows (")) << twice << " duplicates expected";
+  TorsionTest once;
+  once.source = base.source;
+  once.time_s = base.time_s, once.beta_rad = base.beta_rad, once.torque_Nm = base.torque_Nm;
+  once.omega_rad_s = base.omega_rad_s, once.P_N = base.P_N;
+  const auto o = FitTorsion({once}, CliDefaults());
+  ASSERT_EQ(d.core.parameters.size(), o.core.parameters.size());
+  for (std::size_t j = 0; j < o.core.parameters.size(); ++j)
+    EXPECT_EQ(d.core.parameters[j].value, o.core.parameters[j].value) << o.core.parameters[j].name;
 }
 
 // §5: data that barely leave stick (x_max 0.01): mu 5x low with a tight interval and nothing said.

@@ -11,9 +11,13 @@ namespace {
 
 std::string Pct(double v) { return FormatSignificant(100 * v, 3) + " %"; }
 
+// Rows `order` (indices into the test's rows, possibly fewer of them) of every per-row channel;
+// an absent channel (not one entry a row) stays as it is. (It compared each channel's size with
+// order's, so dropping rows kept them all: the duplicate rows were said dropped and fitted.)
 void Permute(TorsionTest& t, const std::vector<std::size_t>& order) {
+  const std::size_t n = t.beta_rad.size();
   for (auto* v : {&t.time_s, &t.beta_rad, &t.torque_Nm, &t.omega_rad_s, &t.P_N, &t.P_channel_N}) {
-    if (v->size() != order.size()) continue;
+    if (v->size() != n) continue;
     std::vector<double> w(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) w[i] = (*v)[order[i]];
     *v = std::move(w);
