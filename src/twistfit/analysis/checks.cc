@@ -11,9 +11,13 @@ namespace {
 
 std::string Pct(double v) { return FormatSignificant(100 * v, 3) + " %"; }
 
+// Rows `order` (indices into the test's rows, possibly fewer of them) of every per-row channel;
+// an absent channel (not one entry a row) stays as it is. (It compared each channel's size with
+// order's, so dropping rows kept them all: the duplicate rows were said dropped and fitted.)
 void Permute(TorsionTest& t, const std::vector<std::size_t>& order) {
+  const std::size_t n = t.beta_rad.size();
   for (auto* v : {&t.time_s, &t.beta_rad, &t.torque_Nm, &t.omega_rad_s, &t.P_N, &t.P_channel_N}) {
-    if (v->size() != order.size()) continue;
+    if (v->size() != n) continue;
     std::vector<double> w(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) w[i] = (*v)[order[i]];
     *v = std::move(w);
@@ -43,14 +47,19 @@ TorsionTest CleanTest(const TorsionTest& in, DataCheck& out) {
                              " steps (first at row " + std::to_string(first_back + 1) +
                              "): the rows are fitted in file order; check the export");
     }
-    // Consecutive duplicates (same time, twist and torque): a logger repeating a sample.
-    std::vector<std::size_t> keep{0};
-    keep.reserve(n);  // one allocation, not ~log2(n) copies (issue 14)
-    for (std::size_t i = 1; i < n; ++i)
-      if (!(t.time_s[i] == t.time_s[i - 1] && t.beta_rad[i] == t.beta_rad[i - 1] && t.torque_Nm[i] == t.torque_Nm[i - 1]))
-        keep.push_back(i);
-    if (keep.size() < n) {
-      out.warnings.push_back(t.source + ": " + std::to_string(n - keep.size()) +
+    // Consecutive duplicates (same time, twist and torque): a logger repeating a sample. Counted
+    // first: the list of rows kept is built only when there is one to drop (issue 14).
+    const auto repeats = [&t](std::size_t i) {
+      return t.time_s[i] == t.time_s[i - 1] && t.beta_rad[i] == t.beta_rad[i - 1] && t.torque_Nm[i] == t.torque_Nm[i - 1];
+    };
+    std::size_t dups = 0;
+    for (std::size_t i = 1; i < n; ++i) dups += repeats(i);
+    if (dups > 0) {
+      std::vector<std::size_t> keep{0};
+      keep.reserve(n - dups);
+      for (std::size_t i = 1; i < n; ++i)
+        if (!repeats(i)) keep.push_back(i);
+      out.warnings.push_back(t.source + ": " + std::to_string(dups) +
                              " duplicate rows (same time, twist and torque as the row before) dropped");
       Permute(t, keep);
     }
