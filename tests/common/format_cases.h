@@ -15,6 +15,18 @@
 
 namespace twistfit_test {
 
+// The sanitizer build (ASan + UBSan, scripts/test.sh) meets every case of each kind but draws
+// kCaseScale times fewer of the random ones (bit patterns, decimals, model-like values): it looks
+// for memory errors and undefined behaviour, which the cases' kinds reach, and its run time is
+// the suite's largest (these tests were ~65 s of CPU there at full size). The release build
+// compares every value.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr int kCaseScale = 5;
+#else
+inline constexpr int kCaseScale = 1;
+#endif
+inline constexpr int kRandomBits = 2000000 / kCaseScale;  // ShortestCases' first values
+
 // libstdc++'s std::to_chars (Ryu with its own layout): an implementation independent of the
 // Dragonbox digits and the layout of format.cc, so the two must agree byte for byte.
 inline std::string StdToChars(double v) {
@@ -41,13 +53,13 @@ inline std::vector<double> ShortestCases() {
   std::mt19937_64 rng(20261215);
   std::uniform_real_distribution<double> unit(0, 1);
   std::vector<double> values;
-  for (int k = 0; k < 2000000; ++k) {
+  for (int k = 0; k < kRandomBits; ++k) {
     const std::uint64_t bits = rng();
     double v;
     std::memcpy(&v, &bits, sizeof v);
     values.push_back(v);
   }
-  for (int k = 0; k < 300000; ++k) {
+  for (int k = 0; k < 300000 / kCaseScale; ++k) {
     const double digits = std::round(unit(rng) * std::pow(10.0, 1 + k % 15));
     values.push_back((k % 2 ? -1 : 1) * digits / std::pow(10.0, k % 23));
     values.push_back(digits * std::pow(10.0, k % 30 - 15));
@@ -96,11 +108,12 @@ inline std::vector<double> ShortestCases() {
   return values;
 }
 
-// ShortestCases with 500k of its 2M random bit patterns (its first 2M values): the row and block
-// tests run once per copy, and keep the suite's time (ASan build included) in seconds.
+// ShortestCases with a quarter of its random bit patterns (500k of 2M; its first values): the row
+// and block tests run once per copy, and keep the suite's time (ASan build included) in seconds.
+inline constexpr int kLaneRandomBits = kRandomBits / 4;
 inline std::vector<double> LaneCases() {
   std::vector<double> values = ShortestCases();
-  values.erase(values.begin() + 500000, values.begin() + 2000000);
+  values.erase(values.begin() + kLaneRandomBits, values.begin() + kRandomBits);
   return values;
 }
 

@@ -136,7 +136,7 @@ TEST(FormatDoubleTo, SameTextAsStdToCharsAndRoundTrips) {
     for (std::size_t g = 0; g < 4 && !d.empty(); ++g) groups[g][static_cast<std::size_t>(std::stoi(d.substr(1 + 4 * g, 4)))] = true;
     ++checked;
   }
-  EXPECT_GT(checked, 2900000);
+  EXPECT_GT(checked, 2900000 / twistfit_test::kCaseScale);
   for (std::size_t g = 0; g < 4; ++g)
     for (std::size_t x = 0; x < 10000; ++x) ASSERT_TRUE(groups[g][x]) << "group " << g << " never held " << x;
   EXPECT_EQ(To(-std::numeric_limits<double>::infinity()), "-inf");
@@ -263,7 +263,7 @@ TEST_P(FormatEachCopy, RowsOfEveryLengthAreToCharsText) {
     }
   }
   if (GetParam() != FormatCopy::kPortable) {
-    EXPECT_GT(lanes_done, 1000000u);
+    EXPECT_GT(lanes_done, 1000000u / twistfit_test::kCaseScale);
     EXPECT_GT(lanes_left, 100u);
   }
 }

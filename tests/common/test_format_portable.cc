@@ -59,10 +59,10 @@ TEST(FormatPortable, SameTextAsStdToChars) {
 
 // Rows of 1 ... 8 cells (now and then a cell repeating the row before: the memo's copy) and the
 // same rows as blocks of 8: each cell std::to_chars' text (the decimal form: ",v" per cell). The
-// cases with 100k of their random bit patterns (the digits themselves are the test above's).
+// cases with a fifth of their random bit patterns (100k; the digits themselves are the test above's).
 TEST(FormatPortable, RowsAndBlocksAreToCharsText) {
   std::vector<double> values = LaneCases();
-  values.erase(values.begin() + 100000, values.begin() + 500000);
+  values.erase(values.begin() + twistfit_test::kLaneRandomBits / 5, values.begin() + twistfit_test::kLaneRandomBits);
   RowMemo memo, decimal_memo, block_memo;
   std::vector<char> out(RowMemo::kBlockRows * (RowMemo::kCells * (kFormatDoubleChars + 1) + 1));
   double block[RowMemo::kCells * RowMemo::kBlockRows];
@@ -98,7 +98,7 @@ TEST(FormatPortable, RowsAndBlocksAreToCharsText) {
     for (std::size_t i = 0; i < width; ++i) last[i] = row[i];
     ++k;
   }
-  EXPECT_GT(k, std::size_t{180000});
+  EXPECT_GT(k, std::size_t{180000} / twistfit_test::kCaseScale);
 }
 
 }  // namespace
