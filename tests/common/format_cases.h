@@ -108,9 +108,12 @@ inline std::vector<double> ShortestCases() {
   return values;
 }
 
-// ShortestCases with a quarter of its random bit patterns (500k of 2M; its first values): the row
-// and block tests run once per copy, and keep the suite's time (ASan build included) in seconds.
-inline constexpr int kLaneRandomBits = kRandomBits / 4;
+// ShortestCases with at most 500k of its random bit patterns (its first values; in the sanitizer
+// build all of its 400k): the row and block tests run once per copy, and keep the suite's time
+// (ASan build included) in seconds. Not fewer: test_format_portable.cc asserts that every value of
+// every 4-digit group of the digits is seen in these cases, which the random patterns supply
+// (with 100k, group 3 never held 199: seen).
+inline constexpr int kLaneRandomBits = kRandomBits < 500000 ? kRandomBits : 500000;
 inline std::vector<double> LaneCases() {
   std::vector<double> values = ShortestCases();
   values.erase(values.begin() + kLaneRandomBits, values.begin() + kRandomBits);
