@@ -129,6 +129,9 @@ TEST(Cli, StandardInputAndPipesReadLikeAFile) {
             "twistfit: error: (standard input):3:2: expected a number in column \"torque\" (torque), found \"abc\" "
             "[dialect: csv, utf-8, delimiter ',', decimal '.']\n");
   EXPECT_EQ(b.out, "");
+  const auto closed = RunTwistfit("inspect - <&-");  // (no standard input at all)
+  EXPECT_EQ(closed.exit_code, 2);
+  EXPECT_EQ(closed.err, "twistfit: error: (standard input): cannot read standard input: Bad file descriptor\n");
   const auto empty = RunTwistfit("inspect - < /dev/null");
   EXPECT_EQ(empty.exit_code, 2);
   EXPECT_EQ(empty.err, "twistfit: error: (standard input): expected a rheometer export, found an empty file\n");

@@ -149,23 +149,24 @@ std::string ReadStream(int fd, const std::string& path) {
 // A regular file is mapped (and read through the reader's window, fd()); a stream (a pipe,
 // `-` for standard input, /dev/stdin, a FIFO, a character device) is read whole into memory
 // first: it has no size to map, and a reader's sniffers look at its start twice.
+// `shown`: the name messages give it (kStandardInputName for "-").
 class MappedFile {
  public:
-  explicit MappedFile(const std::string& path) {
+  MappedFile(const std::string& path, const std::string& shown) {
     const bool standard_input = path == "-";
     fd_ = standard_input ? ::dup(STDIN_FILENO) : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0)
-      throw InputError({path, 0, 0}, std::string(standard_input ? "cannot read standard input: " : "cannot open file: ") +
+      throw InputError({shown, 0, 0}, std::string(standard_input ? "cannot read standard input: " : "cannot open file: ") +
                                          std::strerror(errno));
     struct stat st {};
     if (::fstat(fd_, &st) != 0) {
       const int e = errno;
       ::close(fd_);
-      throw InputError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(e));
+      throw InputError({shown, 0, 0}, std::string("cannot open file: ") + std::strerror(e));
     }
     if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode) || S_ISSOCK(st.st_mode)) {
       try {
-        stream_ = ReadStream(fd_, path);
+        stream_ = ReadStream(fd_, shown);
       } catch (...) {
         ::close(fd_);
         throw;
@@ -179,7 +180,7 @@ class MappedFile {
     }
     if (!S_ISREG(st.st_mode)) {
       ::close(fd_);
-      throw InputError({path, 0, 0}, S_ISDIR(st.st_mode) ? "expected a file, found a directory"
+      throw InputError({shown, 0, 0}, S_ISDIR(st.st_mode) ? "expected a file, found a directory"
                                                          : "expected a file or a stream, found a block device");
     }
     size_ = static_cast<std::size_t>(st.st_size);
@@ -187,7 +188,7 @@ class MappedFile {
       void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
       if (p == MAP_FAILED) {
         ::close(fd_);
-        throw InputError({path, 0, 0}, std::string("cannot map file: ") + std::strerror(errno));
+        throw InputError({shown, 0, 0}, std::string("cannot map file: ") + std::strerror(errno));
       }
       ::madvise(p, size_, MADV_SEQUENTIAL);
       data_ = static_cast<const char*>(p);
@@ -243,8 +244,9 @@ Dataset Read(std::string_view bytes, const std::string& display_path, const Read
 }  // namespace
 
 Dataset ReadFile(const std::string& path, const ReadOptions& options) {
-  MappedFile f(path);
-  return Read(f.bytes(), path == "-" ? std::string(kStandardInputName) : path, options, f.fd());
+  const std::string shown = path == "-" ? std::string(kStandardInputName) : path;
+  MappedFile f(path, shown);
+  return Read(f.bytes(), shown, options, f.fd());
 }
 
 Dataset ReadBuffer(std::string_view bytes, const std::string& display_path, const ReadOptions& options) {
