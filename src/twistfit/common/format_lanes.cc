@@ -1,4 +1,5 @@
 #include "twistfit/common/format_lanes.h"
+#include "twistfit/common/cpu.h"
 
 #ifndef FMT_HEADER_ONLY  // (fmt::fmt-header-only defines it)
 #define FMT_HEADER_ONLY
@@ -309,18 +310,9 @@ TWISTFIT_AVX2 unsigned LaneDigits256(const double* v, std::size_t n, Digits8* ou
   return n > 4 ? low | Lanes4(v + 4, n - 4, out, 4) << 4 : low;
 }
 
-bool LaneDigits256Available() {
-  __builtin_cpu_init();
-  static const bool have = __builtin_cpu_supports("avx2");
-  return have;
-}
+bool LaneDigits256Available() { return CpuHas(CpuFeature::kAvx2); }
 
-bool LaneDigitsAvailable() {
-  __builtin_cpu_init();
-  static const bool have = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-                           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512cd");
-  return have;
-}
+bool LaneDigitsAvailable() { return CpuHas(CpuFeature::kAvx512DigitSet); }
 #else
 unsigned LaneDigits(const double*, std::size_t, Digits8*) { return 0; }
 bool LaneDigitsAvailable() { return false; }

@@ -1,5 +1,6 @@
 // The dot products of the compressed cost function in one pass (gram.h).
 #include "twistfit/fit/gram.h"
+#include "twistfit/common/cpu.h"
 
 namespace twistfit::fit::internal {
 namespace {
@@ -75,11 +76,7 @@ __attribute__((target("avx2"))) void GramAvx2(const double* const* c, const doub
 template <int M>
 void Gram(const double* const* c, const double* s, std::size_t n, double* cs, double* cc, bool portable_only) {
 #ifdef TWISTFIT_GRAM_AVX2
-  static const bool avx2 = [] {  // once per process (thread-safe static)
-    __builtin_cpu_init();  // (harmless after libgcc's own initialiser; needed before it)
-    return __builtin_cpu_supports("avx2");
-  }();
-  if (avx2 && !portable_only) return GramAvx2<M>(c, s, n, cs, cc);
+  if (CpuHas(CpuFeature::kAvx2) && !portable_only) return GramAvx2<M>(c, s, n, cs, cc);
 #else
   (void)portable_only;
 #endif

@@ -16,6 +16,7 @@
 #include <numbers>
 
 #include "master_fast_internal.h"
+#include "twistfit/common/cpu.h"
 #include "master_internal.h"
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -426,17 +427,9 @@ void FastMasterColumns(const double* x, double* f, double* dfdx, double* d2fdx2,
 
 namespace twistfit::model {
 
-// What the CPU has: cpuid via libgcc, once per process (thread-safe statics; __builtin_cpu_init
-// is needed only before main, e.g. from a static initialiser, and harmless after). libgcc's
-// avx512f also checks that the OS saves the zmm state.
+// What the CPU has (common/cpu.h).
 bool CpuHasCopy(SimdCopy c) {
-#if defined(__x86_64__) || defined(__i386__)
-  static const bool avx2 = (__builtin_cpu_init(), __builtin_cpu_supports("avx2"));
-  static const bool avx512 = (__builtin_cpu_init(), __builtin_cpu_supports("avx512f"));
-  return c == SimdCopy::kAvx512 ? avx512 : c == SimdCopy::kAvx2 ? avx2 : true;
-#else
-  return c == SimdCopy::kBest || c == SimdCopy::kPortable;
-#endif
+  return c == SimdCopy::kAvx512 ? CpuHas(CpuFeature::kAvx512f) : c == SimdCopy::kAvx2 ? CpuHas(CpuFeature::kAvx2) : true;
 }
 
 SimdCopy ResolveCopy(SimdCopy c) {
