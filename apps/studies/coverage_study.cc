@@ -296,7 +296,7 @@ bool ParseArgs(int argc, char** argv, Config* c) {
 
 int main(int argc, char** argv) {
   twistfit::KeepFreedMemory();  // many fits in a row (twistfit/common/heap.h)
-  twistfit::studies::QuietSolverLog();
+  twistfit::fit::QuietSolverLog();
   Config c;
   if (!ParseArgs(argc, argv, &c)) {
     Usage();

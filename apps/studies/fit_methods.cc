@@ -286,7 +286,7 @@ void PrintMarkdown(const Config& cfg, const std::vector<Cell>& cells, const std:
 
 int main(int argc, char** argv) {
   twistfit::KeepFreedMemory();  // many fits in a row, as twistfit runs (twistfit/common/heap.h)
-  twistfit::studies::QuietSolverLog();
+  twistfit::fit::QuietSolverLog();
   Config cfg;
   if (!ParseArgs(argc, argv, &cfg)) {
     std::fprintf(stderr, "usage: twistfit_fit_methods [--replicates R] [--seed S] [--threads T] [--csv FILE] [--quick] [--detail TEXT] [--no-progress]\n");

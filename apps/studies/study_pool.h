@@ -1,6 +1,6 @@
 // study_pool.h — what the study apps (coverage_study, stability_map, fit_methods) share: a thread
-// pool over N independent work items with progress on stderr, the median of the finite values,
-// and glog kept quiet.
+// pool over N independent work items with progress on stderr, the median of the finite values;
+// and QuietSolverLog (fit/solver_log.h) for their main.
 #pragma once
 
 #include <unistd.h>
@@ -9,24 +9,15 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <thread>
 #include <vector>
 
-// glog's minimum log level, as <glog/logging.h> declares it (gflags' DECLARE_int32).
-namespace fLI {
-extern std::int32_t FLAGS_minloglevel;
-}
+#include "twistfit/fit/solver_log.h"  // QuietSolverLog, for the apps' main (the stability map printed ~900 Ceres lines)
 
 namespace twistfit::studies {
 
-// Ceres logs some terminations with LOG(ERROR) whatever the solver's logging_type says ("Residual
-// and Jacobian evaluation failed", when the model refuses a trial point: the fit handles it and
-// reports its own status); the stability map printed ~900 such lines among its progress. As in
-// the CLI (apps/twistfit/solver_stack.cc), only FATAL is printed. Call at the start of main.
-inline void QuietSolverLog() { fLI::FLAGS_minloglevel = 3; }  // google::GLOG_FATAL
 
 // Runs work(0..N-1) on `threads` threads (0: all cores); item i's result must depend on i only
 // (then the report does not depend on the thread count). Progress on stderr when `progress`: a

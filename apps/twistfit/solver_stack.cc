@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <mutex>
 
+#include "twistfit/fit/solver_log.h"
+
 using SolverInitFn = void (*)(int, char**, char**);
 using SolverFiniFn = void (*)();
 
@@ -16,11 +18,6 @@ extern const SolverInitFn __twistfit_solver_init_end[] __attribute__((weak, visi
 extern const SolverFiniFn __twistfit_solver_fini_start[] __attribute__((weak, visibility("hidden")));
 extern const SolverFiniFn __twistfit_solver_fini_end[] __attribute__((weak, visibility("hidden")));
 void OPENSSL_cpuid_setup() __attribute__((weak));  // libcrypto, where linked (batch: sha256.cc)
-}
-// glog's minimum log level, as <glog/logging.h> declares it (gflags' DECLARE_int32; not included
-// here, see solver_stack.h's note on start-up).
-namespace fLI {
-extern std::int32_t FLAGS_minloglevel;
 }
 
 namespace twistfit::cli {
@@ -52,13 +49,7 @@ void RunDeferredInitialisers() {
 
 void SolverStackInit() {
   RunDeferredInitialisers();
-  // Ceres logs some terminations with LOG(ERROR) whatever Solver::Options::logging_type says
-  // (trust_region_minimizer.cc: "Terminating: Residual and Jacobian evaluation failed", when the
-  // model refuses a trial point, which the fit handles), and glog then writes a timestamped line
-  // and "Logging before InitGoogleLogging()" to the user's stderr: noise a person cannot act on,
-  // and stderr differing from run to run. The fit reports what matters itself (status, reason).
-  // Only FATAL (an abort) is still printed. After the initialisers: glog's flag is one of them.
-  fLI::FLAGS_minloglevel = 3;  // google::GLOG_FATAL
+  fit::QuietSolverLog();  // after the initialisers: glog's flag is one of them (fit/solver_log.h)
 }
 
 std::once_flag solver_stack_started;
